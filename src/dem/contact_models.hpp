@@ -1,0 +1,128 @@
+#pragma once
+// Contact force models as small evaluators (HOOMD-blue's pattern): each turns
+// (contact state, pair constants) into a force and the energy it dissipates.
+// One templated loop (contact_kernel.hpp) owns geometry, history and
+// accumulation, for particle-particle and particle-wall contacts alike.
+//
+// Sign conventions: n points from the other body (particle j or the wall)
+// towards particle i; overlap > 0 in contact; v_rel is the velocity of i's
+// surface point relative to the other body's surface point at the contact;
+// every force and torque returned acts on particle i.
+#include <cstdint>
+
+#include "common/vec3.hpp"
+
+namespace ms::dem {
+
+/// History a contact carries from step to step (MercuryDPM: history lives
+/// with the contact). Trivially copyable so checkpoints are exact.
+struct ContactHistory {
+    Vec3 tangential_spring{}; // m, elastic tangential displacement
+    Vec3 rolling_torque{};    // N m, EPSD spring torque
+    double max_overlap = 0;   // m, Walton-Braun plastic history
+    std::uint8_t sliding = 0; // 1 while the Coulomb limit uses mu_dynamic
+    std::uint8_t unloading = 0;
+    std::uint8_t pad_[6]{};
+};
+
+/// Constants of one material pair, precomputed at set-up.
+struct PairConstants {
+    double e_star = 0;         // Pa, effective Young's modulus
+    double g_star = 0;         // Pa, effective shear modulus
+    double restitution = 1;    // e
+    double damping_ratio = 0;  // Hertz: calibrated |beta| so the achieved e is exact
+    double mu_static = 0, mu_dynamic = 0, mu_rolling = 0;
+    double linear_stiffness_scale = 0; // N/m per m of effective diameter (linear model)
+    double tangential_ratio = 1;       // k_t / k_n for the linear model
+    double rolling_damping_ratio = 0.3;
+};
+
+/// The state the loop hands to the evaluators for one contact and step.
+struct ContactState {
+    double overlap;   // m
+    double vn;        // m/s, dot(v_rel, n): negative while approaching
+    Vec3 vt;          // m/s, tangential part of v_rel
+    Vec3 n;           // unit normal
+    Vec3 omega_rel;   // rad/s, omega_i - omega_other, tangential part (rolling)
+    double r_eff;     // m, R* = r_i r_j / (r_i + r_j); r_i for a wall
+    double m_eff;     // kg
+    double i_rolling; // kg m^2, effective rolling inertia (Ai et al. 2011)
+    double dt;        // s
+};
+
+/// Normal force result: total force (>= 0, repulsive), its elastic part, and
+/// the tangential spring stiffness/damping the normal model implies.
+struct NormalForce {
+    double fn = 0;         // N, total, clipped at 0 (no cohesion)
+    double fn_elastic = 0; // N
+    double kn_tangent = 0; // N/m, dF/d(overlap), used by the EPSD rolling spring
+    double kt = 0;         // N/m
+    double eta_t = 0;      // N s/m
+    double dissipated_j = 0;
+};
+
+/// Hertz-Mindlin (no-slip): Fn = 4/3 E* sqrt(R*) d^1.5 + viscous damping of
+/// the EDEM/LIGGGHTS form 2 sqrt(5/6) beta sqrt(Sn m*) vn, Sn = 2 E* sqrt(R* d),
+/// St = 8 G* sqrt(R* d). beta is calibrated (see hertz_damping_ratio) so the
+/// achieved restitution equals e; the printed formula beta = ln e/sqrt(ln^2 e
+/// + pi^2) is exact only for a linear spring and is kept as the initial guess.
+struct HertzMindlin {
+    static constexpr const char* name = "hertz_mindlin";
+    static NormalForce normal(const PairConstants& p, const ContactState& c, ContactHistory& h);
+};
+
+/// Linear hysteretic spring (Walton & Braun 1986), the Rocky DEM normal model:
+/// loading stiffness k_l, unloading k_u = k_l / e^2, so e is exact by design.
+/// k_l = linear_stiffness_scale * 2 R* (stiffness proportional to size, as Rocky).
+struct LinearHysteretic {
+    static constexpr const char* name = "linear_hysteretic";
+    static NormalForce normal(const PairConstants& p, const ContactState& c, ContactHistory& h);
+};
+
+/// Coulomb-limited tangential spring-dashpot shared by all normal models.
+/// Sticks while |Ft| <= mu_s Fn; once sliding, |Ft| = mu_k Fn until the trial
+/// force falls back below mu_k Fn. The spring is truncated to the limit so
+/// the stored energy matches the force; the energy removed is dissipation.
+Vec3 tangential_force(const PairConstants& p, const ContactState& c, const NormalForce& nf,
+                      ContactHistory& h, double& dissipated_j);
+
+struct RollingNone {
+    static constexpr const char* name = "none";
+    static Vec3 torque(const PairConstants&, const ContactState&, const NormalForce&, ContactHistory&,
+                       double&) {
+        return {};
+    }
+};
+
+/// EDEM type A: constant torque mu_r R* Fn opposing the relative rolling.
+/// Known to flip sign every step near omega_rel = 0; here the torque is capped
+/// at what stops the relative rotation within one step (I_r |omega_rel| / dt),
+/// so it brings the rolling to rest and never reverses it.
+struct RollingConstantTorque {
+    static constexpr const char* name = "constant_torque";
+    static Vec3 torque(const PairConstants& p, const ContactState& c, const NormalForce& nf, ContactHistory& h,
+                       double& dissipated_j);
+};
+
+/// Elastic-plastic spring-dashpot (Ai et al. 2011, EPSD2; Rocky type C):
+/// k_r = 2.25 kn mu_r^2 R*^2, spring torque limited to mu_r R* Fn, viscous
+/// damping 2 zeta sqrt(I_r k_r) while below the limit.
+struct RollingEPSD {
+    static constexpr const char* name = "epsd";
+    static Vec3 torque(const PairConstants& p, const ContactState& c, const NormalForce& nf, ContactHistory& h,
+                       double& dissipated_j);
+};
+
+/// |beta| that makes a Hertzian impact with the EDEM damping form rebound with
+/// restitution e (the problem is self-similar, so one number per e). Solved
+/// by bisection on a dimensionless impact integrated with RK4.
+double hertz_damping_ratio(double e);
+/// The printed formula, -ln e / sqrt(ln^2 e + pi^2).
+double linear_damping_ratio(double e);
+
+/// Hertz contact duration for impact speed v: 2.868 (m*^2 / (R* E*^2 v))^(1/5).
+double hertz_contact_time(double m_eff, double r_eff, double e_star, double v);
+/// Rayleigh time pi r sqrt(rho/G) / (0.1631 nu + 0.8766).
+double rayleigh_time(double radius, double density, double youngs, double poisson);
+
+} // namespace ms::dem

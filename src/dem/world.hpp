@@ -1,0 +1,150 @@
+#pragma once
+// The DEM world: particles, walls, materials and the step loop.
+//
+// Step (velocity Verlet, Box2D-style: one lean loop over flat arrays):
+//   1. half kick v += F/m dt/2, w += T/I dt/2; drift x += v dt
+//   2. if any particle moved more than skin/2 (in the world frame, or in a
+//      moving wall's body frame): rebuild pair and wall lists, carrying history
+//   3. contacts: pair kernel over the half list, wall kernel per particle;
+//      each contact writes its own result slot (no atomics)
+//   4. gather: each particle sums its contact slots in a fixed order, so the
+//      result is bitwise identical for any thread count
+//   5. wall-group accounting from the per-particle wall slots, reduced in
+//      fixed chunks (again thread-count independent); second half kick
+#include <array>
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/vec3.hpp"
+#include "dem/contact_models.hpp"
+#include "dem/materials.hpp"
+#include "dem/particles.hpp"
+#include "dem/walls.hpp"
+
+namespace ms::dem {
+
+enum class NormalModel { HertzMindlin, LinearHysteretic };
+enum class RollingModel { None, ConstantTorque, EPSD };
+
+struct EngineSettings {
+    NormalModel normal = NormalModel::HertzMindlin;
+    RollingModel rolling = RollingModel::None;
+    Vec3 gravity{0, -9.81, 0};
+    double dt_s = 0;                      // 0: automatic from the Rayleigh time
+    double rayleigh_fraction = 0.2;
+    double expected_impact_speed_m_s = 5; // for the Hertz contact-duration check
+    double skin_fraction = 0.4;           // Verlet skin, fraction of the largest radius
+    int sort_every_rebuilds = 10;         // spatial sort for cache locality
+    double linear_stiffness_scale = 0;    // linear model: k_l = scale * 2R*; 0 -> E* (Rocky-like)
+    double tangential_ratio = 1.0;        // linear model: k_t / k_n
+    double rolling_damping_ratio = 0.3;   // EPSD
+    Vec3 torque_axis_point{0, 0, 0};      // torques of wall groups are about this axis
+    Vec3 torque_axis_dir{0, 0, 1};
+    bool accumulate_triangle_forces = false; // per-triangle force sums for VTK "nodal forces"
+    bool uniform_hertz_damping_formula = false; // true: printed beta formula, no calibration
+};
+
+/// What the particles did to one wall group during the last step.
+struct GroupLoad {
+    Vec3 force{};         // N, force exerted BY the particles ON the group
+    Vec3 torque{};        // N m, sum over contacts of (c - axis_point) x force, about torque_axis_point
+    double torque_axis = 0; // N m, torque component along torque_axis_dir
+    double power_w = 0;   // W, power the wall delivers to the particles through this group
+    std::uint32_t contacts = 0;
+};
+
+/// One wall contact of a particle (at most kWallSlots per particle).
+struct WallSlot {
+    ContactHistory hist{};
+    Vec3 normal_body{};      // contact normal in the wall's body frame (history matching)
+    Vec3 force{};            // N, on the particle, this step
+    Vec3 point{};            // contact point, world frame
+    std::uint32_t primitive = 0; // triangle (or plane) index within the wall
+    std::uint16_t wall = 0;
+    GroupId group = 0;
+    std::uint8_t active = 0;
+    std::uint8_t touched = 0;
+    double power_w = 0;      // F_particle . v_wall at the contact
+};
+inline constexpr int kWallSlots = 6;
+
+struct EnergyReport {
+    double kinetic_j = 0, potential_j = 0;
+    double dissipated_j = 0;     // cumulative, all contacts
+    double drive_work_j = 0;     // cumulative work done by moving walls
+    double dissipation_rate_w = 0; // last step
+    double drive_power_w = 0;      // last step
+};
+
+class World {
+  public:
+    World();
+    ~World();
+    World(const World&) = delete;
+    World& operator=(const World&) = delete;
+
+    Particles particles;
+    MaterialTable materials;
+    std::vector<Wall> walls;
+    std::vector<WallGroup> groups;
+
+    std::size_t add_wall(Wall w);
+    GroupId add_group(const std::string& name, std::uint16_t wall);
+    GroupId group_id(const std::string& name) const; // throws ms::Error if absent
+
+    /// Precompute pair constants, choose dt, build neighbour lists. Call after
+    /// particles, walls and materials are in place and before step().
+    void setup(const EngineSettings& s);
+    void step();
+    void run_steps(std::uint64_t n);
+
+    double time() const { return time_; }
+    double dt() const { return dt_; }
+    std::uint64_t step_count() const { return step_; }
+    const EngineSettings& settings() const { return settings_; }
+    /// Warnings raised at set-up (time step too large for the contact duration, ...).
+    const std::vector<std::string>& warnings() const { return warnings_; }
+
+    const std::vector<GroupLoad>& group_loads() const { return group_loads_; }
+    /// Sum of per-triangle force (on the wall) over steps since the last reset, per wall.
+    const std::vector<std::vector<Vec3>>& triangle_force_sums() const { return tri_force_sum_; }
+    std::uint64_t triangle_force_steps() const { return tri_force_steps_; }
+    void reset_triangle_force_sums();
+
+    EnergyReport energy() const;
+    /// Per particle: active wall contacts (read-only view, slot-indexed).
+    const WallSlot* wall_slots(std::size_t particle) const { return &wall_slots_[particle * kWallSlots]; }
+    std::size_t pair_contact_count() const;
+    std::size_t wall_contact_count() const;
+    std::uint64_t rebuild_count() const { return rebuilds_; }
+    double max_overlap_ratio() const; // max overlap / radius over current contacts
+    double mean_overlap_ratio() const;
+
+    /// Exact, binary state for checkpoint/resume: particles, histories, time,
+    /// energy counters, list reference positions. Same build + same state =>
+    /// bitwise identical continuation.
+    void save_state(std::ostream& out) const;
+    void load_state(std::istream& in);
+
+    struct Impl;
+
+  private:
+    EngineSettings settings_;
+    double dt_ = 0, time_ = 0;
+    std::uint64_t step_ = 0, rebuilds_ = 0;
+    std::vector<std::string> warnings_;
+    std::vector<WallSlot> wall_slots_;
+    std::vector<GroupLoad> group_loads_;
+    std::vector<std::vector<Vec3>> tri_force_sum_;
+    std::uint64_t tri_force_steps_ = 0;
+    std::unique_ptr<Impl> impl_;
+    friend struct Impl;
+};
+
+/// Time step from the Rayleigh time of the smallest/softest particle.
+double rayleigh_time_step(const Particles& p, const MaterialTable& m, double fraction);
+
+} // namespace ms::dem
