@@ -1,0 +1,42 @@
+// millsense: DEM of tumbling mills and the virtual-sensor methodology.
+#include <algorithm>
+#include <cstdio>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "cli/command_registry.hpp"
+#include "common/error.hpp"
+
+namespace ms::cli {
+std::vector<std::pair<std::string, CommandSetup>>& command_registry() {
+    static std::vector<std::pair<std::string, CommandSetup>> r;
+    return r;
+}
+} // namespace ms::cli
+
+int main(int argc, char** argv) {
+    CLI::App app{"millsense: DEM simulation of tumbling mills and virtual-sensor analysis of lifter forces"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "millsense 0.1.0");
+    auto& reg = ms::cli::command_registry();
+    std::sort(reg.begin(), reg.end(), [](auto& a, auto& b) { return a.first < b.first; });
+    std::map<std::string, std::function<int()>> runners;
+    for (auto& [name, setup] : reg) runners[name] = setup(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        for (auto* sub : app.get_subcommands())
+            if (auto it = runners.find(sub->get_name()); it != runners.end()) return it->second();
+    } catch (const ms::Error& e) {
+        fmt::print(stderr, "millsense: error: {}\n", e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "millsense: internal error: {}\n", e.what());
+        return 3;
+    }
+    return 0;
+}
