@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
     auto& reg = ms::cli::command_registry();
     std::sort(reg.begin(), reg.end(), [](auto& a, auto& b) { return a.first < b.first; });
     std::map<std::string, std::function<int()>> runners;
-    for (auto& [name, setup] : reg) runners[name] = setup(app);
+    for (auto& [name, setup] : reg)
+        runners[name] = setup(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -27,10 +27,10 @@ struct ContactHistory {
 
 /// Constants of one material pair, precomputed at set-up.
 struct PairConstants {
-    double e_star = 0;         // Pa, effective Young's modulus
-    double g_star = 0;         // Pa, effective shear modulus
-    double restitution = 1;    // e
-    double damping_ratio = 0;  // Hertz: calibrated |beta| so the achieved e is exact
+    double e_star = 0;        // Pa, effective Young's modulus
+    double g_star = 0;        // Pa, effective shear modulus
+    double restitution = 1;   // e
+    double damping_ratio = 0; // Hertz: calibrated |beta| so the achieved e is exact
     double mu_static = 0, mu_dynamic = 0, mu_rolling = 0;
     double linear_stiffness_scale = 0; // N/m per m of effective diameter (linear model)
     double tangential_ratio = 1;       // k_t / k_n for the linear model
@@ -46,7 +46,8 @@ struct ContactState {
     Vec3 omega_rel;   // rad/s, omega_i - omega_other, tangential part (rolling)
     double r_eff;     // m, R* = r_i r_j / (r_i + r_j); r_i for a wall
     double m_eff;     // kg
-    double i_rolling; // kg m^2, effective rolling inertia (Ai et al. 2011)
+    double i_rolling; // kg m^2, effective rolling inertia (Ai et al. 2011): 1/(1/(I_i+m_i r_i^2)+...)
+    double i_spin;    // kg m^2, 1/(1/I_i + 1/I_j): caps the constant torque (never over-stops)
     double dt;        // s
 };
 
@@ -83,8 +84,8 @@ struct LinearHysteretic {
 /// Sticks while |Ft| <= mu_s Fn; once sliding, |Ft| = mu_k Fn until the trial
 /// force falls back below mu_k Fn. The spring is truncated to the limit so
 /// the stored energy matches the force; the energy removed is dissipation.
-Vec3 tangential_force(const PairConstants& p, const ContactState& c, const NormalForce& nf,
-                      ContactHistory& h, double& dissipated_j);
+Vec3 tangential_force(const PairConstants& p, const ContactState& c, const NormalForce& nf, ContactHistory& h,
+                      double& dissipated_j);
 
 struct RollingNone {
     static constexpr const char* name = "none";
@@ -100,8 +101,8 @@ struct RollingNone {
 /// so it brings the rolling to rest and never reverses it.
 struct RollingConstantTorque {
     static constexpr const char* name = "constant_torque";
-    static Vec3 torque(const PairConstants& p, const ContactState& c, const NormalForce& nf, ContactHistory& h,
-                       double& dissipated_j);
+    static Vec3 torque(const PairConstants& p, const ContactState& c, const NormalForce& nf,
+                       ContactHistory& h, double& dissipated_j);
 };
 
 /// Elastic-plastic spring-dashpot (Ai et al. 2011, EPSD2; Rocky type C):
@@ -109,8 +110,8 @@ struct RollingConstantTorque {
 /// damping 2 zeta sqrt(I_r k_r) while below the limit.
 struct RollingEPSD {
     static constexpr const char* name = "epsd";
-    static Vec3 torque(const PairConstants& p, const ContactState& c, const NormalForce& nf, ContactHistory& h,
-                       double& dissipated_j);
+    static Vec3 torque(const PairConstants& p, const ContactState& c, const NormalForce& nf,
+                       ContactHistory& h, double& dissipated_j);
 };
 
 /// |beta| that makes a Hertzian impact with the EDEM damping form rebound with

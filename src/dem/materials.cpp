@@ -19,7 +19,8 @@ void MaterialTable::grow() {
     const std::size_t n = materials_.size(), old = n - 1;
     std::vector<Interaction> t(n * n);
     for (std::size_t i = 0; i < old; ++i)
-        for (std::size_t j = 0; j < old; ++j) t[i * n + j] = table_[i * old + j];
+        for (std::size_t j = 0; j < old; ++j)
+            t[i * n + j] = table_[i * old + j];
     table_ = std::move(t);
 }
 

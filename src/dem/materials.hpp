@@ -18,10 +18,10 @@ struct Material {
 /// from per-material values, so particle-particle and particle-wall contacts
 /// read the same table (LAMMPS issue 4141).
 struct Interaction {
-    double restitution = 0.5;  ///< e in (0, 1]
-    double mu_static = 0.5;    ///< Coulomb limit while sticking
-    double mu_dynamic = 0.4;   ///< Coulomb limit while sliding
-    double mu_rolling = 0.0;   ///< rolling resistance coefficient (dimensionless)
+    double restitution = 0.5; ///< e in (0, 1]
+    double mu_static = 0.5;   ///< Coulomb limit while sticking
+    double mu_dynamic = 0.4;  ///< Coulomb limit while sliding
+    double mu_rolling = 0.0;  ///< rolling resistance coefficient (dimensionless)
     bool set = false;
 };
 

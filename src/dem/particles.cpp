@@ -24,7 +24,8 @@ std::uint32_t Particles::add(const Vec3& x, const Vec3& v, const Vec3& w, double
 
 template <class T> static void apply(std::vector<T>& a, const std::vector<std::uint32_t>& perm) {
     std::vector<T> b(a.size());
-    for (std::size_t k = 0; k < perm.size(); ++k) b[k] = a[perm[k]];
+    for (std::size_t k = 0; k < perm.size(); ++k)
+        b[k] = a[perm[k]];
     a.swap(b);
 }
 
@@ -51,7 +52,8 @@ double Particles::kinetic_energy() const {
 
 double Particles::max_radius() const {
     double r = 0;
-    for (double v : radius) r = std::max(r, v);
+    for (double v : radius)
+        r = std::max(r, v);
     return r;
 }
 

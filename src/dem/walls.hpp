@@ -32,11 +32,13 @@ struct Kinematics {
 
 /// A point on the wall surface: the wall's velocity there at the current time.
 struct WallPose {
-    double angle = 0;     // rad, body frame -> world rotation about axis_dir
-    double omega = 0;     // rad/s
+    double angle = 0; // rad, body frame -> world rotation about axis_dir
+    double omega = 0; // rad/s
     Vec3 axis_point, axis_dir;
     Vec3 to_world(const Vec3& body) const { return axis_point + rotate(body - axis_point, axis_dir, angle); }
-    Vec3 to_body(const Vec3& world) const { return axis_point + rotate(world - axis_point, axis_dir, -angle); }
+    Vec3 to_body(const Vec3& world) const {
+        return axis_point + rotate(world - axis_point, axis_dir, -angle);
+    }
     Vec3 dir_to_world(const Vec3& d) const { return rotate(d, axis_dir, angle); }
     Vec3 dir_to_body(const Vec3& d) const { return rotate(d, axis_dir, -angle); }
     Vec3 velocity_at(const Vec3& world) const { return cross(axis_dir * omega, world - axis_point); }
@@ -46,8 +48,8 @@ struct WallPose {
 using GroupId = std::uint16_t;
 
 struct Plane {
-    Vec3 point;        // body frame
-    Vec3 normal;       // unit, pointing into the particle side
+    Vec3 point;  // body frame
+    Vec3 normal; // unit, pointing into the particle side
     GroupId group = 0;
 };
 

@@ -33,7 +33,7 @@ struct EngineSettings {
     NormalModel normal = NormalModel::HertzMindlin;
     RollingModel rolling = RollingModel::None;
     Vec3 gravity{0, -9.81, 0};
-    double dt_s = 0;                      // 0: automatic from the Rayleigh time
+    double dt_s = 0; // 0: automatic from the Rayleigh time
     double rayleigh_fraction = 0.2;
     double expected_impact_speed_m_s = 5; // for the Hertz contact-duration check
     double skin_fraction = 0.4;           // Verlet skin, fraction of the largest radius
@@ -43,38 +43,41 @@ struct EngineSettings {
     double rolling_damping_ratio = 0.3;   // EPSD
     Vec3 torque_axis_point{0, 0, 0};      // torques of wall groups are about this axis
     Vec3 torque_axis_dir{0, 0, 1};
-    bool accumulate_triangle_forces = false; // per-triangle force sums for VTK "nodal forces"
+    bool accumulate_triangle_forces = false;    // per-triangle force sums for VTK "nodal forces"
     bool uniform_hertz_damping_formula = false; // true: printed beta formula, no calibration
 };
 
 /// What the particles did to one wall group during the last step.
 struct GroupLoad {
-    Vec3 force{};         // N, force exerted BY the particles ON the group
-    Vec3 torque{};        // N m, sum over contacts of (c - axis_point) x force, about torque_axis_point
+    Vec3 force{};           // N, force exerted BY the particles ON the group
+    Vec3 torque{};          // N m, sum over contacts of (c - axis_point) x force, about torque_axis_point
     double torque_axis = 0; // N m, torque component along torque_axis_dir
-    double power_w = 0;   // W, power the wall delivers to the particles through this group
+    double power_w = 0;     // W, power the wall delivers to the particles through this group
     std::uint32_t contacts = 0;
 };
 
 /// One wall contact of a particle (at most kWallSlots per particle).
 struct WallSlot {
     ContactHistory hist{};
-    Vec3 normal_body{};      // contact normal in the wall's body frame (history matching)
-    Vec3 force{};            // N, on the particle, this step
-    Vec3 point{};            // contact point, world frame
+    Vec3 normal_body{};          // contact normal in the wall's body frame (history matching)
+    Vec3 force{};                // N, on the particle, this step
+    Vec3 point{};                // contact point, world frame
     std::uint32_t primitive = 0; // triangle (or plane) index within the wall
     std::uint16_t wall = 0;
     GroupId group = 0;
     std::uint8_t active = 0;
     std::uint8_t touched = 0;
     double power_w = 0;      // F_particle . v_wall at the contact
+    double dissipated_j = 0; // this step
+    double overlap = 0;      // m
+    std::uint8_t is_plane = 0;
 };
 inline constexpr int kWallSlots = 6;
 
 struct EnergyReport {
     double kinetic_j = 0, potential_j = 0;
-    double dissipated_j = 0;     // cumulative, all contacts
-    double drive_work_j = 0;     // cumulative work done by moving walls
+    double dissipated_j = 0;       // cumulative, all contacts
+    double drive_work_j = 0;       // cumulative work done by moving walls
     double dissipation_rate_w = 0; // last step
     double drive_power_w = 0;      // last step
 };
@@ -120,6 +123,8 @@ class World {
     std::size_t pair_contact_count() const;
     std::size_t wall_contact_count() const;
     std::uint64_t rebuild_count() const { return rebuilds_; }
+    /// Wall contacts dropped because a particle had more than kWallSlots at once.
+    std::uint64_t slot_overflows() const { return slot_overflows_; }
     double max_overlap_ratio() const; // max overlap / radius over current contacts
     double mean_overlap_ratio() const;
 
@@ -140,7 +145,12 @@ class World {
     std::vector<GroupLoad> group_loads_;
     std::vector<std::vector<Vec3>> tri_force_sum_;
     std::uint64_t tri_force_steps_ = 0;
+    std::uint64_t slot_overflows_ = 0;
     std::unique_ptr<Impl> impl_;
+    void compute_forces(bool account);
+    template <class N, class R> void force_pass();
+    void account_step();
+    bool needs_rebuild() const;
     friend struct Impl;
 };
 

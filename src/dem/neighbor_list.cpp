@@ -1,0 +1,243 @@
+// Neighbour search: linked cells -> Verlet half list with a skin. History of a
+// pair is carried across rebuilds by the particles' stable ids, so spatial
+// re-sorting never loses a tangential or rolling spring.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "dem/triangle_contact.hpp"
+#include "dem/world_impl.hpp"
+
+namespace ms::dem {
+
+namespace {
+
+struct CellGrid {
+    Vec3 lo;
+    double inv = 1;
+    int nx = 1, ny = 1, nz = 1;
+    int clampi(double v, int n) const { return std::clamp(static_cast<int>(std::floor(v)), 0, n - 1); }
+    int cell_of(const Vec3& p, int& ix, int& iy, int& iz) const {
+        ix = clampi((p.x - lo.x) * inv, nx);
+        iy = clampi((p.y - lo.y) * inv, ny);
+        iz = clampi((p.z - lo.z) * inv, nz);
+        return (iz * ny + iy) * nx + ix;
+    }
+};
+
+CellGrid make_grid(const Particles& p, double cell) {
+    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (const Vec3& x : p.pos) {
+        lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+        hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+    }
+    CellGrid g;
+    g.lo = lo;
+    g.inv = 1.0 / cell;
+    // bounded so a stray particle cannot make the grid explode; it then only costs time
+    auto n = [&](double a, double b) { return std::clamp(static_cast<int>((b - a) / cell) + 1, 1, 1024); };
+    g.nx = n(lo.x, hi.x);
+    g.ny = n(lo.y, hi.y);
+    g.nz = n(lo.z, hi.z);
+    return g;
+}
+
+} // namespace
+
+// Spatial sort + list rebuild. Called from World::step when any particle has
+// moved more than half the skin since the last build.
+void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlot>& slots) {
+    Particles& p = w.particles;
+    const std::size_t n = p.size();
+    const double rmax = p.max_radius();
+    const double cell = 2 * rmax + im.skin;
+
+    // old list, keyed by stable ids
+    std::vector<std::uint32_t> old_row_of_id(n);
+    for (std::size_t i = 0; i < n; ++i)
+        old_row_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
+    std::vector<std::uint32_t> old_start = std::move(im.row_start);
+    std::vector<std::uint32_t> old_partner_id(im.partner.size());
+    for (std::size_t i = 0; i + 1 < old_start.size(); ++i)
+        for (std::uint32_t k = old_start[i]; k < old_start[i + 1]; ++k)
+            old_partner_id[k] = p.id[im.partner[k]];
+    std::vector<ContactHistory> old_hist = std::move(im.pair_hist);
+
+    CellGrid g = make_grid(p, cell);
+    const int ncell = g.nx * g.ny * g.nz;
+    std::vector<int> cell_of(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        int ix, iy, iz;
+        cell_of[i] = g.cell_of(p.pos[i], ix, iy, iz);
+    }
+
+    if (sort_now) {
+        std::vector<std::uint32_t> perm(n);
+        std::iota(perm.begin(), perm.end(), 0u);
+        std::stable_sort(perm.begin(), perm.end(), [&](std::uint32_t a, std::uint32_t b) {
+            return cell_of[a] != cell_of[b] ? cell_of[a] < cell_of[b] : p.id[a] < p.id[b];
+        });
+        p.permute(perm);
+        std::vector<WallSlot> s2(slots.size());
+        std::vector<int> c2(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            for (int q = 0; q < kWallSlots; ++q)
+                s2[k * kWallSlots + q] = slots[perm[k] * kWallSlots + q];
+            c2[k] = cell_of[perm[k]];
+        }
+        slots.swap(s2);
+        cell_of.swap(c2);
+    }
+
+    // counting sort of particles into cells
+    im.cell_start.assign(static_cast<std::size_t>(ncell) + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+        ++im.cell_start[static_cast<std::size_t>(cell_of[i]) + 1];
+    for (int c = 0; c < ncell; ++c)
+        im.cell_start[c + 1] += im.cell_start[c];
+    im.cell_items.resize(n);
+    {
+        std::vector<std::uint32_t> fill(im.cell_start.begin(), im.cell_start.end() - 1);
+        for (std::size_t i = 0; i < n; ++i)
+            im.cell_items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    }
+
+    // pass 1 counts, pass 2 fills: rows are independent, so it runs in parallel
+    // and the result does not depend on the thread count
+    std::vector<std::uint32_t> count(n, 0);
+    auto visit = [&](std::size_t i, auto&& emit) {
+        int ix, iy, iz;
+        g.cell_of(p.pos[i], ix, iy, iz);
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int cx = ix + dx, cy = iy + dy, cz = iz + dz;
+                    if (cx < 0 || cy < 0 || cz < 0 || cx >= g.nx || cy >= g.ny || cz >= g.nz) continue;
+                    const int c = (cz * g.ny + cy) * g.nx + cx;
+                    for (std::uint32_t k = im.cell_start[c]; k < im.cell_start[c + 1]; ++k) {
+                        const std::uint32_t j = im.cell_items[k];
+                        if (j <= i) continue;
+                        const double reach = p.radius[i] + p.radius[j] + im.skin;
+                        if (norm2(p.pos[i] - p.pos[j]) < reach * reach) emit(j);
+                    }
+                }
+    };
+    const auto ni = static_cast<long>(n);
+#pragma omp parallel for schedule(dynamic, 256)
+    for (long ii = 0; ii < ni; ++ii) {
+        std::uint32_t c = 0;
+        visit(static_cast<std::size_t>(ii), [&](std::uint32_t) { ++c; });
+        count[ii] = c;
+    }
+    im.row_start.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+        im.row_start[i + 1] = im.row_start[i] + count[i];
+    const std::size_t npairs = im.row_start[n];
+    im.partner.resize(npairs);
+    im.pair_hist.assign(npairs, ContactHistory{});
+    im.pair_result.assign(npairs, PairResult{});
+
+    auto find_old = [&](std::uint32_t id_a, std::uint32_t id_b, ContactHistory& out) {
+        if (old_start.empty()) return;
+        const std::uint32_t ra = old_row_of_id[id_a];
+        for (std::uint32_t k = old_start[ra]; k < old_start[ra + 1]; ++k)
+            if (old_partner_id[k] == id_b) {
+                out = old_hist[k];
+                return;
+            }
+        const std::uint32_t rb = old_row_of_id[id_b];
+        for (std::uint32_t k = old_start[rb]; k < old_start[rb + 1]; ++k)
+            if (old_partner_id[k] == id_a) {
+                out = old_hist[k];
+                return;
+            }
+    };
+    // old_row_of_id maps id -> old slot; after a sort the slots moved but the
+    // old CSR is still indexed by old slot, which is what the map holds
+#pragma omp parallel for schedule(dynamic, 256)
+    for (long ii = 0; ii < ni; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        std::uint32_t k = im.row_start[i];
+        const std::uint32_t k0 = k;
+        visit(i, [&](std::uint32_t j) { im.partner[k++] = j; });
+        std::sort(im.partner.begin() + k0, im.partner.begin() + k);
+        for (std::uint32_t q = k0; q < k; ++q)
+            find_old(p.id[i], p.id[im.partner[q]], im.pair_hist[q]);
+    }
+
+    // reverse index for the deterministic gather
+    im.rev_start.assign(n + 1, 0);
+    for (std::size_t k = 0; k < npairs; ++k)
+        ++im.rev_start[im.partner[k] + 1];
+    for (std::size_t i = 0; i < n; ++i)
+        im.rev_start[i + 1] += im.rev_start[i];
+    im.rev_pair.resize(npairs);
+    {
+        std::vector<std::uint32_t> fill(im.rev_start.begin(), im.rev_start.end() - 1);
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k)
+                im.rev_pair[fill[im.partner[k]]++] = k;
+    }
+
+    // wall candidates: triangles within r + skin in each mesh wall's body frame
+    const std::size_t nw = w.walls.size();
+    std::vector<std::uint32_t> wcount(n, 0);
+    auto visit_walls = [&](std::size_t i, std::vector<std::uint32_t>& scratch, auto&& emit) {
+        for (std::size_t wi = 0; wi < nw; ++wi) {
+            const Wall& wall = w.walls[wi];
+            if (wall.mesh.triangles.empty()) continue;
+            const Vec3 pb = im.poses[wi].to_body(p.pos[i]);
+            const double reach = p.radius[i] + im.skin;
+            scratch.clear();
+            im.grids[wi].query(wall.mesh, pb, reach, scratch);
+            for (std::uint32_t t : scratch) {
+                const auto& tri = wall.mesh.triangles[t];
+                // exact distance test keeps the per-step list short
+                const Vec3 a = wall.mesh.vertices[tri[0]], b = wall.mesh.vertices[tri[1]],
+                           c = wall.mesh.vertices[tri[2]];
+                if (closest_point_on_triangle(pb, a, b, c).dist2 <= reach * reach)
+                    emit(WallCandidate{t, static_cast<std::uint16_t>(wi)});
+            }
+        }
+    };
+#pragma omp parallel
+    {
+        std::vector<std::uint32_t> scratch;
+        scratch.reserve(64);
+#pragma omp for schedule(dynamic, 256)
+        for (long ii = 0; ii < ni; ++ii) {
+            std::uint32_t c = 0;
+            visit_walls(static_cast<std::size_t>(ii), scratch, [&](const WallCandidate&) { ++c; });
+            wcount[ii] = c;
+        }
+    }
+    im.wall_start.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+        im.wall_start[i + 1] = im.wall_start[i] + wcount[i];
+    im.wall_cand.resize(im.wall_start[n]);
+#pragma omp parallel
+    {
+        std::vector<std::uint32_t> scratch;
+        scratch.reserve(64);
+#pragma omp for schedule(dynamic, 256)
+        for (long ii = 0; ii < ni; ++ii) {
+            std::uint32_t k = im.wall_start[ii];
+            visit_walls(static_cast<std::size_t>(ii), scratch,
+                        [&](const WallCandidate& c) { im.wall_cand[k++] = c; });
+        }
+    }
+
+    // reference positions for the next rebuild test
+    im.ref_pos = p.pos;
+    for (std::size_t wi = 0; wi < nw; ++wi) {
+        if (!w.walls[wi].kinematics.moving()) {
+            im.ref_body[wi].clear();
+            continue;
+        }
+        im.ref_body[wi].resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+            im.ref_body[wi][i] = im.poses[wi].to_body(p.pos[i]);
+    }
+}
+
+} // namespace ms::dem

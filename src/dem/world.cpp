@@ -1,0 +1,214 @@
+#include "dem/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+#include "dem/triangle_contact.hpp"
+#include "dem/world_impl.hpp"
+
+namespace ms::dem {
+
+void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlot>& slots);
+
+World::World() : impl_(std::make_unique<Impl>()) {}
+World::~World() = default;
+
+std::size_t World::add_wall(Wall w) {
+    walls.push_back(std::move(w));
+    return walls.size() - 1;
+}
+
+GroupId World::add_group(const std::string& name, std::uint16_t wall) {
+    for (const auto& g : groups)
+        if (g.name == name) throw Error(fmt::format("wall group '{}' defined twice", name));
+    groups.push_back({name, wall});
+    return static_cast<GroupId>(groups.size() - 1);
+}
+
+GroupId World::group_id(const std::string& name) const {
+    for (std::size_t g = 0; g < groups.size(); ++g)
+        if (groups[g].name == name) return static_cast<GroupId>(g);
+    throw Error(fmt::format("unknown wall group '{}'", name));
+}
+
+double rayleigh_time_step(const Particles& p, const MaterialTable& m, double fraction) {
+    double t = 1e300;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const Material& mat = m[p.material[i]];
+        t = std::min(t,
+                     rayleigh_time(p.radius[i], mat.density_kg_m3, mat.youngs_modulus_pa, mat.poisson_ratio));
+    }
+    return fraction * t;
+}
+
+void World::setup(const EngineSettings& s) {
+    settings_ = s;
+    Impl& im = *impl_;
+    const std::size_t nm = materials.size();
+    im.n_materials = nm;
+    im.pair_constants.assign(nm * nm, PairConstants{});
+    for (std::size_t a = 0; a < nm; ++a)
+        for (std::size_t b = 0; b < nm; ++b) {
+            const auto ma = static_cast<MaterialId>(a), mb = static_cast<MaterialId>(b);
+            if (!materials.has_interaction(ma, mb)) continue;
+            const Interaction& in = materials.interaction(ma, mb);
+            PairConstants& c = im.pair_constants[a * nm + b];
+            c.e_star = effective_youngs(materials[ma], materials[mb]);
+            c.g_star = effective_shear(materials[ma], materials[mb]);
+            c.restitution = in.restitution;
+            const bool hertz = s.normal == NormalModel::HertzMindlin;
+            c.damping_ratio = (hertz && !s.uniform_hertz_damping_formula)
+                                  ? hertz_damping_ratio(in.restitution)
+                                  : linear_damping_ratio(in.restitution);
+            c.mu_static = in.mu_static;
+            c.mu_dynamic = in.mu_dynamic;
+            c.mu_rolling = in.mu_rolling;
+            c.linear_stiffness_scale = s.linear_stiffness_scale > 0 ? s.linear_stiffness_scale : c.e_star;
+            c.tangential_ratio = s.tangential_ratio;
+            c.rolling_damping_ratio = s.rolling_damping_ratio;
+        }
+    // every pair that can touch must have been given
+    std::vector<char> used(nm, 0);
+    for (MaterialId m : particles.material)
+        used[m] = 1;
+    for (std::size_t a = 0; a < nm; ++a) {
+        if (!used[a]) continue;
+        for (std::size_t b = 0; b < nm; ++b)
+            if (used[b]) (void)materials.interaction(static_cast<MaterialId>(a), static_cast<MaterialId>(b));
+        for (const Wall& w : walls)
+            (void)materials.interaction(static_cast<MaterialId>(a), w.material);
+    }
+
+    const std::size_t n = particles.size();
+    const double rmax = n ? particles.max_radius() : 0;
+    dt_ = s.dt_s > 0 ? s.dt_s : rayleigh_time_step(particles, materials, s.rayleigh_fraction);
+    if (n && s.normal == NormalModel::HertzMindlin) {
+        // Hertz contact duration of the stiffest-fastest pair at the expected impact speed
+        double tc = 1e300;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double m = particles.mass[i], r = particles.radius[i];
+            const PairConstants& c = im.constants(particles.material[i], particles.material[i]);
+            if (c.e_star > 0)
+                tc =
+                    std::min(tc, hertz_contact_time(0.5 * m, 0.5 * r, c.e_star, s.expected_impact_speed_m_s));
+        }
+        if (dt_ > tc / 10)
+            warnings_.push_back(fmt::format(
+                "time step {:.3g} s is more than 1/10 of the Hertz contact duration {:.3g} s at {} m/s: "
+                "contacts are resolved with fewer than 10 steps",
+                dt_, tc, s.expected_impact_speed_m_s));
+    }
+    im.skin = s.skin_fraction * rmax;
+    im.grids.assign(walls.size(), MeshGrid{});
+    for (std::size_t w = 0; w < walls.size(); ++w)
+        if (!walls[w].mesh.triangles.empty()) im.grids[w].build(walls[w].mesh, 2 * (rmax + im.skin));
+    im.ref_body.assign(walls.size(), {});
+    wall_slots_.assign(n * kWallSlots, WallSlot{});
+    group_loads_.assign(groups.size(), GroupLoad{});
+    tri_force_sum_.assign(walls.size(), {});
+    if (s.accumulate_triangle_forces)
+        for (std::size_t w = 0; w < walls.size(); ++w)
+            tri_force_sum_[w].assign(walls[w].mesh.n_triangles(), {});
+    im.poses.resize(walls.size());
+    for (std::size_t w = 0; w < walls.size(); ++w)
+        im.poses[w] = walls[w].pose_at(time_);
+    if (n) {
+        rebuild_lists(*this, im, true, wall_slots_);
+        ++rebuilds_;
+    }
+    compute_forces(false);
+}
+
+bool World::needs_rebuild() const {
+    const Impl& im = *impl_;
+    const std::size_t n = particles.size();
+    const double lim2 = 0.25 * im.skin * im.skin;
+    const auto ni = static_cast<long>(n);
+    int flag = 0;
+#pragma omp parallel for reduction(| : flag)
+    for (long i = 0; i < ni; ++i) {
+        if (norm2(particles.pos[i] - im.ref_pos[i]) > lim2) flag |= 1;
+        for (std::size_t w = 0; w < walls.size(); ++w)
+            if (!im.ref_body[w].empty() &&
+                norm2(im.poses[w].to_body(particles.pos[i]) - im.ref_body[w][i]) > lim2)
+                flag |= 1;
+    }
+    return flag != 0;
+}
+
+void World::step() {
+    Impl& im = *impl_;
+    Particles& p = particles;
+    const double h = 0.5 * dt_;
+    const auto ni = static_cast<long>(p.size());
+    long bad = -1;
+#pragma omp parallel for reduction(max : bad)
+    for (long i = 0; i < ni; ++i) {
+        p.vel[i] += p.force[i] * (p.inv_mass[i] * h);
+        p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);
+        p.pos[i] += p.vel[i] * dt_;
+        if (!std::isfinite(p.pos[i].x + p.pos[i].y + p.pos[i].z)) bad = std::max(bad, i);
+    }
+    if (bad >= 0)
+        throw Error(
+            fmt::format("particle {} has a non-finite position at step {} (t = {:.6g} s): the time step "
+                        "{:.3g} s is probably too large for the contact stiffness",
+                        p.id[static_cast<std::size_t>(bad)], step_ + 1, time_, dt_));
+    time_ += dt_;
+    ++step_;
+    for (std::size_t w = 0; w < walls.size(); ++w)
+        im.poses[w] = walls[w].pose_at(time_);
+    if (needs_rebuild()) {
+        const int every = std::max(settings_.sort_every_rebuilds, 1);
+        rebuild_lists(*this, im, settings_.sort_every_rebuilds > 0 && rebuilds_ % every == 0, wall_slots_);
+        ++rebuilds_;
+    }
+    compute_forces(true);
+#pragma omp parallel for
+    for (long i = 0; i < ni; ++i) {
+        p.vel[i] += p.force[i] * (p.inv_mass[i] * h);
+        p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);
+    }
+}
+
+void World::run_steps(std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k)
+        step();
+}
+
+void World::reset_triangle_force_sums() {
+    for (auto& v : tri_force_sum_)
+        std::fill(v.begin(), v.end(), Vec3{});
+    tri_force_steps_ = 0;
+}
+
+std::size_t World::pair_contact_count() const {
+    std::size_t c = 0;
+    for (const auto& r : impl_->pair_result)
+        c += (norm2(r.force) > 0);
+    return c;
+}
+
+std::size_t World::wall_contact_count() const {
+    std::size_t c = 0;
+    for (const auto& s : wall_slots_)
+        c += s.active;
+    return c;
+}
+
+EnergyReport World::energy() const {
+    EnergyReport e;
+    e.kinetic_j = particles.kinetic_energy();
+    for (std::size_t i = 0; i < particles.size(); ++i)
+        e.potential_j -= particles.mass[i] * dot(settings_.gravity, particles.pos[i]);
+    e.dissipated_j = impl_->dissipated_j;
+    e.drive_work_j = impl_->drive_work_j;
+    e.dissipation_rate_w = impl_->last_dissipation_w;
+    e.drive_power_w = impl_->last_drive_w;
+    return e;
+}
+
+} // namespace ms::dem

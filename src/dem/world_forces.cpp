@@ -1,0 +1,288 @@
+// The contact passes of one step: pair kernel over the half list, then one
+// pass per particle that gathers its pair results in a fixed order and
+// resolves its wall contacts. Every write goes to a slot owned by exactly one
+// iteration, so the results are bitwise independent of the thread count.
+#include <algorithm>
+#include <cmath>
+
+#include "dem/triangle_contact.hpp"
+#include "dem/world_impl.hpp"
+
+namespace ms::dem {
+
+void World::compute_forces(bool account) {
+    const int nm = static_cast<int>(settings_.normal), rm = static_cast<int>(settings_.rolling);
+    if (nm == 0 && rm == 0)
+        force_pass<HertzMindlin, RollingNone>();
+    else if (nm == 0 && rm == 1)
+        force_pass<HertzMindlin, RollingConstantTorque>();
+    else if (nm == 0 && rm == 2)
+        force_pass<HertzMindlin, RollingEPSD>();
+    else if (nm == 1 && rm == 0)
+        force_pass<LinearHysteretic, RollingNone>();
+    else if (nm == 1 && rm == 1)
+        force_pass<LinearHysteretic, RollingConstantTorque>();
+    else
+        force_pass<LinearHysteretic, RollingEPSD>();
+    if (account) account_step();
+}
+
+namespace {
+
+struct LocalContact {
+    WallContact c;
+    bool plane;
+};
+
+constexpr int kMaxLocal = 16;
+
+// Find the slot that continues this contact: same primitive first, else the
+// closest normal on the same wall (a sphere rolling across facets of a
+// triangulated cylinder keeps its tangential spring), else a free slot.
+int match_slot(WallSlot* slots, std::uint16_t wall, std::uint32_t prim, bool plane, const Vec3& nb) {
+    int best = -1;
+    double best_dot = 0.866; // 30 degrees
+    for (int q = 0; q < kWallSlots; ++q) {
+        WallSlot& s = slots[q];
+        if (!s.active || s.touched || s.wall != wall || s.is_plane != plane) continue;
+        if (s.primitive == prim) return q;
+        const double d = dot(s.normal_body, nb);
+        if (d > best_dot) {
+            best_dot = d;
+            best = q;
+        }
+    }
+    if (best >= 0) return best;
+    for (int q = 0; q < kWallSlots; ++q)
+        if (!slots[q].active) return q;
+    return -1;
+}
+
+} // namespace
+
+template <class N, class R> void World::force_pass() {
+    Impl& im = *impl_;
+    Particles& p = particles;
+    const auto ni = static_cast<long>(p.size());
+    const double dt = dt_;
+
+    // 1. pair kernel
+#pragma omp parallel for schedule(dynamic, 128)
+    for (long ii = 0; ii < ni; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        const Vec3 xi = p.pos[i], vi = p.vel[i], wi = p.omega[i];
+        const double ri = p.radius[i], mi = p.mass[i], Ii = 1.0 / p.inv_inertia[i];
+        for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
+            const std::uint32_t j = im.partner[k];
+            const Vec3 d = xi - p.pos[j];
+            const double rj = p.radius[j], rsum = ri + rj;
+            const double dist2 = norm2(d);
+            PairResult& out = im.pair_result[k];
+            if (dist2 >= rsum * rsum) {
+                im.pair_hist[k] = ContactHistory{};
+                out = PairResult{};
+                continue;
+            }
+            const double dist = std::sqrt(dist2);
+            const Vec3 n = d / dist;
+            const double overlap = rsum - dist;
+            const Vec3 ci = n * -(ri - 0.5 * overlap), cj = n * (rj - 0.5 * overlap);
+            const Vec3 vrel = (vi + cross(wi, ci)) - (p.vel[j] + cross(p.omega[j], cj));
+            ContactState c;
+            c.overlap = overlap;
+            c.n = n;
+            c.vn = dot(vrel, n);
+            c.vt = vrel - n * c.vn;
+            Vec3 wrel = wi - p.omega[j];
+            c.omega_rel = wrel - n * dot(wrel, n);
+            const double mj = p.mass[j], Ij = 1.0 / p.inv_inertia[j];
+            c.r_eff = ri * rj / rsum;
+            c.m_eff = mi * mj / (mi + mj);
+            c.i_rolling = 1.0 / (1.0 / (Ii + mi * ri * ri) + 1.0 / (Ij + mj * rj * rj));
+            c.i_spin = 1.0 / (p.inv_inertia[i] + p.inv_inertia[j]);
+            c.dt = dt;
+            const ContactResult r =
+                resolve_contact<N, R>(im.constants(p.material[i], p.material[j]), c, im.pair_hist[k]);
+            out.force = r.force;
+            out.torque_i = cross(ci, r.force) + r.rolling;
+            out.torque_j = cross(cj, -r.force) - r.rolling;
+            out.dissipated_j = r.dissipated_j;
+        }
+    }
+
+    // 2. per particle: gravity, gathered pair results, wall contacts
+    long overflow = 0;
+#pragma omp parallel for schedule(dynamic, 128) reduction(+ : overflow)
+    for (long ii = 0; ii < ni; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        Vec3 f = settings_.gravity * p.mass[i], t{};
+        for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
+            f += im.pair_result[k].force;
+            t += im.pair_result[k].torque_i;
+        }
+        for (std::uint32_t q = im.rev_start[i]; q < im.rev_start[i + 1]; ++q) {
+            const PairResult& r = im.pair_result[im.rev_pair[q]];
+            f -= r.force;
+            t += r.torque_j;
+        }
+
+        WallSlot* slots = &wall_slots_[i * kWallSlots];
+        for (int q = 0; q < kWallSlots; ++q)
+            slots[q].touched = 0;
+        const Vec3 xi = p.pos[i];
+        const double ri = p.radius[i], mi = p.mass[i], Ii = 1.0 / p.inv_inertia[i];
+        std::uint32_t cand_k = im.wall_start[i];
+        const std::uint32_t cand_end = im.wall_start[i + 1];
+        for (std::size_t w = 0; w < walls.size(); ++w) {
+            const Wall& wall = walls[w];
+            const WallPose& pose = im.poses[w];
+            // candidates of this wall are contiguous (the list is built wall by wall)
+            std::uint32_t tri[64];
+            int ntri = 0;
+            while (cand_k < cand_end && im.wall_cand[cand_k].wall == w) {
+                if (ntri < 64) tri[ntri++] = im.wall_cand[cand_k].triangle;
+                ++cand_k;
+            }
+            if (ntri == 0 && wall.planes.empty()) continue;
+            const Vec3 pb = pose.to_body(xi);
+            LocalContact local[kMaxLocal];
+            int nl = 0;
+            for (std::size_t pl = 0; pl < wall.planes.size() && nl < kMaxLocal; ++pl) {
+                const Plane& P = wall.planes[pl];
+                const double dist = dot(pb - P.point, P.normal);
+                if (dist >= ri) continue;
+                local[nl++] = {WallContact{pb - P.normal * dist, P.normal, ri - dist,
+                                           static_cast<std::uint32_t>(pl), P.group, Feature::Face},
+                               true};
+            }
+            if (ntri > 0) {
+                WallContact mc[kMaxLocal];
+                const int nmc = sphere_mesh_contacts(wall.mesh, tri, ntri, pb, ri, mc, kMaxLocal - nl);
+                for (int q = 0; q < nmc; ++q)
+                    local[nl++] = {mc[q], false};
+            }
+            const PairConstants& pc = im.constants(p.material[i], wall.material);
+            for (int q = 0; q < nl; ++q) {
+                const WallContact& wc = local[q].c;
+                const int s =
+                    match_slot(slots, static_cast<std::uint16_t>(w), wc.primitive, local[q].plane, wc.normal);
+                ContactHistory scratch{};
+                ContactHistory& hist = s >= 0 ? slots[s].hist : scratch;
+                if (s >= 0 && !slots[s].active) hist = ContactHistory{};
+                const Vec3 n = pose.dir_to_world(wc.normal);
+                const Vec3 arm = n * -(ri - 0.5 * wc.overlap);
+                const Vec3 cpt = xi + arm;
+                const Vec3 vw = pose.velocity_at(cpt);
+                const Vec3 vrel = p.vel[i] + cross(p.omega[i], arm) - vw;
+                ContactState c;
+                c.overlap = wc.overlap;
+                c.n = n;
+                c.vn = dot(vrel, n);
+                c.vt = vrel - n * c.vn;
+                const Vec3 wrel = p.omega[i] - pose.angular_velocity();
+                c.omega_rel = wrel - n * dot(wrel, n);
+                c.r_eff = ri;
+                c.m_eff = mi;
+                c.i_rolling = Ii + mi * ri * ri;
+                c.i_spin = Ii;
+                c.dt = dt;
+                const ContactResult r = resolve_contact<N, R>(pc, c, hist);
+                f += r.force;
+                t += cross(arm, r.force) + r.rolling;
+                if (s < 0) {
+                    ++overflow; // force applied, but no history and no group accounting
+                    continue;
+                }
+                WallSlot& sl = slots[s];
+                sl.active = 1;
+                sl.touched = 1;
+                sl.wall = static_cast<std::uint16_t>(w);
+                sl.primitive = wc.primitive;
+                sl.is_plane = local[q].plane;
+                sl.group = wc.group;
+                sl.normal_body = wc.normal;
+                sl.force = r.force;
+                sl.point = cpt;
+                sl.power_w = dot(r.force, vw);
+                sl.dissipated_j = r.dissipated_j;
+                sl.overlap = wc.overlap;
+            }
+        }
+        for (int q = 0; q < kWallSlots; ++q)
+            if (slots[q].active && !slots[q].touched) slots[q] = WallSlot{};
+        p.force[i] = f;
+        p.torque[i] = t;
+    }
+    slot_overflows_ += static_cast<std::uint64_t>(overflow);
+}
+
+// Wall-group loads, dissipation and drive power of the step, reduced over
+// fixed chunks of particles and then over chunks in order: the sums are the
+// same for any thread count.
+void World::account_step() {
+    Impl& im = *impl_;
+    const std::size_t n = particles.size(), ng = groups.size();
+    constexpr std::size_t kChunk = 2048;
+    const std::size_t nchunk = (n + kChunk - 1) / kChunk;
+    std::vector<GroupLoad> partial(nchunk * ng);
+    std::vector<double> diss(nchunk, 0.0), drive(nchunk, 0.0);
+    const Vec3 a0 = settings_.torque_axis_point;
+    const auto nc = static_cast<long>(nchunk);
+#pragma omp parallel for schedule(static)
+    for (long cc = 0; cc < nc; ++cc) {
+        const auto c = static_cast<std::size_t>(cc);
+        GroupLoad* g = &partial[c * ng];
+        double d = 0, pw = 0;
+        for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+            for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k)
+                d += im.pair_result[k].dissipated_j;
+            const WallSlot* s = &wall_slots_[i * kWallSlots];
+            for (int q = 0; q < kWallSlots; ++q) {
+                if (!s[q].touched) continue;
+                GroupLoad& L = g[s[q].group];
+                const Vec3 fw = -s[q].force; // on the wall
+                L.force += fw;
+                L.torque += cross(s[q].point - a0, fw);
+                L.power_w += s[q].power_w;
+                ++L.contacts;
+                d += s[q].dissipated_j;
+                pw += s[q].power_w;
+            }
+        }
+        diss[c] = d;
+        drive[c] = pw;
+    }
+    const Vec3 axis = normalized(settings_.torque_axis_dir);
+    double d = 0, pw = 0;
+    for (std::size_t gi = 0; gi < ng; ++gi)
+        group_loads_[gi] = GroupLoad{};
+    for (std::size_t c = 0; c < nchunk; ++c) {
+        d += diss[c];
+        pw += drive[c];
+        for (std::size_t gi = 0; gi < ng; ++gi) {
+            const GroupLoad& s = partial[c * ng + gi];
+            GroupLoad& L = group_loads_[gi];
+            L.force += s.force;
+            L.torque += s.torque;
+            L.power_w += s.power_w;
+            L.contacts += s.contacts;
+        }
+    }
+    for (auto& L : group_loads_)
+        L.torque_axis = dot(L.torque, axis);
+    im.last_dissipation_w = d / dt_;
+    im.last_drive_w = pw;
+    im.dissipated_j += d;
+    im.drive_work_j += pw * dt_;
+
+    if (settings_.accumulate_triangle_forces) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const WallSlot* s = &wall_slots_[i * kWallSlots];
+            for (int q = 0; q < kWallSlots; ++q)
+                if (s[q].touched && !s[q].is_plane) tri_force_sum_[s[q].wall][s[q].primitive] -= s[q].force;
+        }
+        ++tri_force_steps_;
+    }
+}
+
+} // namespace ms::dem

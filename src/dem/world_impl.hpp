@@ -1,0 +1,60 @@
+#pragma once
+// Internal state of World: neighbour lists, contact histories, per-pair
+// results. Cold bookkeeping kept out of world.hpp.
+#include <vector>
+
+#include "dem/contact_kernel.hpp"
+#include "dem/mesh_grid.hpp"
+#include "dem/world.hpp"
+
+namespace ms::dem {
+
+struct PairResult {
+    Vec3 force{};    // on i
+    Vec3 torque_i{}; // total torque on i
+    Vec3 torque_j{}; // total torque on j
+    double dissipated_j = 0;
+};
+
+struct WallCandidate {
+    std::uint32_t triangle;
+    std::uint16_t wall;
+    std::uint16_t pad = 0;
+};
+
+struct World::Impl {
+    // material pair constants, n_materials^2
+    std::vector<PairConstants> pair_constants;
+    std::size_t n_materials = 0;
+    const PairConstants& constants(MaterialId a, MaterialId b) const {
+        return pair_constants[a * n_materials + b];
+    }
+
+    // half pair list (CSR over particle slots, partner slot > own slot)
+    std::vector<std::uint32_t> row_start, partner;
+    std::vector<ContactHistory> pair_hist;
+    std::vector<PairResult> pair_result;
+    // reverse list: for particle j, the pairs where it is the partner
+    std::vector<std::uint32_t> rev_start, rev_pair;
+
+    // wall candidates (CSR over particle slots)
+    std::vector<std::uint32_t> wall_start;
+    std::vector<WallCandidate> wall_cand;
+    std::vector<MeshGrid> grids; // one per wall (empty for plane walls)
+
+    // rebuild reference: world positions and, per moving wall, body-frame positions
+    std::vector<Vec3> ref_pos;
+    std::vector<std::vector<Vec3>> ref_body; // [wall][particle], empty for fixed walls
+    double skin = 0;
+
+    // cell grid scratch
+    std::vector<std::uint32_t> cell_start, cell_items;
+
+    // cumulative energy counters
+    double dissipated_j = 0, drive_work_j = 0;
+    double last_dissipation_w = 0, last_drive_w = 0;
+
+    std::vector<WallPose> poses;
+};
+
+} // namespace ms::dem

@@ -1,0 +1,190 @@
+// Exact binary state of a World for checkpoint/resume. Everything that
+// influences the next step is written: particle arrays, contact histories and
+// lists (so the rebuild and sort schedule continue unchanged), wall slots,
+// counters. Static set-up (materials, walls, settings) is rebuilt from the case.
+#include <cstring>
+#include <istream>
+#include <ostream>
+
+#include "common/error.hpp"
+#include "dem/world_impl.hpp"
+
+namespace ms::dem {
+
+namespace {
+constexpr std::uint64_t kMagic = 0x4d494c4c53454e53ull; // "MILLSENS"
+constexpr std::uint32_t kStateVersion = 1;
+
+template <class T> void put(std::ostream& o, const T& v) {
+    o.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T> void put_vec(std::ostream& o, const std::vector<T>& v) {
+    put<std::uint64_t>(o, v.size());
+    if (!v.empty())
+        o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+}
+template <class T> void get(std::istream& i, T& v) {
+    if (!i.read(reinterpret_cast<char*>(&v), sizeof(T))) throw Error("checkpoint is truncated");
+}
+template <class T> void get_vec(std::istream& i, std::vector<T>& v) {
+    std::uint64_t n = 0;
+    get(i, n);
+    if (n > (1ull << 34) / sizeof(T)) throw Error("checkpoint is corrupt (array size)");
+    v.resize(n);
+    if (n && !i.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T))))
+        throw Error("checkpoint is truncated");
+}
+} // namespace
+
+void World::save_state(std::ostream& o) const {
+    const Impl& im = *impl_;
+    put(o, kMagic);
+    put(o, kStateVersion);
+    put(o, time_);
+    put(o, dt_);
+    put(o, step_);
+    put(o, rebuilds_);
+    put(o, slot_overflows_);
+    put(o, tri_force_steps_);
+    const Particles& p = particles;
+    put_vec(o, p.pos);
+    put_vec(o, p.vel);
+    put_vec(o, p.omega);
+    put_vec(o, p.force);
+    put_vec(o, p.torque);
+    put_vec(o, p.radius);
+    put_vec(o, p.mass);
+    put_vec(o, p.inv_mass);
+    put_vec(o, p.inv_inertia);
+    put_vec(o, p.material);
+    put_vec(o, p.id);
+    put_vec(o, wall_slots_);
+    put_vec(o, im.row_start);
+    put_vec(o, im.partner);
+    put_vec(o, im.pair_hist);
+    put_vec(o, im.pair_result);
+    put_vec(o, im.rev_start);
+    put_vec(o, im.rev_pair);
+    put_vec(o, im.wall_start);
+    put_vec(o, im.wall_cand);
+    put_vec(o, im.ref_pos);
+    put<std::uint64_t>(o, im.ref_body.size());
+    for (const auto& rb : im.ref_body)
+        put_vec(o, rb);
+    put(o, im.dissipated_j);
+    put(o, im.drive_work_j);
+    put(o, im.last_dissipation_w);
+    put(o, im.last_drive_w);
+    put<std::uint64_t>(o, tri_force_sum_.size());
+    for (const auto& t : tri_force_sum_)
+        put_vec(o, t);
+    put_vec(o, group_loads_);
+}
+
+void World::load_state(std::istream& in) {
+    Impl& im = *impl_;
+    std::uint64_t magic = 0;
+    std::uint32_t version = 0;
+    get(in, magic);
+    if (magic != kMagic) throw Error("not a millsense checkpoint");
+    get(in, version);
+    if (version != kStateVersion)
+        throw Error(fmt::format("checkpoint state version {} is not this build's version {}", version,
+                                kStateVersion));
+    get(in, time_);
+    get(in, dt_);
+    get(in, step_);
+    get(in, rebuilds_);
+    get(in, slot_overflows_);
+    get(in, tri_force_steps_);
+    Particles& p = particles;
+    const std::size_t n_expected = p.size();
+    get_vec(in, p.pos);
+    get_vec(in, p.vel);
+    get_vec(in, p.omega);
+    get_vec(in, p.force);
+    get_vec(in, p.torque);
+    get_vec(in, p.radius);
+    get_vec(in, p.mass);
+    get_vec(in, p.inv_mass);
+    get_vec(in, p.inv_inertia);
+    get_vec(in, p.material);
+    get_vec(in, p.id);
+    if (p.size() != n_expected)
+        throw Error(fmt::format("checkpoint holds {} particles, the case {}: it was written for another case",
+                                p.size(), n_expected));
+    get_vec(in, wall_slots_);
+    get_vec(in, im.row_start);
+    get_vec(in, im.partner);
+    get_vec(in, im.pair_hist);
+    get_vec(in, im.pair_result);
+    get_vec(in, im.rev_start);
+    get_vec(in, im.rev_pair);
+    get_vec(in, im.wall_start);
+    get_vec(in, im.wall_cand);
+    get_vec(in, im.ref_pos);
+    std::uint64_t nrb = 0;
+    get(in, nrb);
+    if (nrb != walls.size())
+        throw Error("checkpoint was written for a case with a different number of walls");
+    im.ref_body.resize(nrb);
+    for (auto& rb : im.ref_body)
+        get_vec(in, rb);
+    get(in, im.dissipated_j);
+    get(in, im.drive_work_j);
+    get(in, im.last_dissipation_w);
+    get(in, im.last_drive_w);
+    std::uint64_t nt = 0;
+    get(in, nt);
+    tri_force_sum_.resize(nt);
+    for (auto& t : tri_force_sum_)
+        get_vec(in, t);
+    get_vec(in, group_loads_);
+    for (std::size_t w = 0; w < walls.size(); ++w)
+        im.poses[w] = walls[w].pose_at(time_);
+}
+
+double World::max_overlap_ratio() const {
+    double m = 0;
+    const Particles& p = particles;
+    const Impl& im = *impl_;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
+            const std::uint32_t j = im.partner[k];
+            const double ov = p.radius[i] + p.radius[j] - norm(p.pos[i] - p.pos[j]);
+            if (ov > 0) m = std::max(m, ov / std::min(p.radius[i], p.radius[j]));
+        }
+        for (int q = 0; q < kWallSlots; ++q) {
+            const WallSlot& s = wall_slots_[i * kWallSlots + q];
+            if (s.active) m = std::max(m, s.overlap / p.radius[i]);
+        }
+    }
+    return m;
+}
+
+double World::mean_overlap_ratio() const {
+    double sum = 0;
+    std::size_t c = 0;
+    const Particles& p = particles;
+    const Impl& im = *impl_;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
+            const std::uint32_t j = im.partner[k];
+            const double ov = p.radius[i] + p.radius[j] - norm(p.pos[i] - p.pos[j]);
+            if (ov > 0) {
+                sum += ov / std::min(p.radius[i], p.radius[j]);
+                ++c;
+            }
+        }
+        for (int q = 0; q < kWallSlots; ++q) {
+            const WallSlot& s = wall_slots_[i * kWallSlots + q];
+            if (s.active) {
+                sum += s.overlap / p.radius[i];
+                ++c;
+            }
+        }
+    }
+    return c ? sum / static_cast<double>(c) : 0.0;
+}
+
+} // namespace ms::dem
