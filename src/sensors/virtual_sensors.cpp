@@ -1,0 +1,125 @@
+#include "sensors/virtual_sensors.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+
+namespace ms::sensors {
+
+SensorLayout make_layout(const mill::MillMesh& mesh, const mill::MillGeometrySpec& geom,
+                         const mill::SensorSpec& spec) {
+    SensorLayout L;
+    const int n = mesh.n_lifters;
+    if (n <= 0) throw Error("the mill mesh has no lifters named lifter{i}_*: virtual sensors need them");
+    const double pitch = 360.0 / n;
+    auto add = [&](int lifter, double theta0) {
+        SensorLayout::Sensor s;
+        s.name = fmt::format("vs{}", L.sensors.size() + 1);
+        s.lifter = lifter;
+        s.theta0_deg = theta0;
+        for (int f = 0; f < mill::kFacesPerLifter; ++f)
+            s.sheets[f] = mesh.lifter_group(lifter, static_cast<mill::LifterFace>(f));
+        L.sensors.push_back(s);
+    };
+    if (spec.all_lifters) {
+        for (int i = 0; i < n; ++i) add(i, std::fmod(geom.first_lifter_back_face_deg + i * pitch, 360.0));
+    } else {
+        for (double th : spec.theta0_deg) {
+            double k = (th - geom.first_lifter_back_face_deg) / pitch;
+            const double kr = std::round(k);
+            if (std::abs(k - kr) * pitch > 0.5)
+                throw Error(fmt::format("sensors.theta0_deg = {}: no lifter back face within 0.5 deg (lifters every "
+                                        "{:.4g} deg from {} deg)",
+                                        th, pitch, geom.first_lifter_back_face_deg));
+            const int lifter = ((static_cast<int>(kr) % n) + n) % n;
+            add(lifter, geom.first_lifter_back_face_deg + lifter * pitch);
+        }
+    }
+    for (std::size_t g = 0; g < mesh.group_names.size(); ++g)
+        if (mesh.group_wall[g] == 0) L.ring_groups.push_back(static_cast<dem::GroupId>(mesh.first_group + g));
+    L.cover1 = mesh.cover1_group();
+    L.cover2 = mesh.cover2_group();
+    return L;
+}
+
+SignalRecorder::SignalRecorder(SensorLayout layout, double interval_s, const dem::Kinematics& mill_motion)
+    : layout_(std::move(layout)), interval_s_(interval_s), motion_(mill_motion) {
+    acc_.assign(layout_.sensors.size() * 16 + 3, 0.0);
+}
+
+std::vector<std::string> SignalRecorder::columns() const {
+    std::vector<std::string> c{"t_s", "mill_angle_rad", "omega_rad_s"};
+    static const char* faces[4] = {"FF", "BF", "TF", "AL"};
+    for (std::size_t k = 0; k < layout_.sensors.size(); ++k)
+        for (int f = 0; f < 4; ++f)
+            for (const char* comp : {"fx_n", "fy_n", "fz_n", "tz_nm"})
+                c.push_back(fmt::format("vs{}_{}_{}", k + 1, faces[f], comp));
+    c.insert(c.end(), {"ring_tz_nm", "cover1_tz_nm", "cover2_tz_nm"});
+    return c;
+}
+
+bool SignalRecorder::accumulate(const dem::World& w) {
+    const double dt = w.dt();
+    const auto& loads = w.group_loads();
+    std::size_t q = 0;
+    for (const auto& s : layout_.sensors)
+        for (dem::GroupId g : s.sheets) {
+            const dem::GroupLoad& L = loads[g];
+            acc_[q++] += L.force.x * dt;
+            acc_[q++] += L.force.y * dt;
+            acc_[q++] += L.force.z * dt;
+            acc_[q++] += L.torque_axis * dt;
+        }
+    double ring = 0;
+    for (dem::GroupId g : layout_.ring_groups) ring += loads[g].torque_axis;
+    acc_[q++] += ring * dt;
+    acc_[q++] += loads[layout_.cover1].torque_axis * dt;
+    acc_[q++] += loads[layout_.cover2].torque_axis * dt;
+    t_acc_ += dt;
+    // close the interval when the accumulated time reaches it (to half a step)
+    if (t_acc_ + 0.5 * dt < interval_s_) return false;
+    pending_ = SensorSample{};
+    pending_.t_mid_s = t_start_ + 0.5 * t_acc_;
+    pending_.mill_angle_rad = motion_.angle_at(pending_.t_mid_s);
+    pending_.omega_rad_s = motion_.omega_at(pending_.t_mid_s);
+    const std::size_t nsheet = layout_.sensors.size() * 16;
+    pending_.sheet.resize(nsheet);
+    for (std::size_t k = 0; k < nsheet; ++k) pending_.sheet[k] = acc_[k] / t_acc_;
+    pending_.ring_tz_nm = acc_[nsheet] / t_acc_;
+    pending_.cover1_tz_nm = acc_[nsheet + 1] / t_acc_;
+    pending_.cover2_tz_nm = acc_[nsheet + 2] / t_acc_;
+    std::fill(acc_.begin(), acc_.end(), 0.0);
+    t_start_ = w.time();
+    t_acc_ = 0;
+    ready_ = true;
+    return true;
+}
+
+SensorSample SignalRecorder::take() {
+    ready_ = false;
+    return std::move(pending_);
+}
+
+std::vector<double> SignalRecorder::state() const {
+    std::vector<double> s{t_start_, t_acc_};
+    s.insert(s.end(), acc_.begin(), acc_.end());
+    return s;
+}
+
+void SignalRecorder::set_state(const std::vector<double>& s) {
+    if (s.size() != acc_.size() + 2) throw Error("checkpoint sensor state does not match the sensor layout");
+    t_start_ = s[0];
+    t_acc_ = s[1];
+    std::copy(s.begin() + 2, s.end(), acc_.begin());
+}
+
+std::string format_row(const SensorSample& s) {
+    std::string r = fmt::format("{:.17g},{:.17g},{:.17g}", s.t_mid_s, s.mill_angle_rad, s.omega_rad_s);
+    for (double v : s.sheet) r += fmt::format(",{:.10g}", v);
+    r += fmt::format(",{:.10g},{:.10g},{:.10g}\n", s.ring_tz_nm, s.cover1_tz_nm, s.cover2_tz_nm);
+    return r;
+}
+
+} // namespace ms::sensors
