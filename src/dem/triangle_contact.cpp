@@ -86,7 +86,6 @@ struct RawContact {
     double dist2;
     std::uint32_t tri;
     Feature feature;
-    bool dropped;
 
     Vec3 point() const { return {q[0], q[1], q[2]}; }
     Vec3 normal() const { return {n[0], n[1], n[2]}; }
@@ -128,6 +127,14 @@ int sphere_mesh_contacts(const TriangleMesh& mesh, const std::uint32_t* candidat
         const std::uint32_t t = candidates[k];
         const auto& tri = mesh.triangles[t];
         const Vec3 &a = vtx[tri[0]], &b = vtx[tri[1]], &c = vtx[tri[2]];
+        // The plane is never farther than the triangle: a sphere that does not
+        // reach the plane cannot touch it. This one test rejects most
+        // candidates (particles within the skin but not touching) at a third
+        // of the cost of the full closest-point walk. It also drops zero-area
+        // triangles (n = 0), which have no face of their own.
+        const Vec3 n = cross(b - a, c - a);
+        const double s = dot(n, p - a);
+        if (s * s >= r2 * norm2(n)) continue;
         const ClosestPoint cp = closest_point_on_triangle(p, a, b, c);
         if (!(cp.dist2 < r2)) continue; // touching (overlap 0) or apart: no force
         RawContact rc;
@@ -135,7 +142,6 @@ int sphere_mesh_contacts(const TriangleMesh& mesh, const std::uint32_t* candidat
         rc.dist2 = cp.dist2;
         rc.tri = t;
         rc.feature = cp.feature;
-        rc.dropped = false;
         if (n_raw == kMaxRaw) {
             // More candidates in reach than the buffer holds (a very fine mesh
             // under a large sphere): keep the kMaxRaw best, an order-independent set.
@@ -165,49 +171,50 @@ int sphere_mesh_contacts(const TriangleMesh& mesh, const std::uint32_t* candidat
         }
     }
 
-    // Rule 1 (not a local minimum): an edge or vertex contact whose closest
-    // point also lies on another contacting triangle that comes strictly
-    // nearer to the centre is the sphere "seeing" a shared edge/vertex of a
-    // surface it already touches through that neighbour's interior; the
-    // distance over the surface still decreases from there, so it is no contact.
-    // The tolerance absorbs rounding of shared vertices written separately per
-    // triangle (STL float coordinates): 1e-5 r is 50 nm for a 5 mm ball.
+    // Candidates in "better" order; each is kept unless (rule 2) a kept one has
+    // a normal within merge_cos of it, or (rule 1) it is not a local minimum of
+    // the distance. Rule 2 is tested first only because it is cheaper: the kept
+    // set is the same either way.
+    int order[kMaxRaw];
+    for (int i = 0; i < n_raw; ++i)
+        order[i] = i;
+    std::sort(order, order + n_raw, [&](int x, int y) { return better(raw[x], raw[y]); });
+
+    // Rule 1 tolerance: absorbs rounding of shared vertices written separately
+    // per triangle (STL float coordinates); 1e-5 r is 50 nm for a 5 mm ball.
     const double on_tri2 = (1e-5 * r) * (1e-5 * r);
-    for (int i = 0; i < n_raw; ++i) {
-        if (raw[i].feature == Feature::Face) continue;
-        for (int j = 0; j < n_raw; ++j) {
-            if (j == i || !(raw[j].dist2 < raw[i].dist2)) continue;
-            const auto& tri = mesh.triangles[raw[j].tri];
-            const ClosestPoint on =
-                closest_point_on_triangle(raw[i].point(), vtx[tri[0]], vtx[tri[1]], vtx[tri[2]]);
-            if (on.dist2 <= on_tri2) {
-                raw[i].dropped = true;
-                break;
+    int n_out = 0;
+    for (int oi = 0; oi < n_raw && n_out < max_out; ++oi) {
+        const RawContact& rc = raw[order[oi]];
+
+        // Rule 2 (one smooth surface): facets of a finely triangulated curve,
+        // and the identical edge/vertex contacts of all triangles sharing the
+        // feature, collapse to the deepest one.
+        bool merged = false;
+        for (int k = 0; k < n_out && !merged; ++k)
+            merged = out[k].normal.x * rc.n[0] + out[k].normal.y * rc.n[1] + out[k].normal.z * rc.n[2] >=
+                     merge_cos;
+        if (merged) continue;
+
+        // Rule 1 (not a local minimum): an edge or vertex contact whose point
+        // also lies on a contacting triangle that comes strictly nearer is the
+        // sphere seeing a shared edge/vertex of a surface it already touches
+        // through that neighbour's interior: the distance over the surface
+        // still decreases from there, so it is no contact. Nearer triangles
+        // come earlier in the order.
+        bool not_minimum = false;
+        if (rc.feature != Feature::Face) {
+            const Vec3 q = rc.point();
+            for (int oj = 0; oj < oi && !not_minimum; ++oj) {
+                const RawContact& near = raw[order[oj]];
+                if (!(near.dist2 < rc.dist2)) continue;
+                const auto& tri = mesh.triangles[near.tri];
+                not_minimum =
+                    closest_point_on_triangle(q, vtx[tri[0]], vtx[tri[1]], vtx[tri[2]]).dist2 <= on_tri2;
             }
         }
-    }
+        if (not_minimum) continue;
 
-    // Rule 2 (one smooth surface): in "better" order, keep a contact unless a
-    // kept one has a normal within merge_cos of it. Facets of a finely
-    // triangulated curve, and identical edge/vertex contacts reported by every
-    // triangle sharing the feature, collapse to the deepest one.
-    int order[kMaxRaw];
-    int n_order = 0;
-    for (int i = 0; i < n_raw; ++i)
-        if (!raw[i].dropped) order[n_order++] = i;
-    std::sort(order, order + n_order, [&](int x, int y) { return better(raw[x], raw[y]); });
-
-    int n_out = 0;
-    for (int oi = 0; oi < n_order && n_out < max_out; ++oi) {
-        const RawContact& rc = raw[order[oi]];
-        bool merged = false;
-        for (int k = 0; k < n_out; ++k)
-            if (out[k].normal.x * rc.n[0] + out[k].normal.y * rc.n[1] + out[k].normal.z * rc.n[2] >=
-                merge_cos) {
-                merged = true;
-                break;
-            }
-        if (merged) continue;
         WallContact& wc = out[n_out++];
         wc.point = rc.point();
         wc.normal = rc.normal();

@@ -50,7 +50,8 @@ struct WallContact {
 ///     acos(merge_cos) (default 10 deg, e.g. a lifter face and the liner) give
 ///     separate contacts.
 /// Writes at most max_out contacts, deepest first; returns the count. At most
-/// 64 triangles in reach are considered (the 64 nearest). No allocation.
+/// 64 triangles in reach are considered (the 64 nearest); zero-area triangles
+/// are ignored. No allocation.
 int sphere_mesh_contacts(const TriangleMesh& mesh, const std::uint32_t* candidates, int n_candidates,
                          const Vec3& p, double r, WallContact* out, int max_out, double merge_cos = 0.9848);
 

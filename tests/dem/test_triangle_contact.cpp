@@ -275,5 +275,31 @@ TEST(SphereMesh, MaxOutKeepsTheDeepest) {
     EXPECT_NEAR(out[1].overlap, 2e-4, 1e-15);
 }
 
+// A plane triangulated much finer than the contact patch (triangles 0.05 r
+// wide, ~250 of them within reach, beyond the 64-entry buffer): still one
+// contact of depth r - h, since the nearest triangles are the ones kept.
+TEST(SphereMesh, VeryFineTriangulationGivesOneContact) {
+    const double r = 0.01, cellw = 0.05 * r, h = 0.95 * r;
+    TriangleMesh m;
+    for (int i = -20; i < 20; ++i)
+        for (int j = -20; j < 20; ++j) {
+            const double x = i * cellw, y = j * cellw;
+            add_quad(m, {x, y, 0}, {x + cellw, y, 0}, {x + cellw, y + cellw, 0}, {x, y + cellw, 0}, 0);
+        }
+    WallContact out[8];
+    for (const Vec3 p : {Vec3{0, 0, h}, Vec3{0.13 * cellw, 0.61 * cellw, h}}) {
+        ASSERT_EQ(contacts(m, p, r, out), 1);
+        expect_vec_near(out[0].normal, {0, 0, 1}, 1e-12);
+        EXPECT_NEAR(out[0].overlap, r - h, 1e-15);
+    }
+}
+
+TEST(SphereMesh, ZeroAreaTrianglesAreIgnored) {
+    TriangleMesh m;
+    m.add_triangle({0, 0, 0}, {1, 0, 0}, {2, 0, 0}, 0);
+    WallContact out[2];
+    EXPECT_EQ(contacts(m, {0.5, 0, 0.01}, 0.1, out), 0);
+}
+
 } // namespace
 } // namespace ms::dem
