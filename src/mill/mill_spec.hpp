@@ -17,7 +17,7 @@ struct MillGeometrySpec {
     double length_m = 0.060;            // L, inner length between covers
     int n_lifters = 30;                 // N_lf
     LifterProfile lifter;
-    int liner_segments = 8;             // facets per liner span between lifters
+    int liner_segments = 8;             // facets per liner span between lifters (0: automatic, <= 1.5 deg)
     double first_lifter_back_face_deg = 90.0; // angle of lifter 0's back face at t = 0
     std::vector<std::string> user_stl;  // optional user geometry, one STL per group (group = file stem)
 };
@@ -32,6 +32,7 @@ struct OperatingSpec {
     double ball_diameter_m = 0.011;
     double ball_density_kg_m3 = 7800;
     double mass_scale = 1.0;    // reduced cases: fraction of the Table 1 mass to load
+    bool allow_fill_extrapolation = false; // fill outside the table: extrapolate linearly instead of an error
 };
 
 struct SensorSpec {

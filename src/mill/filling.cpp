@@ -1,0 +1,110 @@
+#include "mill/filling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+#include "mill/mill_mesh.hpp"
+
+namespace ms::mill {
+
+double signed_profile_distance(const std::vector<Vec3>& pts, double x, double y) {
+    double d2 = std::numeric_limits<double>::max();
+    bool inside = false;
+    const std::size_t n = pts.size();
+    for (std::size_t k = 0, l = n - 1; k < n; l = k++) {
+        const Vec3 &a = pts[l], &b = pts[k];
+        // crossing test (even-odd) for a ray towards +x
+        if ((a.y > y) != (b.y > y) && x < a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y)) inside = !inside;
+        const double ex = b.x - a.x, ey = b.y - a.y;
+        const double len2 = ex * ex + ey * ey;
+        double t = len2 > 0 ? ((x - a.x) * ex + (y - a.y) * ey) / len2 : 0;
+        t = std::clamp(t, 0.0, 1.0);
+        const double dx = a.x + t * ex - x, dy = a.y + t * ey - y;
+        d2 = std::min(d2, dx * dx + dy * dy);
+    }
+    return inside ? std::sqrt(d2) : -std::sqrt(d2);
+}
+
+std::vector<Vec3> fill_positions(const MillGeometrySpec& spec, int n, double radius_m, unsigned seed,
+                                 const FillOptions& opt) {
+    if (n < 0) throw Error(fmt::format("fill: ball count {} must be >= 0", n));
+    if (!(radius_m > 0)) throw Error(fmt::format("fill: ball radius {} m must be positive", radius_m));
+    if (n == 0) return {};
+    const MillProfile prof = build_profile(spec);
+    const double R = spec.diameter_m / 2, h = spec.lifter.height_m;
+    const double d = 2 * radius_m;
+    const double jitter = opt.jitter_frac * d, wall_gap = opt.wall_gap_frac * d;
+    const double pitch = d * (1 + opt.pair_gap_frac + 2 * opt.jitter_frac); // >= d + gap + 2 jitter
+    // xy jitter moves a ball by at most jitter * sqrt(2) towards a wall
+    const double clearance_xy = radius_m + wall_gap + jitter * std::sqrt(2.0);
+
+    // z layers, spread evenly between the covers
+    const double z_lo = radius_m + wall_gap + jitter, z_hi = spec.length_m - z_lo;
+    if (z_hi < z_lo)
+        throw Error(fmt::format("fill: balls of diameter {} m do not fit between covers {} m apart", d,
+                                spec.length_m));
+    const int n_layers = 1 + static_cast<int>(std::floor((z_hi - z_lo) / pitch));
+    const double dz = n_layers > 1 ? (z_hi - z_lo) / (n_layers - 1) : 0;
+
+    struct Site {
+        int row, col;
+        double x, y;
+    };
+    std::vector<Site> sites; // xy sites clear of the profile
+    const int half = static_cast<int>(std::ceil(R / pitch));
+    const double y0 = -R + clearance_xy;
+    for (int row = 0; y0 + row * pitch <= R; ++row)
+        for (int col = -half; col <= half; ++col) {
+            const double x = col * pitch, y = y0 + row * pitch;
+            const double rho = std::hypot(x, y);
+            // every profile point is at least R - h from the axis
+            if (rho + clearance_xy <= R - h || signed_profile_distance(prof.points, x, y) >= clearance_xy)
+                sites.push_back({row, col, x, y});
+        }
+    const std::size_t capacity = sites.size() * static_cast<std::size_t>(n_layers);
+    if (static_cast<std::size_t>(n) > capacity)
+        throw Error(fmt::format("fill: {} balls of diameter {} mm do not fit in the drum: the loose lattice "
+                                "(pitch {:.2f} mm, {} layers) holds {}",
+                                n, d * 1e3, pitch * 1e3, n_layers, capacity));
+
+    struct Cand {
+        int site, layer;
+        std::uint64_t key;
+    };
+    std::mt19937_64 rng(seed);
+    std::vector<Cand> cands;
+    cands.reserve(capacity);
+    for (std::size_t s = 0; s < sites.size(); ++s)
+        for (int l = 0; l < n_layers; ++l)
+            cands.push_back({static_cast<int>(s), l, rng()});
+    // lowest rows first; within a row a seeded shuffle decides who gets in
+    std::sort(cands.begin(), cands.end(), [&](const Cand& a, const Cand& b) {
+        const int ra = sites[a.site].row, rb = sites[b.site].row;
+        return ra != rb ? ra < rb : a.key < b.key;
+    });
+    cands.resize(static_cast<std::size_t>(n));
+    std::sort(cands.begin(), cands.end(), [&](const Cand& a, const Cand& b) {
+        const Site &sa = sites[a.site], &sb = sites[b.site];
+        if (sa.row != sb.row) return sa.row < sb.row;
+        if (sa.col != sb.col) return sa.col < sb.col;
+        return a.layer < b.layer;
+    });
+    std::uniform_real_distribution<double> u(-jitter, jitter);
+    std::vector<Vec3> out;
+    out.reserve(cands.size());
+    for (const Cand& c : cands) {
+        const Site& s = sites[c.site];
+        const double z = n_layers > 1 ? z_lo + c.layer * dz : spec.length_m / 2;
+        const double jx = u(rng), jy = u(rng), jz = u(rng);
+        out.push_back({s.x + jx, s.y + jy, z + jz});
+    }
+    return out;
+}
+
+} // namespace ms::mill

@@ -1,0 +1,128 @@
+#include "mill/mill_measure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+
+namespace ms::mill {
+namespace {
+
+struct FaceStats {
+    double area = 0;
+    Vec3 centroid{}; // area centroid
+    Vec3 normal{};   // unit, area-weighted (inward)
+    std::vector<Vec3> vertices;
+};
+
+FaceStats face_stats(const dem::TriangleMesh& mesh, dem::GroupId g, const std::string& name) {
+    FaceStats fs;
+    Vec3 moment{}, area_vec{};
+    for (std::size_t k = 0; k < mesh.n_triangles(); ++k) {
+        if (mesh.triangle_group[k] != g) continue;
+        const auto& t = mesh.triangles[k];
+        const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+        const Vec3 av = cross(b - a, c - a) * 0.5;
+        const double ar = norm(av);
+        fs.area += ar;
+        moment += (a + b + c) * (ar / 3);
+        area_vec += av;
+        fs.vertices.push_back(a);
+        fs.vertices.push_back(b);
+        fs.vertices.push_back(c);
+    }
+    if (!(fs.area > 0)) throw Error(fmt::format("mill mesh: face group '{}' has no area", name));
+    fs.centroid = moment / fs.area;
+    fs.normal = normalized(area_vec);
+    return fs;
+}
+
+double wrap_pi(double a) {
+    while (a > kPi)
+        a -= 2 * kPi;
+    while (a <= -kPi)
+        a += 2 * kPi;
+    return a;
+}
+
+double polar_angle(const Vec3& p) {
+    return std::atan2(p.y, p.x);
+}
+
+} // namespace
+
+MeasuredAngles measure_face_angles(const MillMesh& mesh, int lifter) {
+    if (mesh.n_lifters < 2) throw Error("mill mesh: measuring face angles needs at least two lifters");
+    const auto stats = [&](int i, LifterFace f) {
+        return face_stats(mesh.ring, mesh.lifter_group(i, f), fmt::format("lifter{}_{}", i, face_name(f)));
+    };
+    const FaceStats bf = stats(lifter, LifterFace::BF), tf = stats(lifter, LifterFace::TF),
+                    ff = stats(lifter, LifterFace::FF), al = stats(lifter, LifterFace::AL);
+    const FaceStats bf_next = stats((lifter + 1) % mesh.n_lifters, LifterFace::BF);
+
+    // Lifter frame: n along the BF's radial direction, s perpendicular (CCW).
+    const double th = polar_angle(bf.centroid);
+    const Vec3 u{std::cos(th), std::sin(th), 0}, t{-std::sin(th), std::cos(th), 0};
+    const auto rel = [&](const Vec3& p) { return wrap_pi(polar_angle(p) - th); };
+
+    MeasuredAngles m;
+    m.pitch_deg = rad2deg(rel(bf_next.centroid));
+    if (m.pitch_deg <= 0) m.pitch_deg += 360;
+
+    double n_min = std::numeric_limits<double>::max(), n_max = -n_min;
+    for (const Vec3& p : bf.vertices) {
+        n_min = std::min(n_min, dot(p, u));
+        n_max = std::max(n_max, dot(p, u));
+    }
+    m.ring_radius_m = n_max;
+    m.height_m = n_max - n_min;
+    double s_min = std::numeric_limits<double>::max(), s_max = -s_min;
+    for (const Vec3& p : tf.vertices) {
+        s_min = std::min(s_min, dot(p, t));
+        s_max = std::max(s_max, dot(p, t));
+    }
+    m.top_width_m = s_max - s_min;
+
+    // FF plane: inward normal (-sin a, cos a) in (n, s); s(n) = s_c + (n - n_c) tan a.
+    const double nn = dot(ff.normal, u), ns = dot(ff.normal, t);
+    const double alpha = std::atan2(-nn, ns);
+    m.front_face_angle_deg = rad2deg(alpha);
+    const double n_c = dot(ff.centroid, u), s_c = dot(ff.centroid, t);
+    const auto ff_s_at = [&](double n) { return s_c + (n - n_c) * std::tan(alpha); };
+    m.projected_base_width_m = ff_s_at(m.ring_radius_m);
+
+    m.tf_centroid_deg = rad2deg(rel(tf.centroid));
+    m.ff_centroid_deg = rad2deg(rel(ff.centroid));
+    m.al_centroid_deg = rad2deg(rel(al.centroid));
+    double base = std::numeric_limits<double>::max();
+    for (const Vec3& p : al.vertices)
+        base = std::min(base, rel(p));
+    m.base_angle_deg = rad2deg(base);
+
+    const double n_mid = m.ring_radius_m - m.height_m / 2;
+    m.gamma_deg = m.tf_centroid_deg;                            // eq. 8
+    m.epsilon_deg = rad2deg(std::atan2(ff_s_at(n_mid), n_mid)); // eq. 9
+    m.beta_deg = 2 * (m.epsilon_deg - m.gamma_deg);             // eq. 10
+    m.xi_deg = m.pitch_deg / 2 + m.beta_deg / 2;                // eq. 11
+    return m;
+}
+
+double ring_enclosed_volume_m3(const dem::TriangleMesh& ring) {
+    double v = 0;
+    for (const auto& t : ring.triangles) {
+        const Vec3 &a = ring.vertices[t[0]], &b = ring.vertices[t[1]], &c = ring.vertices[t[2]];
+        const Vec3 area_inward = cross(b - a, c - a) * 0.5;
+        const Vec3 cen = (a + b + c) / 3;
+        v -= 0.5 * (cen.x * area_inward.x + cen.y * area_inward.y);
+    }
+    return v;
+}
+
+double internal_volume_m3(const MillGeometrySpec& spec) {
+    return ring_enclosed_volume_m3(build_mill_mesh(spec, 0).ring);
+}
+
+} // namespace ms::mill

@@ -1,0 +1,250 @@
+#include "mill/mill_mesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+
+namespace ms::mill {
+
+const char* face_name(LifterFace f) {
+    switch (f) {
+    case LifterFace::FF:
+        return "FF";
+    case LifterFace::BF:
+        return "BF";
+    case LifterFace::TF:
+        return "TF";
+    case LifterFace::AL:
+        return "AL";
+    }
+    return "?";
+}
+
+LifterCorners lifter_corners(const MillGeometrySpec& spec) {
+    const double R = spec.diameter_m / 2;
+    const double h = spec.lifter.height_m;
+    const double k = std::tan(deg2rad(spec.lifter.front_face_angle_deg));
+    const double w_top = spec.lifter.base_width_m - h * k;
+    if (!(spec.diameter_m > 0) || !(spec.length_m > 0))
+        throw Error(fmt::format("mill geometry: diameter ({} m) and length ({} m) must be positive",
+                                spec.diameter_m, spec.length_m));
+    if (spec.n_lifters < 1)
+        throw Error(fmt::format("mill geometry: n_lifters = {} must be >= 1", spec.n_lifters));
+    if (!(h > 0) || h >= R)
+        throw Error(fmt::format("mill geometry: lifter height {} m must be in (0, D_M/2 = {} m)", h, R));
+    if (!(spec.lifter.front_face_angle_deg >= 0) || spec.lifter.front_face_angle_deg >= 80)
+        throw Error(fmt::format("mill geometry: front-face angle {} deg must be in [0, 80)",
+                                spec.lifter.front_face_angle_deg));
+    if (!(w_top > 0))
+        throw Error(fmt::format("mill geometry: lifter top width w_b0 - h tan(alpha) = {} m must be positive "
+                                "(w_b0 = {} m, h = {} m, alpha = {} deg)",
+                                w_top, spec.lifter.base_width_m, h, spec.lifter.front_face_angle_deg));
+    LifterCorners c{};
+    c.bf_foot_n = R;
+    c.bf_top_n = R - h;
+    c.tf_front_n = R - h;
+    c.tf_front_s = w_top;
+    // FF: n = R - h + tau, s = w_top + tau tan(alpha), down to n^2 + s^2 = R^2.
+    const double qa = 1 + k * k;
+    const double qb = 2 * ((R - h) + w_top * k);
+    const double qc = (R - h) * (R - h) + w_top * w_top - R * R;
+    if (!(qc < 0)) throw Error("mill geometry: the lifter's top face reaches outside the ring");
+    const double tau = -2 * qc / (qb + std::sqrt(qb * qb - 4 * qa * qc)); // stable root, tau > 0
+    c.ff_foot_n = R - h + tau;
+    c.ff_foot_s = w_top + tau * k;
+    c.foot_angle_rad = std::atan2(c.ff_foot_s, c.ff_foot_n);
+    const double pitch = 2 * kPi / spec.n_lifters;
+    if (c.foot_angle_rad >= pitch * 0.999)
+        throw Error(
+            fmt::format("mill geometry: {} lifters of base angle {:.3f} deg do not fit (pitch {:.3f} deg)",
+                        spec.n_lifters, rad2deg(c.foot_angle_rad), rad2deg(pitch)));
+    return c;
+}
+
+double MillProfile::area_m2() const {
+    double a = 0;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+        const Vec3& p = points[k];
+        const Vec3& q = points[(k + 1) % points.size()];
+        a += p.x * q.y - q.x * p.y;
+    }
+    return a / 2;
+}
+
+static int liner_facets(const MillGeometrySpec& spec, double span_rad) {
+    if (spec.liner_segments > 0) return spec.liner_segments;
+    if (spec.liner_segments < 0) throw Error("mill geometry: liner_segments must be >= 0 (0: automatic)");
+    return std::max(1, static_cast<int>(std::ceil(span_rad / deg2rad(1.5))));
+}
+
+MillProfile build_profile(const MillGeometrySpec& spec) {
+    const LifterCorners c = lifter_corners(spec);
+    const double R = spec.diameter_m / 2;
+    const double pitch = 2 * kPi / spec.n_lifters;
+    const int m = liner_facets(spec, pitch - c.foot_angle_rad);
+    MillProfile prof;
+    for (int i = 0; i < spec.n_lifters; ++i) {
+        const double th = deg2rad(spec.first_lifter_back_face_deg) + i * pitch;
+        const Vec3 u{std::cos(th), std::sin(th), 0}, t{-std::sin(th), std::cos(th), 0};
+        const auto at = [&](double n, double s) { return u * n + t * s; };
+        const int g = kFacesPerLifter * i;
+        prof.points.push_back(at(c.bf_foot_n, 0));
+        prof.edge_group.push_back(g + static_cast<int>(LifterFace::BF));
+        prof.points.push_back(at(c.bf_top_n, 0));
+        prof.edge_group.push_back(g + static_cast<int>(LifterFace::TF));
+        prof.points.push_back(at(c.tf_front_n, c.tf_front_s));
+        prof.edge_group.push_back(g + static_cast<int>(LifterFace::FF));
+        prof.points.push_back(at(c.ff_foot_n, c.ff_foot_s));
+        // Liner arc from the FF foot to the next BF foot, vertices on the circle.
+        for (int j = 0; j < m; ++j) {
+            if (j > 0) {
+                const double a = th + c.foot_angle_rad + (pitch - c.foot_angle_rad) * j / m;
+                prof.points.push_back({R * std::cos(a), R * std::sin(a), 0});
+            }
+            prof.edge_group.push_back(g + static_cast<int>(LifterFace::AL));
+        }
+    }
+    return prof;
+}
+
+dem::TriangleMesh build_cover_disc(double radius_m, double z_m, bool facing_plus_z, double target_edge_m,
+                                   dem::GroupId group) {
+    dem::TriangleMesh mesh;
+    const int rings = std::max(1, static_cast<int>(std::ceil(radius_m / target_edge_m)));
+    // ring k has 6k points (k >= 1), ring 0 is the centre: near-equilateral triangles
+    std::vector<std::uint32_t> ring_start{0};
+    mesh.vertices.push_back({0, 0, z_m});
+    for (int k = 1; k <= rings; ++k) {
+        ring_start.push_back(static_cast<std::uint32_t>(mesh.vertices.size()));
+        const double r = radius_m * k / rings;
+        for (int j = 0; j < 6 * k; ++j) {
+            const double a = 2 * kPi * j / (6 * k);
+            mesh.vertices.push_back({r * std::cos(a), r * std::sin(a), z_m});
+        }
+    }
+    const auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+        const Vec3 n = cross(mesh.vertices[b] - mesh.vertices[a], mesh.vertices[c] - mesh.vertices[a]);
+        if ((n.z > 0) != facing_plus_z) std::swap(b, c);
+        mesh.triangles.push_back({a, b, c});
+        mesh.triangle_group.push_back(group);
+    };
+    for (int k = 1; k <= rings; ++k) {
+        const int n_in = k == 1 ? 1 : 6 * (k - 1), n_out = 6 * k;
+        const std::uint32_t in0 = ring_start[k - 1], out0 = ring_start[k];
+        if (k == 1) {
+            for (int j = 0; j < n_out; ++j)
+                add(in0, out0 + j, out0 + (j + 1) % n_out);
+            continue;
+        }
+        // merge the two rings by angle: advance whichever ring's next point comes first
+        int i = 0, j = 0;
+        while (i < n_in || j < n_out) {
+            const double next_in = static_cast<double>(i + 1) / n_in,
+                         next_out = static_cast<double>(j + 1) / n_out;
+            if (j >= n_out || (i < n_in && next_in < next_out)) {
+                add(in0 + i % n_in, out0 + j % n_out, in0 + (i + 1) % n_in);
+                ++i;
+            } else {
+                add(in0 + i % n_in, out0 + j % n_out, out0 + (j + 1) % n_out);
+                ++j;
+            }
+        }
+    }
+    return mesh;
+}
+
+MillMesh build_mill_mesh(const MillGeometrySpec& spec, dem::GroupId first_group) {
+    const MillProfile prof = build_profile(spec);
+    const int n_groups = kFacesPerLifter * spec.n_lifters + 2;
+    if (first_group + n_groups > std::numeric_limits<dem::GroupId>::max())
+        throw Error(fmt::format("mill geometry: {} groups from id {} exceed the group id range", n_groups,
+                                first_group));
+    MillMesh mm;
+    mm.first_group = first_group;
+    mm.n_lifters = spec.n_lifters;
+    mm.length_m = spec.length_m;
+    for (int i = 0; i < spec.n_lifters; ++i)
+        for (int f = 0; f < kFacesPerLifter; ++f) {
+            mm.group_names.push_back(fmt::format("lifter{}_{}", i, face_name(static_cast<LifterFace>(f))));
+            mm.group_wall.push_back(0);
+        }
+    mm.group_names.push_back("cover1");
+    mm.group_wall.push_back(1);
+    mm.group_names.push_back("cover2");
+    mm.group_wall.push_back(2);
+
+    // Ring: the profile extruded from z = 0 to z = L, two triangles per edge,
+    // wound so the normal is the edge's left (interior) normal.
+    const std::size_t np = prof.points.size();
+    for (const Vec3& p : prof.points) {
+        mm.ring.vertices.push_back(p);
+        mm.ring.vertices.push_back({p.x, p.y, spec.length_m});
+    }
+    for (std::size_t k = 0; k < np; ++k) {
+        const auto a0 = static_cast<std::uint32_t>(2 * k), a1 = a0 + 1;
+        const auto b0 = static_cast<std::uint32_t>(2 * ((k + 1) % np)), b1 = b0 + 1;
+        const auto g = static_cast<dem::GroupId>(first_group + prof.edge_group[k]);
+        mm.ring.triangles.push_back({a0, b1, b0});
+        mm.ring.triangle_group.push_back(g);
+        mm.ring.triangles.push_back({a0, a1, b1});
+        mm.ring.triangle_group.push_back(g);
+    }
+    const double R = spec.diameter_m / 2;
+    const double edge = std::min(0.025, R / 4); // cover triangles ~ 2 ball diameters
+    mm.cover1 = build_cover_disc(R, 0.0, true, edge, mm.cover1_group());
+    mm.cover2 = build_cover_disc(R, spec.length_m, false, edge, mm.cover2_group());
+    return mm;
+}
+
+dem::GroupId MillMesh::lifter_group(int lifter, LifterFace f) const {
+    if (lifter < 0 || lifter >= n_lifters)
+        throw Error(fmt::format("mill mesh: lifter {} out of range (0..{})", lifter, n_lifters - 1));
+    // by name, so user meshes with their own group order work too
+    return group_id(fmt::format("lifter{}_{}", lifter, face_name(f)));
+}
+
+dem::GroupId MillMesh::cover1_group() const {
+    return group_id("cover1");
+}
+dem::GroupId MillMesh::cover2_group() const {
+    return group_id("cover2");
+}
+
+bool MillMesh::has_group(const std::string& name) const {
+    return std::find(group_names.begin(), group_names.end(), name) != group_names.end();
+}
+
+dem::GroupId MillMesh::group_id(const std::string& name) const {
+    const auto it = std::find(group_names.begin(), group_names.end(), name);
+    if (it == group_names.end()) {
+        std::string known;
+        for (std::size_t k = 0; k < group_names.size() && k < 12; ++k)
+            known += (k ? ", " : "") + group_names[k];
+        if (group_names.size() > 12) known += ", ...";
+        throw Error(fmt::format("mill mesh: no group '{}' (known: {})", name, known));
+    }
+    return static_cast<dem::GroupId>(first_group + (it - group_names.begin()));
+}
+
+std::vector<dem::Wall> make_mill_walls(const MillMesh& mesh, dem::MaterialId ring_material,
+                                       dem::MaterialId cover_material, const dem::Kinematics& motion) {
+    std::vector<dem::Wall> walls(3);
+    walls[0].name = "ring";
+    walls[0].material = ring_material;
+    walls[0].mesh = mesh.ring;
+    walls[1].name = "cover1";
+    walls[1].material = cover_material;
+    walls[1].mesh = mesh.cover1;
+    walls[2].name = "cover2";
+    walls[2].material = cover_material;
+    walls[2].mesh = mesh.cover2;
+    for (auto& w : walls)
+        w.kinematics = motion;
+    return walls;
+}
+
+} // namespace ms::mill

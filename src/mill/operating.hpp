@@ -1,0 +1,34 @@
+#pragma once
+// Operating condition of a mill: rotation speed from the critical speed
+// (eq. 1) and load from Table 1's mass for the fill level.
+#include "mill/mill_spec.hpp"
+
+namespace ms::mill {
+
+/// Table 1 load mass for spec.fill_frac by linear interpolation (exact at the
+/// table points), times spec.mass_scale. A fill outside the table throws
+/// ms::Error unless spec.allow_fill_extrapolation (then the end segment is
+/// extended linearly).
+double load_mass_kg(const OperatingSpec& spec);
+
+/// Mass of one ball, rho pi d^3 / 6.
+double ball_mass_kg(const OperatingSpec& spec);
+
+/// round(load mass / ball mass); throws ms::Error if that is zero.
+int ball_count(const OperatingSpec& spec);
+
+struct OperatingCondition {
+    double critical_speed_rad_s = 0; // eq. 1
+    double omega_rad_s = 0;          // speed_frac * critical
+    double load_mass_kg = 0;         // Table 1 (times mass_scale)
+    int ball_count = 0;
+    double ball_radius_m = 0;
+    double ball_mass_kg = 0;
+    double loaded_mass_kg = 0; // ball_count * ball_mass (what is actually loaded)
+};
+
+/// Everything the operating condition fixes before a run. Throws ms::Error on
+/// non-positive speed fraction, diameter, density or ball size.
+OperatingCondition resolve_operating(const MillGeometrySpec& geom, const OperatingSpec& op);
+
+} // namespace ms::mill
