@@ -1,0 +1,176 @@
+#include "analysis/pulse_average.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "common/error.hpp"
+
+namespace ms::analysis {
+
+double wrap_2pi(double a) {
+    double w = std::fmod(a, kTwoPi);
+    if (w < 0) w += kTwoPi;
+    if (w >= kTwoPi) w = 0;
+    return w;
+}
+
+std::vector<double> AngularGrid::centres_deg() const {
+    std::vector<double> out(n);
+    for (std::size_t j = 0; j < n; ++j)
+        out[j] = centre_rad(j) * 180.0 / 3.14159265358979323846;
+    return out;
+}
+
+AngularGrid make_grid(double bin_deg) {
+    if (!(bin_deg > 0) || !std::isfinite(bin_deg))
+        throw Error(fmt::format("angular bin {} deg must be positive", bin_deg));
+    const double count = 360.0 / bin_deg;
+    const double rounded = std::round(count);
+    if (std::abs(count - rounded) > 1e-9 * count || rounded < 8)
+        throw Error(fmt::format("angular bin {} deg must divide 360 deg into a whole number (>= 8) of bins",
+                                bin_deg));
+    return {kTwoPi / rounded, static_cast<std::size_t>(rounded)};
+}
+
+double interpolate_periodic(const std::vector<double>& g, const AngularGrid& grid, double angle_rad) {
+    const double x = wrap_2pi(angle_rad) / grid.bin_rad;
+    const auto j = static_cast<std::size_t>(std::floor(x)) % grid.n;
+    const double w = x - std::floor(x);
+    return g[j] * (1 - w) + g[(j + 1) % grid.n] * w;
+}
+
+double default_max_gap_rad(std::span<const double> angle, const AngularGrid& grid) {
+    std::vector<double> steps;
+    steps.reserve(angle.size());
+    for (std::size_t i = 1; i < angle.size(); ++i)
+        steps.push_back(angle[i] - angle[i - 1]);
+    double median = 0;
+    if (!steps.empty()) {
+        std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+        median = steps[steps.size() / 2];
+    }
+    return std::max(3 * grid.bin_rad, 4 * median);
+}
+
+namespace {
+
+struct BinRange {
+    std::size_t lo, hi;
+    double centre;
+};
+
+// Samples of `ch` in bin j of the pulse starting at `start`.
+BinRange bin_range(const Channel& ch, const AngularGrid& grid, double start, std::size_t j) {
+    const double phi = start + wrap_2pi(grid.centre_rad(j) - start);
+    const auto a = ch.angle_rad.begin();
+    const double off = ch.angle_offset_rad;
+    const auto lo = std::lower_bound(a, ch.angle_rad.end(), phi - 0.5 * grid.bin_rad - off);
+    const auto hi = std::lower_bound(lo, ch.angle_rad.end(), phi + 0.5 * grid.bin_rad - off);
+    return {static_cast<std::size_t>(lo - a), static_cast<std::size_t>(hi - a), phi};
+}
+
+std::optional<std::vector<double>> resample(const PulseSource& src, const AngularGrid& grid, double max_gap,
+                                            std::string& why) {
+    const Channel& ch = src.channel;
+    const std::size_t n = ch.value.size();
+    std::vector<double> out(grid.n);
+    for (std::size_t j = 0; j < grid.n; ++j) {
+        const BinRange r = bin_range(ch, grid, src.start_rad, j);
+        double sum = 0;
+        std::size_t cnt = 0;
+        for (std::size_t i = r.lo; i < r.hi; ++i)
+            if (std::isfinite(ch.value[i])) sum += ch.value[i], ++cnt;
+        if (cnt > 0) {
+            out[j] = sum / static_cast<double>(cnt);
+            continue;
+        }
+        // Empty bin: interpolate between the nearest finite samples, but only
+        // across a hole no wider than max_gap.
+        std::optional<std::size_t> left, right;
+        for (std::size_t i = r.lo; i-- > 0;) {
+            if (r.centre - ch.angle(i) > max_gap) break;
+            if (std::isfinite(ch.value[i])) {
+                left = i;
+                break;
+            }
+        }
+        for (std::size_t i = r.hi; i < n; ++i) {
+            if (ch.angle(i) - r.centre > max_gap) break;
+            if (std::isfinite(ch.value[i])) {
+                right = i;
+                break;
+            }
+        }
+        const double deg = 180.0 / 3.14159265358979323846;
+        if (!left || !right) {
+            why = fmt::format("no valid sample within {:.2f} deg of {:.2f} deg (gap, NaN or end of data)",
+                              max_gap * deg, wrap_2pi(r.centre) * deg);
+            return std::nullopt;
+        }
+        const double a0 = ch.angle(*left), a1 = ch.angle(*right);
+        if (a1 - a0 > max_gap) {
+            why = fmt::format("gap of {:.2f} deg at {:.2f} deg", (a1 - a0) * deg, wrap_2pi(r.centre) * deg);
+            return std::nullopt;
+        }
+        const double w = a1 > a0 ? (r.centre - a0) / (a1 - a0) : 0.5;
+        out[j] = ch.value[*left] * (1 - w) + ch.value[*right] * w;
+    }
+    return out;
+}
+
+} // namespace
+
+PulseAverage average_pulses(const std::vector<PulseSource>& sources, const AngularGrid& grid,
+                            double max_gap_rad) {
+    PulseAverage res;
+    std::vector<const PulseSource*> accepted;
+    for (const auto& src : sources) {
+        if (src.channel.angle_rad.size() != src.channel.value.size())
+            throw Error("average_pulses: angle and value series differ in length");
+        std::string why;
+        if (auto p = resample(src, grid, max_gap_rad, why)) {
+            res.pulses.push_back(std::move(*p));
+            res.labels.push_back(src.label);
+            accepted.push_back(&src);
+        } else {
+            res.rejected.push_back(src.label + ": " + why);
+        }
+    }
+    res.mean.assign(grid.n, std::numeric_limits<double>::quiet_NaN());
+    res.random_rms.assign(grid.n, std::numeric_limits<double>::quiet_NaN());
+    if (accepted.empty()) return res;
+    for (std::size_t j = 0; j < grid.n; ++j) {
+        double s = 0;
+        for (const auto& p : res.pulses)
+            s += p[j];
+        res.mean[j] = s / static_cast<double>(res.pulses.size());
+    }
+    std::vector<double> sum2(grid.n, 0.0);
+    std::vector<std::size_t> cnt(grid.n, 0);
+    for (std::size_t k = 0; k < accepted.size(); ++k) {
+        const Channel& ch = accepted[k]->channel;
+        for (std::size_t j = 0; j < grid.n; ++j) {
+            const BinRange r = bin_range(ch, grid, accepted[k]->start_rad, j);
+            std::size_t used = 0;
+            for (std::size_t i = r.lo; i < r.hi; ++i) {
+                if (!std::isfinite(ch.value[i])) continue;
+                const double d = ch.value[i] - interpolate_periodic(res.mean, grid, ch.angle(i));
+                sum2[j] += d * d;
+                ++used;
+            }
+            if (used == 0) { // sparse sampling: use the pulse's grid value
+                const double d = res.pulses[k][j] - res.mean[j];
+                sum2[j] += d * d;
+                ++used;
+            }
+            cnt[j] += used;
+        }
+    }
+    for (std::size_t j = 0; j < grid.n; ++j)
+        res.random_rms[j] = std::sqrt(sum2[j] / static_cast<double>(cnt[j]));
+    return res;
+}
+
+} // namespace ms::analysis

@@ -1,0 +1,289 @@
+#include "analysis/run_analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "analysis/time_delay.hpp"
+#include "common/error.hpp"
+
+namespace ms::analysis {
+namespace {
+
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Linear interpolation of y(x) on increasing x.
+double interp(const std::vector<double>& x, const std::vector<double>& y, double xq) {
+    auto it = std::lower_bound(x.begin(), x.end(), xq);
+    if (it == x.begin()) return y.front();
+    if (it == x.end()) return y.back();
+    const auto i = static_cast<std::size_t>(it - x.begin());
+    const double w = (xq - x[i - 1]) / (x[i] - x[i - 1]);
+    return y[i - 1] * (1 - w) + y[i] * w;
+}
+
+struct SensorSeries {
+    std::array<std::vector<double>, 4> normal, parallel, exact; // per face, per sample
+};
+
+SensorSeries local_series(const CsvTable& sig, const SensorInfo& s, const std::vector<double>& mill,
+                          const FaceAngles& fa, double alpha) {
+    SensorSeries out;
+    const std::size_t n = sig.rows();
+    for (Face f : kFaces) {
+        const int k = face_index(f);
+        const auto& fx = sig.col(sheet_column(s.name, f, "fx_n"));
+        const auto& fy = sig.col(sheet_column(s.name, f, "fy_n"));
+        const auto& tz = sig.col(sheet_column(s.name, f, "tz_nm"));
+        out.normal[k].resize(n);
+        out.parallel[k].resize(n);
+        out.exact[k].resize(n);
+        const double off = s.theta0_rad + fa.offset_rad(f); // eqs. 12-15
+        for (std::size_t i = 0; i < n; ++i) {
+            const LocalForce lf = to_local(face_frame(f, mill[i] + off, alpha), fx[i], fy[i]);
+            out.normal[k][i] = lf.normal_n; // NaN in fx or fy propagates: the sample is missing
+            out.parallel[k][i] = lf.parallel_n;
+            out.exact[k][i] = -tz[i]; // resisting sign, like eqs. 27-30
+        }
+    }
+    return out;
+}
+
+} // namespace
+
+void check_time_axis(const CsvTable& tab, const std::vector<double>& t, std::vector<std::string>& warnings) {
+    if (t.size() < 4) throw input_error(tab.source, 0, "", "fewer than 4 samples");
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        if (!std::isfinite(t[i]))
+            throw input_error(tab.source, tab.row_line[i], "t_s", "time is not a finite number");
+        if (i > 0 && !(t[i] > t[i - 1]))
+            throw input_error(tab.source, tab.row_line[i], "t_s", "time does not increase");
+    }
+    std::vector<double> dt(t.size() - 1);
+    for (std::size_t i = 1; i < t.size(); ++i)
+        dt[i - 1] = t[i] - t[i - 1];
+    std::vector<double> sorted = dt;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    const double med = sorted[sorted.size() / 2];
+    const auto [mn, mx] = std::minmax_element(dt.begin(), dt.end());
+    if (*mx > 1.5 * med || *mn < 0.5 * med)
+        warnings.push_back(
+            fmt::format("{}: non-uniform sampling (dt from {:.3g} s to {:.3g} s, median {:.3g} s); "
+                        "handled by binning in angle",
+                        tab.source, *mn, *mx, med));
+    for (std::size_t i = 0; i < dt.size(); ++i)
+        if (dt[i] > 5 * med) {
+            warnings.push_back(fmt::format("{}:{}: time gap of {:.3g} s; pulses across it are rejected",
+                                           tab.source, tab.row_line[i + 1], dt[i]));
+        }
+}
+
+RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
+    RunAnalysis res;
+    res.options = opt;
+    res.grid = make_grid(opt.bin_deg);
+    res.geometry = in.geometry;
+    res.angles = face_angles(in.geometry);
+    res.arms_paper = lever_arms(in.geometry, LeverArmChoice::Paper);
+    res.arms_centroid = lever_arms(in.geometry, LeverArmChoice::Centroid);
+    res.arms = opt.lever_arms == LeverArmChoice::Paper ? res.arms_paper : res.arms_centroid;
+    if (opt.discard < 0) throw Error("--discard must be >= 0");
+    const double alpha = in.geometry.front_face_angle_rad;
+    const CsvTable& sig = in.signals;
+    const auto& t = sig.col("t_s");
+    const auto& mill = sig.col("mill_angle_rad");
+    check_time_axis(sig, t, res.warnings);
+    for (std::size_t i = 0; i < mill.size(); ++i) {
+        if (!std::isfinite(mill[i]))
+            throw input_error(sig.source, sig.row_line[i], "mill_angle_rad",
+                              "drum angle is not a finite number");
+        if (i > 0 && mill[i] < mill[i - 1] - 1e-9)
+            throw input_error(sig.source, sig.row_line[i], "mill_angle_rad",
+                              "drum angle decreases; the analysis needs a drum turning counter-clockwise");
+    }
+    // Steady-state window (whole revolutions, at least 2).
+    if (!in.window_start_s)
+        throw Error(fmt::format("{}: no steady state: summary.json has no window_start_s", in.source));
+    res.window_start_s = std::max(*in.window_start_s, t.front());
+    res.window_end_s = std::min(in.window_end_s.value_or(t.back()), t.back());
+    if (*in.window_start_s < t.front() - 1e-9 || (in.window_end_s && *in.window_end_s > t.back() + 1e-9))
+        res.warnings.push_back(
+            "steady-state window extends beyond the signals; clipped to the recorded samples");
+    const double a_start = interp(t, mill, res.window_start_s), a_end = interp(t, mill, res.window_end_s);
+    res.revolutions = (a_end - a_start) / kTwoPi;
+    if (!(res.window_end_s > res.window_start_s) || res.revolutions < 2 - 1e-6)
+        throw Error(fmt::format(
+            "{}: no steady state: the window [{}, {}] s holds {:.3f} revolutions, at least 2 needed",
+            in.source, res.window_start_s, res.window_end_s, res.revolutions));
+    res.omega_rad_s = (a_end - a_start) / (res.window_end_s - res.window_start_s);
+    if (std::abs(res.omega_rad_s - in.omega_rad_s) > 0.01 * std::abs(in.omega_rad_s))
+        res.warnings.push_back(
+            fmt::format("mean omega in the window {:.5g} rad/s differs from summary omega_rad_s "
+                        "{:.5g} rad/s by more than 1 %",
+                        res.omega_rad_s, in.omega_rad_s));
+    const double window_revs = std::round(res.revolutions);
+    if (std::abs(res.revolutions - window_revs) > 0.02)
+        res.warnings.push_back(
+            fmt::format("the window holds {:.3f} revolutions, not a whole number; the mean torques "
+                        "carry a partial-revolution bias",
+                        res.revolutions));
+
+    // Local forces of every sensor (eqs. 12-23).
+    std::vector<SensorSeries> series;
+    for (const auto& s : in.sensors) {
+        series.push_back(local_series(sig, s, mill, res.angles, alpha));
+        res.sensor_names.push_back(s.name);
+    }
+    // Pulse separation: the front face passes theta_ref (eq. 14 angle).
+    const double theta_ref = opt.theta_ref_deg / kDeg;
+    std::vector<std::vector<std::pair<double, int>>> starts(
+        in.sensors.size()); // FF start angle, pulse number
+    for (std::size_t k = 0; k < in.sensors.size(); ++k) {
+        const double off_ff = in.sensors[k].theta0_rad + res.angles.epsilon_rad;
+        const double f0 = a_start + off_ff, f1 = a_end + off_ff;
+        auto m = static_cast<long>(std::ceil((f0 - theta_ref) / kTwoPi - 1e-12));
+        int number = 0;
+        for (; theta_ref + kTwoPi * static_cast<double>(m + 1) <= f1 + 1e-9; ++m) {
+            ++number;
+            if (number <= opt.discard) continue;
+            starts[k].push_back({theta_ref + kTwoPi * static_cast<double>(m), number});
+        }
+        res.pulses_per_sensor.push_back(static_cast<int>(starts[k].size()));
+        if (starts[k].empty())
+            res.warnings.push_back(
+                fmt::format("sensor {}: no complete pulse in the window after discarding {}",
+                            in.sensors[k].name, opt.discard));
+    }
+    // Average pulses, pooled over sensors (§4.2).
+    const std::span<const double> mill_span(mill);
+    const double max_gap = default_max_gap_rad(mill_span, res.grid);
+    for (Face f : kFaces) {
+        const int fi = face_index(f);
+        auto pool = [&](auto member) {
+            std::vector<PulseSource> src;
+            for (std::size_t k = 0; k < in.sensors.size(); ++k) {
+                const double off = in.sensors[k].theta0_rad + res.angles.offset_rad(f);
+                const double shift = res.angles.offset_rad(f) - res.angles.epsilon_rad;
+                for (auto [s0, num] : starts[k])
+                    src.push_back({Channel{mill_span, std::span<const double>((series[k].*member)[fi]), off},
+                                   s0 + shift, fmt::format("{}_p{}", in.sensors[k].name, num)});
+            }
+            return average_pulses(src, res.grid, max_gap);
+        };
+        FaceResult& fr = res.faces[fi];
+        fr.normal = pool(&SensorSeries::normal);
+        fr.parallel = pool(&SensorSeries::parallel);
+        fr.exact_torque = pool(&SensorSeries::exact);
+        for (const auto* pa : {&fr.normal, &fr.parallel, &fr.exact_torque})
+            for (const auto& r : pa->rejected)
+                res.warnings.push_back(fmt::format("face {}: pulse {}", face_name(f), r));
+        if (fr.normal.pulses.empty() || fr.parallel.pulses.empty() || fr.exact_torque.pulses.empty())
+            throw Error(fmt::format(
+                "{}: no usable pulse for face {} (see the rejected-pulse reasons above: {})", in.source,
+                face_name(f), fr.normal.rejected.empty() ? "none recorded" : fr.normal.rejected.front()));
+        fr.torque_profile_nm.resize(res.grid.n);
+        for (std::size_t j = 0; j < res.grid.n; ++j)
+            fr.torque_profile_nm[j] =
+                paper_face_torque_nm(f, {fr.normal.mean[j], fr.parallel.mean[j]}, alpha, res.arms);
+    }
+    res.n_pulses = static_cast<int>(res.faces[face_index(Face::FF)].normal.pulses.size());
+
+    // Window samples, time delay to all lifters (eqs. 24-25, 31) and means.
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (t[i] >= res.window_start_s - 1e-12 && t[i] <= res.window_end_s + 1e-12) idx.push_back(i);
+    if (idx.size() < 4)
+        throw Error(fmt::format("{}: fewer than 4 samples in the steady-state window", in.source));
+    for (auto i : idx)
+        res.t_s.push_back(t[i]), res.mill_angle_rad.push_back(mill[i]);
+    std::vector<int> lifters;
+    for (const auto& s : in.sensors)
+        lifters.push_back(s.lifter);
+    std::sort(lifters.begin(), lifters.end());
+    res.all_lifters = static_cast<int>(in.sensors.size()) == in.geometry.n_lifters &&
+                      std::adjacent_find(lifters.begin(), lifters.end()) == lifters.end() &&
+                      lifters.front() >= 0;
+    const int nl = in.geometry.n_lifters;
+    double sum_t = 0, sum_exact = 0, sum_direct = 0, sum_direct_exact = 0, sum_paper = 0, sum_centroid = 0;
+    for (Face f : kFaces) {
+        FaceResult& fr = res.faces[face_index(f)];
+        std::vector<double> ref(idx.size());
+        for (std::size_t k = 0; k < idx.size(); ++k)
+            ref[k] = res.mill_angle_rad[k] + in.sensors[0].theta0_rad + res.angles.offset_rad(f);
+        fr.torque_nm = delayed_sum_series(fr.torque_profile_nm, res.grid, nl, ref);
+        fr.exact_torque_nm = delayed_sum_series(fr.exact_torque.mean, res.grid, nl, ref);
+        fr.mean_torque_nm = time_weighted_mean(res.t_s, fr.torque_nm);
+        fr.mean_exact_torque_nm = time_weighted_mean(res.t_s, fr.exact_torque_nm);
+        sum_t += fr.mean_torque_nm;
+        sum_exact += fr.mean_exact_torque_nm;
+        // Eqs. 27-30 are linear in the arm, so the other arm choice is a rescale.
+        sum_paper += fr.mean_torque_nm * res.arms_paper.of(f) / res.arms.of(f);
+        sum_centroid += fr.mean_torque_nm * res.arms_centroid.of(f) / res.arms.of(f);
+        if (res.all_lifters) {
+            fr.direct_torque_nm.assign(idx.size(), 0.0);
+            fr.direct_exact_torque_nm.assign(idx.size(), 0.0);
+            for (std::size_t s = 0; s < series.size(); ++s)
+                for (std::size_t k = 0; k < idx.size(); ++k) {
+                    const std::size_t i = idx[k];
+                    const int fi = face_index(f);
+                    fr.direct_torque_nm[k] += paper_face_torque_nm(
+                        f, {series[s].normal[fi][i], series[s].parallel[fi][i]}, alpha, res.arms);
+                    fr.direct_exact_torque_nm[k] += series[s].exact[fi][i];
+                }
+            fr.mean_direct_torque_nm = time_weighted_mean(res.t_s, fr.direct_torque_nm);
+            fr.mean_direct_exact_torque_nm = time_weighted_mean(res.t_s, fr.direct_exact_torque_nm);
+            sum_direct += fr.mean_direct_torque_nm;
+            sum_direct_exact += fr.mean_direct_exact_torque_nm;
+        }
+    }
+    res.p_forces_w = sum_t * res.omega_rad_s; // eq. 32
+    res.p_forces_exact_w = sum_exact * res.omega_rad_s;
+    res.p_forces_paper_w = sum_paper * res.omega_rad_s;
+    res.p_forces_centroid_w = sum_centroid * res.omega_rad_s;
+    res.p_direct_w = res.all_lifters ? sum_direct * res.omega_rad_s : kNaN;
+    res.p_direct_exact_w = res.all_lifters ? sum_direct_exact * res.omega_rad_s : kNaN;
+
+    // Ring power from the signals, as a cross-check of summary.json.
+    res.p_ring_from_signals_w = kNaN;
+    if (sig.has("ring_tz_nm")) {
+        const auto& ring = sig.col("ring_tz_nm");
+        const auto& om = sig.col("omega_rad_s");
+        std::vector<double> p(idx.size());
+        for (std::size_t k = 0; k < idx.size(); ++k) {
+            res.ring_torque_nm.push_back(-ring[idx[k]]);
+            p[k] = -ring[idx[k]] * om[idx[k]];
+        }
+        res.p_ring_from_signals_w = time_weighted_mean(res.t_s, p);
+    }
+    if (in.p_dem_ring_w) {
+        res.p_dem_ring_w = *in.p_dem_ring_w;
+    } else if (std::isfinite(res.p_ring_from_signals_w)) {
+        res.p_dem_ring_w = res.p_ring_from_signals_w;
+        res.warnings.push_back(
+            "summary.json has no p_dem_ring_w; using the ring power from ring_tz_nm in signals.csv");
+    } else {
+        res.p_dem_ring_w = kNaN;
+        res.warnings.push_back(
+            "no P_DEM,Ring available (summary.json or ring_tz_nm); diff_forces_dem_pct is null");
+    }
+    auto diff = [&](double p) {
+        return std::isfinite(res.p_dem_ring_w) && res.p_dem_ring_w != 0
+                   ? 100.0 * std::abs(p - res.p_dem_ring_w) / std::abs(res.p_dem_ring_w)
+                   : kNaN; // eq. 33
+    };
+    res.diff_forces_dem_pct = diff(res.p_forces_w);
+    res.diff_forces_exact_dem_pct = diff(res.p_forces_exact_w);
+
+    if (in.front_view) {
+        res.load_shape = load_shape_from_front_view(*in.front_view, 0.5 * in.geometry.diameter_m,
+                                                    in.geometry.lifter_height_m, res.omega_rad_s);
+        for (const auto& w : res.load_shape.warnings)
+            res.warnings.push_back(w);
+    } else {
+        res.warnings.push_back("no front_view.csv: load-shape angles (toe, shoulder, impact) not computed");
+    }
+    return res;
+}
+
+} // namespace ms::analysis

@@ -1,0 +1,82 @@
+#include "analysis/run_input.hpp"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+
+namespace ms::analysis {
+namespace {
+
+using nlohmann::json;
+
+double number(const json& j, const std::string& key, const std::string& file) {
+    if (!j.contains(key)) throw input_error(file, 0, key, "required key is missing");
+    if (!j[key].is_number()) throw input_error(file, 0, key, "must be a number");
+    const double v = j[key].get<double>();
+    if (!std::isfinite(v)) throw input_error(file, 0, key, "must be finite");
+    return v;
+}
+
+std::optional<double> optional_number(const json& j, const std::string& key, const std::string& file) {
+    if (!j.contains(key) || j[key].is_null()) return std::nullopt;
+    return number(j, key, file);
+}
+
+} // namespace
+
+std::string sheet_column(const std::string& sensor, Face f, const std::string& quantity) {
+    return sensor + "_" + face_name(f) + "_" + quantity;
+}
+
+RunInput load_run(const std::filesystem::path& run_dir) {
+    RunInput in;
+    in.source = run_dir.string();
+    if (!std::filesystem::is_directory(run_dir))
+        throw Error(fmt::format("{}: run folder does not exist", in.source));
+    const auto summary_path = run_dir / "summary.json";
+    const std::string sfile = summary_path.string();
+    json s;
+    try {
+        s = json::parse(read_text(summary_path));
+    } catch (const json::parse_error& e) {
+        throw input_error(sfile, 0, "", fmt::format("invalid JSON: {}", e.what()));
+    }
+    in.omega_rad_s = number(s, "omega_rad_s", sfile);
+    in.speed_frac = optional_number(s, "speed_frac", sfile).value_or(0.0);
+    in.fill_frac = optional_number(s, "fill_frac", sfile).value_or(0.0);
+    in.p_dem_ring_w = optional_number(s, "p_dem_ring_w", sfile);
+    in.p_dem_mill_w = optional_number(s, "p_dem_mill_w", sfile);
+    in.window_start_s = optional_number(s, "window_start_s", sfile);
+    in.window_end_s = optional_number(s, "window_end_s", sfile);
+    if (!s.contains("geometry") || !s["geometry"].is_object())
+        throw input_error(sfile, 0, "geometry", "required object is missing");
+    const json& g = s["geometry"];
+    const std::string gfile = sfile + " (geometry)";
+    in.geometry.diameter_m = number(g, "diameter_m", gfile);
+    in.geometry.n_lifters = static_cast<int>(std::lround(number(g, "n_lifters", gfile)));
+    in.geometry.lifter_height_m = number(g, "lifter_height_m", gfile);
+    in.geometry.base_width_m = number(g, "lifter_base_width_m", gfile);
+    in.geometry.front_face_angle_rad =
+        number(g, "front_face_angle_deg", gfile) * 3.14159265358979323846 / 180.0;
+    (void)face_angles(in.geometry); // validates
+    if (!s.contains("sensors") || !s["sensors"].is_array() || s["sensors"].empty())
+        throw input_error(sfile, 0, "sensors", "required non-empty array is missing");
+    for (const auto& js : s["sensors"]) {
+        SensorInfo si;
+        if (!js.contains("name") || !js["name"].is_string())
+            throw input_error(sfile, 0, "sensors[].name", "each sensor needs a string name");
+        si.name = js["name"].get<std::string>();
+        si.lifter = static_cast<int>(std::lround(optional_number(js, "lifter", sfile).value_or(-1)));
+        si.theta0_rad =
+            number(js, "theta0_deg", sfile + " (sensor " + si.name + ")") * 3.14159265358979323846 / 180.0;
+        in.sensors.push_back(si);
+    }
+    in.signals = read_csv(run_dir / "signals.csv");
+    if (std::filesystem::exists(run_dir / "front_view.csv"))
+        in.front_view = read_csv(run_dir / "front_view.csv");
+    return in;
+}
+
+} // namespace ms::analysis

@@ -1,0 +1,39 @@
+#pragma once
+// A simulation run folder as the analysis sees it: signals.csv, summary.json
+// and optionally front_view.csv (contract in docs/analysis.md, "Input").
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/csv_table.hpp"
+#include "analysis/face_geometry.hpp"
+
+namespace ms::analysis {
+
+struct SensorInfo {
+    std::string name;      // column prefix, e.g. "vs1"
+    int lifter = 0;        // lifter index in the ring
+    double theta0_rad = 0; // back-face angle at mill angle 0
+};
+
+struct RunInput {
+    std::string source; // run folder, for messages
+    double omega_rad_s = 0;
+    double speed_frac = 0, fill_frac = 0;
+    std::optional<double> p_dem_ring_w, p_dem_mill_w;
+    std::optional<double> window_start_s, window_end_s;
+    LifterGeometry geometry;
+    std::vector<SensorInfo> sensors;
+    CsvTable signals;
+    std::optional<CsvTable> front_view;
+};
+
+/// Reads RUN_DIR/summary.json, RUN_DIR/signals.csv and, if present,
+/// RUN_DIR/front_view.csv; ms::Error naming the file and key on bad input.
+RunInput load_run(const std::filesystem::path& run_dir);
+
+/// Column name of one sheet quantity, e.g. sheet_column("vs1", Face::FF, "fx_n") -> "vs1_FF_fx_n".
+std::string sheet_column(const std::string& sensor, Face f, const std::string& quantity);
+
+} // namespace ms::analysis

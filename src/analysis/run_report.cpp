@@ -1,0 +1,171 @@
+// Output tables and analysis.json of `millsense analyze`.
+#include <cmath>
+
+#include "analysis/csv_table.hpp"
+#include "analysis/run_analysis.hpp"
+#include "common/error.hpp"
+
+namespace ms::analysis {
+namespace {
+
+using nlohmann::json;
+
+json num(double v) {
+    return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+std::string lower(std::string s) {
+    for (auto& c : s)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+void write_face_table(const std::filesystem::path& path, const RunAnalysis& r, bool rms) {
+    const std::vector<double> theta = r.grid.centres_deg();
+    std::vector<std::string> head{"theta_deg"};
+    std::vector<const std::vector<double>*> cols{&theta};
+    for (Face f : kFaces) {
+        const FaceResult& fr = r.faces[face_index(f)];
+        head.push_back(std::string("FN_") + face_name(f));
+        cols.push_back(rms ? &fr.normal.random_rms : &fr.normal.mean);
+        head.push_back(std::string("FP_") + face_name(f));
+        cols.push_back(rms ? &fr.parallel.random_rms : &fr.parallel.mean);
+    }
+    write_text_atomic(path, format_csv(head, cols));
+}
+
+} // namespace
+
+json RunAnalysis::to_json() const {
+    json j;
+    j["p_forces_w"] = num(p_forces_w);
+    j["p_dem_ring_w"] = num(p_dem_ring_w);
+    j["diff_forces_dem_pct"] = num(diff_forces_dem_pct);
+    j["p_forces_exact_w"] = num(p_forces_exact_w);
+    j["diff_forces_exact_dem_pct"] = num(diff_forces_exact_dem_pct);
+    j["p_ring_from_signals_w"] = num(p_ring_from_signals_w);
+    double total = 0, total_exact = 0;
+    for (Face f : kFaces) {
+        const FaceResult& fr = faces[face_index(f)];
+        const std::string key = "t_" + lower(face_name(f));
+        j[key + "_nm"] = num(fr.mean_torque_nm);
+        j[key + "_exact_nm"] = num(fr.mean_exact_torque_nm);
+        total += fr.mean_torque_nm;
+        total_exact += fr.mean_exact_torque_nm;
+        if (all_lifters) {
+            j[key + "_direct_nm"] = num(fr.mean_direct_torque_nm);
+            j[key + "_direct_exact_nm"] = num(fr.mean_direct_exact_torque_nm);
+        }
+    }
+    j["t_total_nm"] = num(total);
+    j["t_total_exact_nm"] = num(total_exact);
+    j["lever_arm_error_pct"] =
+        num(total_exact != 0 ? 100.0 * (total - total_exact) / std::abs(total_exact) : NAN);
+    j["all_lifters_recorded"] = all_lifters;
+    if (all_lifters) {
+        j["p_direct_w"] = num(p_direct_w);
+        j["p_direct_exact_w"] = num(p_direct_exact_w);
+    }
+    j["lever_arms"] = options.lever_arms == LeverArmChoice::Paper ? "paper" : "centroid";
+    auto arms_json = [](const LeverArms& a) {
+        return json{{"ff_m", a.ff_m}, {"al_m", a.al_m}, {"bf_m", a.bf_m}, {"tf_m", a.tf_m}};
+    };
+    j["lever_arms_m"] = arms_json(arms);
+    j["p_forces_paper_arms_w"] = num(p_forces_paper_w);
+    j["p_forces_centroid_arms_w"] = num(p_forces_centroid_w);
+    const double deg = 180.0 / 3.14159265358979323846;
+    j["face_angles_deg"] = {{"gamma", angles.gamma_rad * deg},
+                            {"epsilon", angles.epsilon_rad * deg},
+                            {"beta", angles.beta_rad * deg},
+                            {"xi", angles.xi_rad * deg}};
+    j["n_pulses"] = n_pulses;
+    json per = json::object();
+    for (std::size_t k = 0; k < sensor_names.size(); ++k)
+        per[sensor_names[k]] = pulses_per_sensor[k];
+    j["n_pulses_per_sensor"] = per;
+    j["theta_ref_deg"] = options.theta_ref_deg;
+    j["bin_deg"] = options.bin_deg;
+    j["discard"] = options.discard;
+    j["omega_rad_s"] = omega_rad_s;
+    j["window_start_s"] = window_start_s;
+    j["window_end_s"] = window_end_s;
+    j["revolutions"] = revolutions;
+    j["toe_deg"] = load_shape.computed ? json(load_shape.toe_deg) : json(nullptr);
+    j["shoulder_deg"] = load_shape.computed ? json(load_shape.shoulder_deg) : json(nullptr);
+    j["impact_deg"] = load_shape.computed ? json(load_shape.impact_deg) : json(nullptr);
+    if (load_shape.computed)
+        j["load_shape"] = {{"dense_occupancy_threshold", load_shape.dense_threshold},
+                           {"band_inner_m", load_shape.band_inner_m},
+                           {"band_outer_m", load_shape.band_outer_m},
+                           {"bin_deg", load_shape.bin_deg},
+                           {"impact_is_toe", load_shape.impact_is_toe}};
+    j["warnings"] = warnings;
+    return j;
+}
+
+void write_run_analysis(const std::filesystem::path& run_dir, const RunAnalysis& r) {
+    const auto out = run_dir / "analysis";
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec) throw Error(fmt::format("{}: cannot create folder: {}", out.string(), ec.message()));
+    write_face_table(out / "average_forces.csv", r, false);
+    write_face_table(out / "random_rms.csv", r, true);
+    {
+        const std::vector<double> theta = r.grid.centres_deg();
+        std::vector<std::string> head{"theta_deg"};
+        std::vector<const std::vector<double>*> cols{&theta};
+        for (Face f : kFaces) {
+            head.push_back(std::string("TZ_") + face_name(f));
+            cols.push_back(&r.faces[face_index(f)].exact_torque.mean);
+            head.push_back(std::string("T1_") + face_name(f));
+            cols.push_back(&r.faces[face_index(f)].torque_profile_nm);
+        }
+        write_text_atomic(out / "average_torques.csv", format_csv(head, cols));
+    }
+    {
+        std::vector<std::string> head{"t_s", "mill_angle_rad"};
+        std::vector<const std::vector<double>*> cols{&r.t_s, &r.mill_angle_rad};
+        std::vector<double> total(r.t_s.size(), 0.0), total_exact(r.t_s.size(), 0.0);
+        for (Face f : kFaces) {
+            const FaceResult& fr = r.faces[face_index(f)];
+            for (std::size_t k = 0; k < total.size(); ++k)
+                total[k] += fr.torque_nm[k], total_exact[k] += fr.exact_torque_nm[k];
+        }
+        for (Face f : kFaces)
+            head.push_back(std::string("T_") + face_name(f)),
+                cols.push_back(&r.faces[face_index(f)].torque_nm);
+        head.push_back("T_total");
+        cols.push_back(&total);
+        for (Face f : kFaces)
+            head.push_back(std::string("T_") + face_name(f) + "_exact"),
+                cols.push_back(&r.faces[face_index(f)].exact_torque_nm);
+        head.push_back("T_total_exact");
+        cols.push_back(&total_exact);
+        if (r.all_lifters)
+            for (Face f : kFaces) {
+                head.push_back(std::string("T_") + face_name(f) + "_direct");
+                cols.push_back(&r.faces[face_index(f)].direct_torque_nm);
+                head.push_back(std::string("T_") + face_name(f) + "_direct_exact");
+                cols.push_back(&r.faces[face_index(f)].direct_exact_torque_nm);
+            }
+        if (r.ring_torque_nm.size() == r.t_s.size())
+            head.push_back("T_ring"), cols.push_back(&r.ring_torque_nm);
+        write_text_atomic(out / "torques.csv", format_csv(head, cols));
+    }
+    if (r.options.write_pulses) {
+        const std::vector<double> theta = r.grid.centres_deg();
+        for (Face f : kFaces) {
+            const FaceResult& fr = r.faces[face_index(f)];
+            std::vector<std::string> head{"theta_deg"};
+            std::vector<const std::vector<double>*> cols{&theta};
+            for (std::size_t p = 0; p < fr.normal.pulses.size(); ++p)
+                head.push_back("FN_" + fr.normal.labels[p]), cols.push_back(&fr.normal.pulses[p]);
+            for (std::size_t p = 0; p < fr.parallel.pulses.size(); ++p)
+                head.push_back("FP_" + fr.parallel.labels[p]), cols.push_back(&fr.parallel.pulses[p]);
+            write_text_atomic(out / (std::string("pulses_") + face_name(f) + ".csv"), format_csv(head, cols));
+        }
+    }
+    write_text_atomic(out / "analysis.json", r.to_json().dump(2) + "\n");
+}
+
+} // namespace ms::analysis
