@@ -1,0 +1,206 @@
+// The mill tables of a case file and the checks that span tables.
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "common/error.hpp"
+#include "io/case_internal.hpp"
+
+namespace ms::io {
+
+void add_table2_materials(CaseSpec& c) {
+    // Densities of steel, PA6 (technyl) and PMMA (acrylic). The paper gives no
+    // moduli; 1e8 Pa is the reduced stiffness DEM mill studies use (see
+    // docs/case-format.md); Poisson ratios are handbook values.
+    c.materials = {{"steel", 7800, 1e8, 0.30}, {"technyl", 1140, 1e8, 0.39}, {"acrylic", 1190, 1e8, 0.37}};
+    auto pair = [](const char* a, const char* b, double e, double ms, double mk) {
+        InteractionSpec in;
+        in.material_a = a;
+        in.material_b = b;
+        in.values = dem::Interaction{e, ms, mk, 0.01, true};
+        return in;
+    };
+    c.interactions = {pair("steel", "steel", 0.91, 0.43, 0.36), pair("steel", "acrylic", 0.44, 0.42, 0.38),
+                      pair("steel", "technyl", 0.69, 0.23, 0.22)};
+}
+
+namespace {
+
+void positive(const TomlReader& r, std::string_view key, double v) {
+    if (!(v > 0)) r.fail(key, fmt::format("must be > 0, got {}", v));
+}
+void non_negative(const TomlReader& r, std::string_view key, double v) {
+    if (v < 0) r.fail(key, fmt::format("must be >= 0, got {}", v));
+}
+
+const dem::Material* find_material(const CaseSpec& c, const std::string& name) {
+    for (const auto& m : c.materials)
+        if (m.name == name) return &m;
+    return nullptr;
+}
+
+std::string mill_material(const CaseSpec& c, const TomlReader& r, const char* key,
+                          const std::string& fallback) {
+    const std::string name = r.string(key, fallback);
+    if (!find_material(c, name)) {
+        std::vector<std::string> names;
+        for (const auto& m : c.materials)
+            names.push_back(m.name);
+        std::string msg = "unknown material '" + name + "'";
+        if (auto s = closest_match(name, names); !s.empty())
+            msg += "; did you mean '" + s + "'?";
+        else
+            msg += " (define it in [[materials]])";
+        r.fail(key, msg);
+    }
+    return name;
+}
+
+} // namespace
+
+MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& resolve_path) {
+    MillCaseSpec m;
+    {
+        const TomlReader r = table("mill");
+        mill::MillGeometrySpec& g = m.geometry;
+        g.diameter_m = r.number("diameter_m", g.diameter_m);
+        positive(r, "diameter_m", g.diameter_m);
+        g.length_m = r.number("length_m", g.length_m);
+        positive(r, "length_m", g.length_m);
+        g.n_lifters = r.integer("n_lifters", g.n_lifters);
+        non_negative(r, "n_lifters", g.n_lifters);
+        g.liner_segments = r.integer("liner_segments", g.liner_segments);
+        positive(r, "liner_segments", g.liner_segments);
+        g.first_lifter_back_face_deg = r.number("first_lifter_back_face_deg", g.first_lifter_back_face_deg);
+        g.user_stl = r.strings("user_stl", {});
+        for (auto& p : g.user_stl) {
+            p = resolve_path(p);
+            if (!std::filesystem::is_regular_file(p)) r.fail("user_stl", "STL file not found: " + p);
+        }
+        m.ball_material = mill_material(c, r, "ball_material", m.ball_material);
+        m.ring_material = mill_material(c, r, "ring_material", m.ring_material);
+        m.cover_material = mill_material(c, r, "cover_material", m.cover_material);
+
+        const toml::table* lt = r.table().get_as<toml::table>("lifter");
+        static const toml::table empty;
+        const TomlReader lr(lt ? *lt : empty, r.file(), "mill.lifter");
+        mill::LifterProfile& l = g.lifter;
+        l.height_m = lr.number("height_m", l.height_m);
+        positive(lr, "height_m", l.height_m);
+        if (l.height_m >= 0.5 * g.diameter_m) lr.fail("height_m", "must be smaller than the mill radius");
+        l.base_width_m = lr.number("base_width_m", l.base_width_m);
+        positive(lr, "base_width_m", l.base_width_m);
+        l.front_face_angle_deg = lr.number("front_face_angle_deg", l.front_face_angle_deg);
+        if (!(l.front_face_angle_deg > 0 && l.front_face_angle_deg < 90))
+            lr.fail("front_face_angle_deg",
+                    fmt::format("must be in (0, 90), got {}", l.front_face_angle_deg));
+    }
+    {
+        const TomlReader r = table("operating");
+        mill::OperatingSpec& o = m.operating;
+        o.speed_frac = r.number("speed_frac", o.speed_frac);
+        positive(r, "speed_frac", o.speed_frac);
+        o.fill_frac = r.number("fill_frac", o.fill_frac);
+        if (!(o.fill_frac > 0 && o.fill_frac < 1))
+            r.fail("fill_frac", fmt::format("must be in (0, 1), got {}", o.fill_frac));
+        o.internal_volume_m3 = r.number("internal_volume_m3", o.internal_volume_m3);
+        positive(r, "internal_volume_m3", o.internal_volume_m3);
+        o.table_fill = r.numbers("table_fill", o.table_fill);
+        o.table_mass_kg = r.numbers("table_mass_kg", o.table_mass_kg);
+        if (o.table_fill.empty()) r.fail("table_fill", "must not be empty");
+        if (o.table_fill.size() != o.table_mass_kg.size())
+            r.fail("table_mass_kg", fmt::format("has {} values but table_fill has {}", o.table_mass_kg.size(),
+                                                o.table_fill.size()));
+        for (std::size_t i = 0; i < o.table_fill.size(); ++i) {
+            if (i > 0 && !(o.table_fill[i] > o.table_fill[i - 1])) r.fail("table_fill", "must be increasing");
+            if (!(o.table_mass_kg[i] > 0)) r.fail("table_mass_kg", "masses must be > 0");
+        }
+        if (o.fill_frac < o.table_fill.front() - 1e-12 || o.fill_frac > o.table_fill.back() + 1e-12)
+            r.fail("fill_frac", fmt::format("{} is outside the load-mass table [{}, {}]; extend "
+                                            "operating.table_fill and operating.table_mass_kg",
+                                            o.fill_frac, o.table_fill.front(), o.table_fill.back()));
+        o.ball_diameter_m = r.number("ball_diameter_m", o.ball_diameter_m);
+        positive(r, "ball_diameter_m", o.ball_diameter_m);
+        const double material_density = find_material(c, m.ball_material)->density_kg_m3;
+        o.ball_density_kg_m3 = r.number("ball_density_kg_m3", material_density);
+        if (o.ball_density_kg_m3 != material_density)
+            r.fail("ball_density_kg_m3",
+                   fmt::format("{} differs from the density of ball material '{}' ({}); "
+                               "set it in [[materials]] only",
+                               o.ball_density_kg_m3, m.ball_material, material_density));
+        o.mass_scale = r.number("mass_scale", o.mass_scale);
+        if (!(o.mass_scale > 0 && o.mass_scale <= 1))
+            r.fail("mass_scale", fmt::format("must be in (0, 1], got {}", o.mass_scale));
+    }
+    {
+        const TomlReader r = table("sensors");
+        mill::SensorSpec& s = m.sensors;
+        s.theta0_deg = r.numbers("theta0_deg", s.theta0_deg);
+        s.all_lifters = r.boolean("all_lifters", s.all_lifters);
+        s.sample_rate_hz = r.number("sample_rate_hz", s.sample_rate_hz);
+        positive(r, "sample_rate_hz", s.sample_rate_hz);
+    }
+    {
+        const TomlReader r = table("schedule");
+        mill::ScheduleSpec& s = m.schedule;
+        s.settle_s = r.number("settle_s", s.settle_s);
+        non_negative(r, "settle_s", s.settle_s);
+        s.ramp_s = r.number("ramp_s", s.ramp_s);
+        non_negative(r, "ramp_s", s.ramp_s);
+        s.steady_start_s = r.number("steady_start_s", s.steady_start_s);
+        non_negative(r, "steady_start_s", s.steady_start_s);
+        s.revolutions = r.integer("revolutions", s.revolutions);
+        positive(r, "revolutions", s.revolutions);
+        s.seed = r.integer("seed", s.seed);
+    }
+    return m;
+}
+
+void check_case_references(CaseSpec& c, const std::string& file) {
+    // Particles touch particles of every particle material and every wall.
+    std::set<std::string> particle_mats, wall_mats;
+    std::map<std::string, std::string> wall_of_material;
+    for (const auto& p : c.particles)
+        particle_mats.insert(p.material);
+    for (const auto& b : c.blocks)
+        particle_mats.insert(b.material);
+    for (const auto& w : c.walls) {
+        wall_mats.insert(w.material);
+        wall_of_material.emplace(w.material, "wall '" + w.name + "'");
+    }
+    if (c.mill) {
+        particle_mats.insert(c.mill->ball_material);
+        wall_mats.insert(c.mill->ring_material);
+        wall_mats.insert(c.mill->cover_material);
+        wall_of_material.emplace(c.mill->ring_material, "the mill ring");
+        wall_of_material.emplace(c.mill->cover_material, "the mill covers");
+    }
+    auto has_pair = [&](const std::string& a, const std::string& b) {
+        return std::any_of(c.interactions.begin(), c.interactions.end(), [&](const InteractionSpec& in) {
+            return (in.material_a == a && in.material_b == b) || (in.material_a == b && in.material_b == a);
+        });
+    };
+    auto missing = [&](const std::string& a, const std::string& b, const std::string& why) {
+        throw input_error(
+            file, 0, "interactions",
+            fmt::format("no [[interactions]] entry for materials [\"{}\", \"{}\"] ({}); add one with "
+                        "restitution, mu_static, mu_dynamic",
+                        a, b, why));
+    };
+    for (auto a = particle_mats.begin(); a != particle_mats.end(); ++a) {
+        for (auto b = a; b != particle_mats.end(); ++b)
+            if (!has_pair(*a, *b)) missing(*a, *b, "particles of both materials can touch");
+        for (const auto& w : wall_mats)
+            if (!has_pair(*a, w)) missing(*a, w, "'" + *a + "' particles can touch " + wall_of_material[w]);
+    }
+    bool any_rolling = false;
+    for (const auto& in : c.interactions)
+        any_rolling |= in.values.mu_rolling > 0;
+    if (any_rolling && c.simulation.rolling_model == dem::RollingModel::None)
+        c.warnings.push_back("mu_rolling is set in [[interactions]] but simulation.rolling_model = \"none\": "
+                             "rolling resistance is off");
+    if (particle_mats.empty() && !c.mill) c.warnings.push_back("the case has no particles");
+}
+
+} // namespace ms::io

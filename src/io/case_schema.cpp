@@ -1,0 +1,160 @@
+#include "io/case_schema.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "io/toml_reader.hpp"
+
+namespace ms::io {
+
+const std::vector<TableSchema>& case_schema() {
+    static const std::vector<TableSchema> schema = {
+        {"simulation",
+         false,
+         {"end_time_s", "normal_model", "rolling_model", "dt_s", "rayleigh_fraction", "gravity_m_s2",
+          "threads", "skin_fraction", "expected_impact_speed_m_s", "sort_every_rebuilds",
+          "linear_stiffness_scale_pa", "tangential_stiffness_ratio", "rolling_damping_ratio", "hertz_damping",
+          "torque_axis_point_m", "torque_axis_dir"}},
+        {"materials", true, {"name", "density_kg_m3", "youngs_modulus_pa", "poisson_ratio"}},
+        {"interactions", true, {"materials", "restitution", "mu_static", "mu_dynamic", "mu_rolling"}},
+        {"particles", true, {"position_m", "velocity_m_s", "angular_velocity_rad_s", "radius_m", "material"}},
+        {"blocks",
+         true,
+         {"material", "radius_m", "radius_min_m", "radius_max_m", "min_corner_m", "max_corner_m",
+          "arrangement", "count", "spacing_m", "velocity_m_s", "seed"}},
+        {"walls", true, {"name", "type", "material", "point_m", "normal", "file", "scale", "group"}},
+        {"walls.rotation", false, {"axis_point_m", "axis_dir", "omega_rad_s", "ramp_start_s", "ramp_end_s"}},
+        {"output",
+         false,
+         {"particles_csv_interval_s", "vtk_interval_s", "groups_csv_interval_s", "checkpoint_interval_s",
+          "checkpoint_interval_wall_s", "vtk_particles", "vtk_meshes"}},
+        {"mill",
+         false,
+         {"diameter_m", "length_m", "n_lifters", "liner_segments", "first_lifter_back_face_deg", "user_stl",
+          "ball_material", "ring_material", "cover_material"}},
+        {"mill.lifter", false, {"height_m", "base_width_m", "front_face_angle_deg"}},
+        {"operating",
+         false,
+         {"speed_frac", "fill_frac", "internal_volume_m3", "table_fill", "table_mass_kg", "ball_diameter_m",
+          "ball_density_kg_m3", "mass_scale"}},
+        {"sensors", false, {"theta0_deg", "all_lifters", "sample_rate_hz"}},
+        {"schedule", false, {"settle_s", "ramp_s", "steady_start_s", "revolutions", "seed"}},
+    };
+    return schema;
+}
+
+namespace {
+
+const TableSchema* find_schema(const std::string& path) {
+    for (const auto& t : case_schema())
+        if (t.path == path) return &t;
+    return nullptr;
+}
+
+/// Direct sub-tables of a schema path ("walls" -> {"rotation"}).
+std::vector<std::string> child_tables(const std::string& path) {
+    std::vector<std::string> out;
+    const std::string pre = path.empty() ? "" : path + ".";
+    for (const auto& t : case_schema()) {
+        if (t.path.rfind(pre, 0) != 0) continue;
+        const std::string rest = t.path.substr(pre.size());
+        if (!rest.empty() && rest.find('.') == std::string::npos) out.push_back(rest);
+    }
+    return out;
+}
+
+/// Tables that have `key` as a value key, to say where a misplaced key belongs.
+std::string tables_with_key(const std::string& key) {
+    std::string out;
+    for (const auto& t : case_schema())
+        if (std::find(t.keys.begin(), t.keys.end(), key) != t.keys.end())
+            out +=
+                (out.empty() ? "" : " or ") + (t.array_of_tables ? "[[" + t.path + "]]" : "[" + t.path + "]");
+    return out;
+}
+
+[[noreturn]] void unknown(const std::string& file, long line, const std::string& shown_key,
+                          const std::string& key, const std::vector<std::string>& candidates,
+                          const std::string& table_desc) {
+    std::string msg = "unknown " + table_desc;
+    if (std::string s = closest_match(key, candidates); !s.empty())
+        msg += "; did you mean '" + s + "'?";
+    else if (std::string where = tables_with_key(key); !where.empty())
+        msg += "; this key belongs in " + where;
+    else {
+        msg += "; valid here: ";
+        for (std::size_t i = 0; i < candidates.size(); ++i)
+            msg += (i ? ", " : "") + candidates[i];
+    }
+    throw input_error(file, line, shown_key, msg);
+}
+
+void check_table(const toml::table& tbl, const std::string& schema_path, const std::string& shown_prefix,
+                 const std::string& file) {
+    const TableSchema* sch = find_schema(schema_path);
+    const std::vector<std::string> children = child_tables(schema_path);
+    std::vector<std::string> candidates = sch ? sch->keys : std::vector<std::string>{};
+    candidates.insert(candidates.end(), children.begin(), children.end());
+    for (auto&& [k, node] : tbl) {
+        const std::string key(k.str());
+        const std::string shown = shown_prefix.empty() ? key : shown_prefix + "." + key;
+        const long line = static_cast<long>(k.source().begin.line);
+        const std::string child_path = schema_path.empty() ? key : schema_path + "." + key;
+        const TableSchema* child = find_schema(child_path);
+        if (child) {
+            if (child->array_of_tables) {
+                const toml::array* arr = node.as_array();
+                if (!arr || !arr->is_array_of_tables())
+                    throw input_error(file, line, shown,
+                                      "expected [[" + child_path + "]] (an array of tables), got " +
+                                          toml_type_name(node));
+                std::size_t idx = 0;
+                for (const auto& e : *arr)
+                    check_table(*e.as_table(), child_path, shown + "[" + std::to_string(idx++) + "]", file);
+            } else {
+                const toml::table* sub = node.as_table();
+                if (!sub)
+                    throw input_error(file, line, shown,
+                                      "expected a table [" + child_path + "], got " + toml_type_name(node));
+                check_table(*sub, child_path, shown, file);
+            }
+            continue;
+        }
+        if (sch && std::find(sch->keys.begin(), sch->keys.end(), key) != sch->keys.end()) {
+            if (node.is_table()) throw input_error(file, line, shown, "expected a value, got a table");
+            continue;
+        }
+        if (schema_path.empty()) unknown(file, line, shown, key, candidates, "table [" + key + "]");
+        unknown(file, line, shown, key, candidates, "key in [" + schema_path + "]");
+    }
+}
+
+} // namespace
+
+void check_case_schema(const toml::table& root, const std::string& file) {
+    check_table(root, "", "", file);
+}
+
+void apply_toml_override(toml::table& root, const std::string& key, const std::string& value) {
+    toml::table* tbl = &root;
+    std::string rest = key;
+    for (std::size_t dot; (dot = rest.find('.')) != std::string::npos;) {
+        const std::string part = rest.substr(0, dot);
+        rest = rest.substr(dot + 1);
+        toml::node* n = tbl->get(part);
+        if (!n) n = &tbl->insert_or_assign(part, toml::table{}).first->second;
+        tbl = n->as_table();
+        if (!tbl) throw input_error("command line", 0, key, "'" + part + "' is not a table");
+    }
+    if (rest.empty()) throw input_error("command line", 0, key, "empty key");
+    try {
+        toml::table snippet = toml::parse("v = " + value);
+        tbl->insert_or_assign(rest, *snippet.get("v"));
+    } catch (const toml::parse_error&) {
+        // Not a TOML value: take it as a bare string (--set simulation.normal_model=linear_hysteretic).
+        tbl->insert_or_assign(rest, value);
+    }
+}
+
+} // namespace ms::io

@@ -1,0 +1,27 @@
+#pragma once
+// The set of tables and keys a case file may contain. Checked before any value
+// is read, so a typo is reported as a typo ("did you mean") rather than as the
+// missing value it leaves behind.
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+namespace ms::io {
+
+struct TableSchema {
+    std::string path;              // "simulation", "walls", "walls.rotation", "mill.lifter"
+    bool array_of_tables;          // [[walls]] rather than [walls]
+    std::vector<std::string> keys; // value keys (not sub-tables)
+};
+
+const std::vector<TableSchema>& case_schema();
+
+/// Throws ms::input_error for unknown tables or keys (with a suggestion) and
+/// for a [table] written where [[table]] is expected (or the reverse).
+void check_case_schema(const toml::table& root, const std::string& file);
+
+/// Set a dotted key ("operating.speed_frac") to a TOML value given as text.
+void apply_toml_override(toml::table& root, const std::string& key, const std::string& value);
+
+} // namespace ms::io

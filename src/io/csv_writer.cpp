@@ -1,0 +1,245 @@
+#include "io/csv_writer.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <numeric>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+#include "io/file_util.hpp"
+
+namespace ms::io {
+namespace {
+
+std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        if (i) s.push_back(',');
+        s.append(v[i]);
+    }
+    return s;
+}
+
+std::vector<std::string> split(const std::string& line) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    for (;;) {
+        const std::size_t comma = line.find(',', start);
+        out.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+        if (comma == std::string::npos) return out;
+        start = comma + 1;
+    }
+}
+
+void write_all(int fd, const std::string& data, const std::string& path) {
+    std::size_t done = 0;
+    while (done < data.size()) {
+        const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) throw Error(fmt::format("{}: write failed: {}", path, std::strerror(errno)));
+        done += static_cast<std::size_t>(n);
+    }
+}
+
+} // namespace
+
+CsvAppender::CsvAppender(std::string path, const std::vector<std::string>& comments,
+                         const std::vector<std::string>& columns, Mode mode)
+    : path_(std::move(path)), n_columns_(columns.size()) {
+    if (mode == Mode::Append) {
+        const std::string text = read_file(path_);
+        const std::size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
+        const CsvTable existing = read_csv(path_);
+        if (existing.columns != columns)
+            throw Error(fmt::format("{}: cannot append, its columns differ from this run's", path_));
+        if (::truncate(path_.c_str(), static_cast<off_t>(complete)) != 0)
+            throw Error(fmt::format("{}: cannot truncate: {}", path_, std::strerror(errno)));
+        fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    } else {
+        fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    }
+    if (fd_ < 0) throw Error(fmt::format("{}: cannot open for writing: {}", path_, std::strerror(errno)));
+    if (mode == Mode::Create) {
+        std::string header;
+        for (const auto& c : comments)
+            header += "# " + c + "\n";
+        header += join(columns) + "\n";
+        write_all(fd_, header, path_);
+    }
+}
+
+CsvAppender::~CsvAppender() {
+    try {
+        flush();
+    } catch (...) {
+        // a destructor must not throw; the rows already on disk stay valid
+    }
+    if (fd_ >= 0) ::close(fd_);
+}
+
+void CsvAppender::row(std::span<const double> values) {
+    if (values.size() != n_columns_)
+        throw Error(fmt::format("{}: row has {} values, expected {}", path_, values.size(), n_columns_));
+    char buf[32];
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        if (i) buffer_.push_back(',');
+        // shortest round-trip text: a resumed run writes the same bytes
+        const auto r = std::to_chars(buf, buf + sizeof buf, values[i]);
+        buffer_.append(buf, r.ptr);
+    }
+    buffer_.push_back('\n');
+    if (buffer_.size() > (1u << 20)) flush();
+}
+
+void CsvAppender::flush() {
+    if (buffer_.empty() || fd_ < 0) return;
+    write_all(fd_, buffer_, path_);
+    buffer_.clear();
+}
+
+CsvTable read_csv(const std::string& path) {
+    const std::string text = read_file(path);
+    CsvTable t;
+    std::size_t pos = 0;
+    long line_no = 0;
+    bool have_header = false;
+    while (pos < text.size()) {
+        const std::size_t nl = text.find('\n', pos);
+        if (nl == std::string::npos) {
+            t.had_partial_line = true; // killed mid-write: not a row
+            break;
+        }
+        std::string line = text.substr(pos, nl - pos);
+        pos = nl + 1;
+        ++line_no;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (line.empty()) continue;
+        if (line[0] == '#') {
+            t.comments.push_back(line.size() > 2 ? line.substr(2) : "");
+            continue;
+        }
+        if (!have_header) {
+            t.columns = split(line);
+            have_header = true;
+            continue;
+        }
+        const auto cells = split(line);
+        if (cells.size() != t.columns.size())
+            throw Error(fmt::format("{}:{}: row has {} values, header has {}", path, line_no, cells.size(),
+                                    t.columns.size()));
+        std::vector<double> row(cells.size());
+        for (std::size_t i = 0; i < cells.size(); ++i) {
+            const char* b = cells[i].data();
+            const char* e = b + cells[i].size();
+            const auto r = std::from_chars(b, e, row[i]);
+            if (r.ec != std::errc{} || r.ptr != e)
+                throw Error(fmt::format("{}:{}: column '{}': '{}' is not a number", path, line_no,
+                                        t.columns[i], cells[i]));
+        }
+        t.rows.push_back(std::move(row));
+    }
+    if (!have_header) throw Error(fmt::format("{}: no header line", path));
+    return t;
+}
+
+std::size_t truncate_csv_after(const std::string& path, double t_max) {
+    const std::string text = read_file(path);
+    std::size_t pos = 0, keep_end = 0, kept = 0;
+    bool have_header = false;
+    while (pos < text.size()) {
+        const std::size_t nl = text.find('\n', pos);
+        if (nl == std::string::npos) break;
+        const std::string line = text.substr(pos, nl - pos);
+        const std::size_t next = nl + 1;
+        if (line.empty() || line[0] == '#' || !have_header) {
+            have_header = have_header || (!line.empty() && line[0] != '#');
+            keep_end = next;
+        } else {
+            double t = 0;
+            const std::size_t comma = line.find(',');
+            const std::string first = line.substr(0, comma);
+            const auto r = std::from_chars(first.data(), first.data() + first.size(), t);
+            if (r.ec != std::errc{} || t > t_max) break;
+            keep_end = next;
+            ++kept;
+        }
+        pos = next;
+    }
+    if (::truncate(path.c_str(), static_cast<off_t>(keep_end)) != 0)
+        throw Error(fmt::format("{}: cannot truncate: {}", path, std::strerror(errno)));
+    return kept;
+}
+
+void write_particles_csv(const std::string& path, const dem::Particles& p,
+                         const dem::MaterialTable& materials, double time_s) {
+    std::vector<std::size_t> order(p.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+    std::string out = fmt::format("# particle states at t = {} s; world frame; force = total force on the "
+                                  "particle (contacts and gravity), N\n",
+                                  time_s);
+    out +=
+        "id,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,fx_N,fy_N,fz_N,radius_m,material\n";
+    for (std::size_t k : order) {
+        const Vec3 &x = p.pos[k], &v = p.vel[k], &w = p.omega[k], &f = p.force[k];
+        fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.id[k],
+                       x.x, x.y, x.z, v.x, v.y, v.z, w.x, w.y, w.z, f.x, f.y, f.z, p.radius[k],
+                       p.material[k] < materials.size() ? materials[p.material[k]].name : std::string("?"));
+    }
+    write_file_atomic(path, out);
+}
+
+namespace {
+std::vector<std::string> group_columns(const std::vector<dem::WallGroup>& groups) {
+    std::vector<std::string> c{"t_s"};
+    for (const auto& g : groups)
+        for (const char* s : {"_fx_N", "_fy_N", "_fz_N", "_torque_axis_Nm"})
+            c.push_back(g.name + s);
+    return c;
+}
+std::vector<std::string> group_comments(const dem::EngineSettings& s) {
+    const Vec3 &p = s.torque_axis_point, &d = s.torque_axis_dir;
+    return {"wall-group loads: force exerted by the particles on the wall, N, world frame (the case file's "
+            "x, y, z)",
+            fmt::format(
+                "torque_axis: torque of that force about the axis through ({}, {}, {}) m along ({}, {}, {}), "
+                "N m",
+                p.x, p.y, p.z, d.x, d.y, d.z),
+            "each row: mean over the steps since the previous row, ending at t_s"};
+}
+} // namespace
+
+GroupSeriesWriter::GroupSeriesWriter(const std::string& path, const std::vector<dem::WallGroup>& groups,
+                                     const dem::EngineSettings& settings, CsvAppender::Mode mode)
+    : csv_(path, group_comments(settings), group_columns(groups), mode), sum_(4 * groups.size(), 0.0) {}
+
+void GroupSeriesWriter::accumulate(const std::vector<dem::GroupLoad>& loads) {
+    const std::size_t n = std::min(loads.size(), sum_.size() / 4);
+    for (std::size_t g = 0; g < n; ++g) {
+        sum_[4 * g] += loads[g].force.x;
+        sum_[4 * g + 1] += loads[g].force.y;
+        sum_[4 * g + 2] += loads[g].force.z;
+        sum_[4 * g + 3] += loads[g].torque_axis;
+    }
+    ++steps_;
+}
+
+void GroupSeriesWriter::write_row(double t_s) {
+    std::vector<double> row(1 + sum_.size());
+    row[0] = t_s;
+    const double inv = steps_ ? 1.0 / static_cast<double>(steps_) : 0.0;
+    for (std::size_t i = 0; i < sum_.size(); ++i)
+        row[1 + i] = sum_[i] * inv;
+    csv_.row(row);
+    csv_.flush();
+    std::fill(sum_.begin(), sum_.end(), 0.0);
+    steps_ = 0;
+}
+
+} // namespace ms::io

@@ -1,0 +1,75 @@
+#pragma once
+// CSV output. Time series are appended and flushed in whole lines with one
+// write() per batch, so a kill -9 at any moment leaves a file of complete
+// rows (the reader also drops a trailing partial line, and a resumed run
+// truncates back to the checkpoint time).
+#include <span>
+#include <string>
+#include <vector>
+
+#include "dem/particles.hpp"
+#include "dem/world.hpp"
+
+namespace ms::io {
+
+class CsvAppender {
+  public:
+    enum class Mode { Create, Append };
+    /// Create: new file with "# comment" lines and the column header.
+    /// Append: the file must exist with the same column header; an incomplete
+    /// last line (from a crash) is cut off first.
+    CsvAppender(std::string path, const std::vector<std::string>& comments,
+                const std::vector<std::string>& columns, Mode mode);
+    ~CsvAppender();
+    CsvAppender(const CsvAppender&) = delete;
+    CsvAppender& operator=(const CsvAppender&) = delete;
+
+    /// Buffer one row (values.size() must equal the column count).
+    void row(std::span<const double> values);
+    /// Write every buffered row with one write() call.
+    void flush();
+    const std::string& path() const { return path_; }
+    std::size_t columns() const { return n_columns_; }
+
+  private:
+    std::string path_;
+    std::size_t n_columns_ = 0;
+    int fd_ = -1;
+    std::string buffer_;
+};
+
+struct CsvTable {
+    std::vector<std::string> comments; // without the leading "# "
+    std::vector<std::string> columns;
+    std::vector<std::vector<double>> rows;
+    bool had_partial_line = false;
+};
+/// Read a numeric CSV written by CsvAppender; a trailing line without '\n' is
+/// ignored (had_partial_line); a malformed complete row throws ms::Error with its line.
+CsvTable read_csv(const std::string& path);
+/// Keep the header and the rows whose first column is <= t_max (resume). Returns rows kept.
+std::size_t truncate_csv_after(const std::string& path, double t_max);
+
+/// One file of particle states, in id order:
+/// id,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,fx_N,fy_N,fz_N,radius_m,material
+void write_particles_csv(const std::string& path, const dem::Particles& p,
+                         const dem::MaterialTable& materials, double time_s);
+
+/// Wall-group time series: t_s, then per group fx_N, fy_N, fz_N, torque_axis_Nm.
+/// Each row is the mean over the steps since the previous row.
+class GroupSeriesWriter {
+  public:
+    GroupSeriesWriter(const std::string& path, const std::vector<dem::WallGroup>& groups,
+                      const dem::EngineSettings& settings, CsvAppender::Mode mode);
+    /// Add the loads of one step (call after every World::step()).
+    void accumulate(const std::vector<dem::GroupLoad>& loads);
+    /// Write the mean of the accumulated steps as a row at time t_s and flush.
+    void write_row(double t_s);
+
+  private:
+    CsvAppender csv_;
+    std::vector<double> sum_;
+    std::uint64_t steps_ = 0;
+};
+
+} // namespace ms::io

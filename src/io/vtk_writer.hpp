@@ -1,0 +1,72 @@
+#pragma once
+// ParaView output: VTK XML PolyData (.vtp) with raw appended binary data
+// (header_type UInt64, native little-endian), and the .pvd series index.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/vec3.hpp"
+#include "dem/particles.hpp"
+
+namespace ms::io {
+
+/// Builds one .vtp file. Arrays are copied in; str() lays out the XML and the
+/// appended block (offsets are relative to the byte after the '_' marker).
+class VtpBuilder {
+  public:
+    void points(const std::vector<Vec3>& xyz);
+    /// One vertex cell per point (how ParaView shows a particle cloud).
+    void verts_for_all_points();
+    void polys(const std::vector<std::array<std::uint32_t, 3>>& triangles);
+    void point_array(const std::string& name, const std::vector<double>& v);
+    void point_array(const std::string& name, const std::vector<Vec3>& v);
+    void point_array(const std::string& name, const std::vector<std::int32_t>& v);
+    void cell_array(const std::string& name, const std::vector<Vec3>& v);
+    void cell_array(const std::string& name, const std::vector<std::int32_t>& v);
+    std::string str() const;
+
+  private:
+    struct Array {
+        std::string name, type;
+        int components = 1;
+        std::string bytes;
+    };
+    std::size_t n_points_ = 0, n_verts_ = 0, n_polys_ = 0;
+    Array points_;
+    std::vector<Array> verts_, polys_, point_data_, cell_data_;
+};
+
+/// Particles: points = centres; arrays id, radius, material, velocity,
+/// angular_velocity, force.
+void write_particles_vtp(const std::string& path, const dem::Particles& p);
+
+/// A triangle mesh in the world frame with per-triangle data.
+struct MeshFrame {
+    std::vector<Vec3> points;
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    std::vector<Vec3> force;          // N, exerted by the particles on each triangle this step
+    std::vector<std::int32_t> group;  // wall group id
+    std::vector<std::int32_t> wall;   // wall index
+    std::vector<Vec3> force_time_avg; // N, mean over the averaging window (empty: not written)
+};
+void write_mesh_vtp(const std::string& path, const MeshFrame& m);
+
+/// The .pvd collection ParaView opens as a time series. Every add() rewrites
+/// the index atomically, so it always lists only frames that exist.
+class PvdSeries {
+  public:
+    explicit PvdSeries(std::string path) : path_(std::move(path)) {}
+    /// Read an existing index (resume), keeping entries with time <= t_max.
+    void load_existing(double t_max);
+    /// file: relative to the .pvd's directory.
+    void add(double time_s, const std::string& file);
+    std::size_t size() const { return entries_.size(); }
+
+  private:
+    std::string path_;
+    std::vector<std::pair<double, std::string>> entries_;
+    void write() const;
+};
+
+} // namespace ms::io
