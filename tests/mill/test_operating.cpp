@@ -54,22 +54,21 @@ TEST(Operating, FillOutsideTableNeedsExtrapolationFlag) {
     EXPECT_NEAR(load_mass_kg(op), 46.25 - 2 * (50.87 - 46.25), 1e-9);
 }
 
-// Ball count = round(m / (rho pi d^3 / 6)). With 11 mm balls at 7800 kg/m^3
-// (5.436 g) Table 1 gives 8508 balls at 25 % and 15313 at 45 %; the issue's
-// "about 8,450 to 15,200" is the same count at 7850 kg/m^3, so "about" is 1 %.
+// Ball count = round(m / (rho pi d^3 / 6)). The default steel density is
+// 7850 kg/m^3 (5.471 g per 11 mm ball): Table 1 then gives 8454 balls at 25 %
+// and 15216 at 45 %, the "about 8,450 to 15,200".
 TEST(Operating, BallCountsFromTable1) {
     OperatingSpec op;
-    const double m_ball = 7800 * kPi * std::pow(0.011, 3) / 6;
+    const double m_ball = 7850 * kPi * std::pow(0.011, 3) / 6;
     EXPECT_NEAR(ball_mass_kg(op), m_ball, 1e-15);
     op.fill_frac = 0.25;
     EXPECT_EQ(ball_count(op), static_cast<int>(std::round(46.25 / m_ball)));
-    EXPECT_EQ(ball_count(op), 8508);
-    EXPECT_NEAR(ball_count(op), 8450, 0.01 * 8450);
+    EXPECT_EQ(ball_count(op), 8454);
     op.fill_frac = 0.45;
+    EXPECT_EQ(ball_count(op), 15216);
+    op.ball_density_kg_m3 = 7800;
     EXPECT_EQ(ball_count(op), 15313);
-    EXPECT_NEAR(ball_count(op), 15200, 0.01 * 15200);
     op.ball_density_kg_m3 = 7850;
-    EXPECT_NEAR(ball_count(op), 15200, 20);
     const OperatingCondition c = resolve_operating(MillGeometrySpec{}, op);
     EXPECT_NEAR(c.loaded_mass_kg, 83.24, c.ball_mass_kg / 2); // rounding to whole balls
     EXPECT_DOUBLE_EQ(c.ball_radius_m, 0.0055);
