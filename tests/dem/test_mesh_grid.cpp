@@ -114,8 +114,8 @@ TEST(MeshGrid, QueryDoesNotAllocateWithCapacity) {
 }
 
 // Memory for a 1 m x 0.5 m drum with 15 mm cells: cells cover only the mesh
-// box (67 x 67 x 34 = 153 k cells, 0.6 MB of offsets) and the references stay
-// within a few per cell.
+// box (67 x 67 x 34 = 153 k cells, 0.6 MB of offsets) and, thanks to the
+// plane test, the references stay below one per cell (0.4 measured).
 TEST(MeshGrid, MemoryIsBoundedForAMillSizedDrum) {
     TriangleMesh m = test::cylinder(0.5, 0.5, 360, 0);
     m.append(test::fan_square(0.5, 0.0, 1));
@@ -123,7 +123,7 @@ TEST(MeshGrid, MemoryIsBoundedForAMillSizedDrum) {
     MeshGrid grid;
     grid.build(m, 0.015);
     EXPECT_EQ(grid.n_cells(), 67u * 67u * 34u);
-    EXPECT_LT(grid.n_entries(), 4 * grid.n_cells());
+    EXPECT_LT(grid.n_entries(), grid.n_cells());
     // A tiny cell on the same mesh hits the 4 M cell cap instead of 37 G cells.
     MeshGrid fine;
     fine.build(m, 1e-5);
