@@ -1,25 +1,17 @@
 #pragma once
-// The mill job: build the SetupD100-style scene from a case, fill, settle,
-// ramp the drive, detect steady state, record the virtual sensors and the
-// powers over whole revolutions, and write the run folder.
-#include <string>
-
+// The mill path of `millsense simulate`: a case with a [mill] table. The
+// command (cli/cmd_simulate.cpp) parses the case and calls this; the folder
+// rules (no overwrite without --force, --resume) are the same as for generic
+// scenes (io/run_folder.hpp).
 #include "io/case_spec.hpp"
+#include "io/simulate_options.hpp"
 
 namespace ms::sensors {
 
-struct SimulateOptions {
-    std::string case_path;
-    std::string out_dir;
-    std::string resume_dir; // non-empty: continue the run in this folder
-    bool force = false;     // allow writing into a folder that holds a run
-    int threads = 0;        // 0: OpenMP default
-    bool dry_run = false;   // resolve + build geometry, no stepping
-    bool json = false;      // with dry_run: print the resolved condition as JSON
-    bool quiet = false;
-};
+using SimulateOptions = ms::io::SimulateOptions;
 
-/// Run a case that has a [mill] table. Returns the process exit code.
-int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt);
+/// Run (or with opts.dry_run only resolve and build) one mill condition.
+/// Returns the process exit code; throws ms::Error for user errors.
+int run_mill_case(const ms::io::CaseSpec& c, const SimulateOptions& opts);
 
 } // namespace ms::sensors

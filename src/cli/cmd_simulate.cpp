@@ -1,0 +1,92 @@
+// `millsense simulate CASE.toml --out DIR`: generic scenes run here (via
+// io/generic_run); cases with a [mill] table go to sensors::run_mill_case.
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "cli/command_registry.hpp"
+#include "common/error.hpp"
+#include "io/case_spec.hpp"
+#include "io/generic_run.hpp"
+#include "sensors/mill_run.hpp"
+
+namespace ms::cli {
+namespace {
+
+struct SimulateArgs {
+    std::string case_path, out_dir, resume_dir;
+    bool force = false, dry_run = false, json = false;
+    int threads = 0;
+    double speed = -1, fill = -1;
+    std::vector<std::string> sets;
+};
+
+int run_simulate(const SimulateArgs& a) {
+    io::SimulateOptions opts;
+    opts.out_dir = a.out_dir;
+    opts.force = a.force;
+    opts.threads = a.threads;
+    opts.dry_run = a.dry_run;
+    opts.json = a.json;
+    opts.resume_dir = a.resume_dir;
+    if (a.speed >= 0) opts.overrides.push_back(io::speed_override(a.speed));
+    if (a.fill >= 0) opts.overrides.push_back(io::fill_override(a.fill));
+    for (const auto& s : a.sets) {
+        const auto eq = s.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw Error(
+                fmt::format("--set '{}': expected KEY=VALUE, e.g. --set simulation.end_time_s=0.5", s));
+        opts.overrides.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+    }
+    if (!a.resume_dir.empty()) {
+        if (!opts.overrides.empty())
+            throw Error("--resume continues a run exactly as it was set up: --speed, --fill and --set cannot "
+                        "be used");
+        if (!a.out_dir.empty() && a.out_dir != a.resume_dir)
+            throw Error("--resume DIR continues in DIR itself; drop --out");
+        opts.case_path = (std::filesystem::path(a.resume_dir) / "case.resolved.toml").string();
+        if (!std::filesystem::exists(opts.case_path))
+            throw Error(fmt::format("--resume {}: no case.resolved.toml in the folder; is it a run folder?",
+                                    a.resume_dir));
+    } else {
+        if (a.case_path.empty()) throw Error("simulate: give a CASE.toml (or --resume DIR)");
+        opts.case_path = a.case_path;
+        if (a.out_dir.empty() && !a.dry_run) throw Error("simulate: --out DIR is required (or --dry-run)");
+    }
+    const io::CaseSpec spec = io::load_case(opts.case_path, opts.overrides);
+    if (spec.mill) return sensors::run_mill_case(spec, opts);
+    if (a.speed >= 0 || a.fill >= 0)
+        throw Error("--speed and --fill apply only to mill cases (with a [mill] table)");
+    return io::run_generic_case(spec, opts);
+}
+
+const RegisterCommand kRegister{
+    "simulate", [](CLI::App& app) -> std::function<int()> {
+        auto args = std::make_shared<SimulateArgs>();
+        CLI::App* sub =
+            app.add_subcommand("simulate", "Run a case file (generic DEM scene or mill condition)");
+        sub->add_option("case", args->case_path, "Case file (TOML), see docs/case-format.md");
+        sub->add_option("--out", args->out_dir, "Run folder to create (refused if it already holds a run)");
+        sub->add_flag("--force", args->force, "Replace a run already in --out");
+        sub->add_option("--threads", args->threads,
+                        "OpenMP threads (default: the case's simulation.threads, "
+                        "0 = all cores)")
+            ->check(CLI::NonNegativeNumber);
+        sub->add_option("--speed", args->speed,
+                        "Mill speed, fraction of critical speed (operating.speed_frac)")
+            ->check(CLI::PositiveNumber);
+        sub->add_option("--fill", args->fill,
+                        "Mill fill level, fraction of the internal volume (operating.fill_frac)")
+            ->check(CLI::PositiveNumber);
+        sub->add_option("--set", args->sets, "Override any case value: KEY=VALUE (TOML value), repeatable");
+        sub->add_flag("--dry-run", args->dry_run,
+                      "Resolve the case and build the scene; run and write nothing");
+        sub->add_flag("--json", args->json,
+                      "With --dry-run: print the resolved condition as one JSON object");
+        sub->add_option("--resume", args->resume_dir,
+                        "Continue the run in this folder from its last checkpoint");
+        return [args] { return run_simulate(*args); };
+    }};
+
+} // namespace
+} // namespace ms::cli

@@ -1,0 +1,22 @@
+#pragma once
+// What `millsense simulate` was asked to do, shared by the generic-scene run
+// (io/generic_run) and the mill run (sensors/mill_run).
+#include <string>
+#include <vector>
+
+#include "io/case_spec.hpp"
+
+namespace ms::io {
+
+struct SimulateOptions {
+    std::string case_path;           // the case file as given ("" with --resume: DIR/case.resolved.toml)
+    std::string out_dir;             // --out (with --resume: the run folder)
+    bool force = false;              // replace a run already in out_dir
+    int threads = 0;                 // --threads; 0: the case's simulation.threads (0 there: all cores)
+    bool dry_run = false;            // resolve and build, run nothing, write nothing
+    bool json = false;               // dry run: print one JSON object on stdout
+    std::string resume_dir;          // --resume: continue the run in this folder from its checkpoint
+    std::vector<Override> overrides; // --speed, --fill, --set key=value (already applied to the case)
+};
+
+} // namespace ms::io

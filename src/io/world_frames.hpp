@@ -1,0 +1,17 @@
+#pragma once
+// Snapshots of a World for the writers (kept apart from the writers so those
+// can be tested without an engine).
+#include "dem/world.hpp"
+#include "io/vtk_writer.hpp"
+
+namespace ms::io {
+
+/// Every mesh wall in the world frame at the current time, with the force the
+/// particles exert on each triangle this step (from the wall contact slots)
+/// and, when the engine accumulates them, the mean since the last reset.
+MeshFrame capture_mesh_frame(const dem::World& w);
+
+/// True when the world has at least one triangle mesh wall.
+bool has_mesh_walls(const dem::World& w);
+
+} // namespace ms::io
