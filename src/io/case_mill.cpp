@@ -13,7 +13,7 @@ void add_table2_materials(CaseSpec& c) {
     // Densities of steel, PA6 (technyl) and PMMA (acrylic). The paper gives no
     // moduli; 1e8 Pa is the reduced stiffness DEM mill studies use (see
     // docs/case-format.md); Poisson ratios are handbook values.
-    c.materials = {{"steel", 7800, 1e8, 0.30}, {"technyl", 1140, 1e8, 0.39}, {"acrylic", 1190, 1e8, 0.37}};
+    c.materials = {{"steel", 7850, 1e8, 0.30}, {"technyl", 1140, 1e8, 0.39}, {"acrylic", 1190, 1e8, 0.37}};
     auto pair = [](const char* a, const char* b, double e, double ms, double mk) {
         InteractionSpec in;
         in.material_a = a;

@@ -1,0 +1,326 @@
+// Case-file parsing: every class of bad input gives a message naming file,
+// line and key; the resolved case parses back to the same spec.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <string>
+
+#include "common/error.hpp"
+#include "io/case_spec.hpp"
+
+using namespace ms;
+using namespace ms::io;
+
+namespace {
+
+const std::string kMaterials = R"(
+[[materials]]
+name = "steel"
+density_kg_m3 = 7800
+youngs_modulus_pa = 1e8
+
+[[materials]]
+name = "acrylic"
+density_kg_m3 = 1190
+youngs_modulus_pa = 1e8
+poisson_ratio = 0.37
+
+[[interactions]]
+materials = ["steel", "steel"]
+restitution = 0.9
+mu_static = 0.4
+
+[[interactions]]
+materials = ["steel", "acrylic"]
+restitution = 0.5
+mu_static = 0.4
+mu_dynamic = 0.3
+)";
+
+const std::string kParticleAndFloor = R"(
+[[particles]]
+position_m = [0, 0.1, 0]
+radius_m = 0.01
+material = "steel"
+
+[[walls]]
+name = "floor"
+type = "plane"
+material = "acrylic"
+point_m = [0, 0, 0]
+normal = [0, 1, 0]
+)";
+
+std::string valid_case() {
+    return "[simulation]\nend_time_s = 0.1\n" + kMaterials + kParticleAndFloor;
+}
+
+/// The message of the ms::Error parse_case throws (fails the test if none).
+std::string error_of(const std::string& text, const std::vector<Override>& ov = {}) {
+    try {
+        parse_case(text, "case.toml", ov);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no error for:\n" << text;
+    return {};
+}
+
+/// Line number (1-based) of the first line containing `needle`.
+int line_of(const std::string& text, const std::string& needle) {
+    const auto pos = text.find(needle);
+    EXPECT_NE(pos, std::string::npos) << needle;
+    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+}
+
+void expect_located(const std::string& msg, const std::string& text, const std::string& needle,
+                    const std::string& key) {
+    EXPECT_NE(msg.find("case.toml:" + std::to_string(line_of(text, needle)) + ":"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("key '" + key + "'"), std::string::npos) << msg;
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+    const auto pos = s.find(from);
+    EXPECT_NE(pos, std::string::npos) << from;
+    return s.replace(pos, from.size(), to);
+}
+
+} // namespace
+
+TEST(CaseParser, ValidCaseFillsDefaults) {
+    const CaseSpec c = parse_case(valid_case(), "case.toml");
+    EXPECT_EQ(c.simulation.end_time_s, 0.1);
+    EXPECT_EQ(c.simulation.rayleigh_fraction, 0.2);
+    EXPECT_EQ(c.simulation.normal_model, dem::NormalModel::HertzMindlin);
+    EXPECT_EQ(c.simulation.rolling_model, dem::RollingModel::None);
+    ASSERT_EQ(c.materials.size(), 2u);
+    EXPECT_EQ(c.materials[0].poisson_ratio, 0.3);
+    EXPECT_EQ(c.interactions[0].values.mu_dynamic, 0.4); // defaults to mu_static
+    EXPECT_EQ(c.interactions[0].values.mu_rolling, 0.0);
+    ASSERT_EQ(c.walls.size(), 1u);
+    EXPECT_EQ(c.walls[0].group, "floor");
+    EXPECT_FALSE(c.mill);
+}
+
+TEST(CaseParser, UnknownKeySuggestsTheClosest) {
+    const std::string text = replace(valid_case(), "end_time_s = 0.1", "end_tme_s = 0.1");
+    const std::string msg = error_of(text);
+    expect_located(msg, text, "end_tme_s", "simulation.end_tme_s");
+    EXPECT_NE(msg.find("did you mean 'end_time_s'?"), std::string::npos) << msg;
+}
+
+TEST(CaseParser, UnknownKeyInArrayTableNamesTheElement) {
+    const std::string text = replace(valid_case(), "radius_m = 0.01", "radius_mm = 0.01");
+    const std::string msg = error_of(text);
+    expect_located(msg, text, "radius_mm", "particles[0].radius_mm");
+    EXPECT_NE(msg.find("did you mean 'radius_m'?"), std::string::npos) << msg;
+}
+
+TEST(CaseParser, UnknownTableAndMisplacedKey) {
+    const std::string t1 = replace(valid_case(), "[simulation]", "[simulaton]");
+    const std::string m1 = error_of(t1);
+    EXPECT_NE(m1.find("did you mean 'simulation'?"), std::string::npos) << m1;
+    const std::string t2 = valid_case() + "\n[output]\nend_time_s = 1\n";
+    const std::string m2 = error_of(t2);
+    EXPECT_NE(m2.find("belongs in [simulation]"), std::string::npos) << m2;
+    EXPECT_NE(m2.find("output.end_time_s"), std::string::npos) << m2;
+}
+
+TEST(CaseParser, TableWhereArrayOfTablesExpected) {
+    const std::string text = replace(valid_case(), "[[particles]]", "[particles]");
+    const std::string msg = error_of(text);
+    EXPECT_NE(msg.find("expected [[particles]]"), std::string::npos) << msg;
+}
+
+TEST(CaseParser, WrongType) {
+    const std::string text = replace(valid_case(), "radius_m = 0.01", "radius_m = \"big\"");
+    const std::string msg = error_of(text);
+    expect_located(msg, text, "radius_m = \"big\"", "particles[0].radius_m");
+    EXPECT_NE(msg.find("expected a number, got a string"), std::string::npos) << msg;
+
+    const std::string t2 = replace(valid_case(), "position_m = [0, 0.1, 0]", "position_m = [0, 0.1]");
+    EXPECT_NE(error_of(t2).find("expected an array of 3 numbers"), std::string::npos);
+}
+
+TEST(CaseParser, MissingRequiredValueNamesTheTable) {
+    const std::string text = replace(valid_case(), "radius_m = 0.01\n", "");
+    const std::string msg = error_of(text);
+    expect_located(msg, text, "[[particles]]", "particles[0].radius_m");
+    EXPECT_NE(msg.find("missing required value"), std::string::npos) << msg;
+    const std::string t2 = replace(valid_case(), "end_time_s = 0.1", "");
+    EXPECT_NE(error_of(t2).find("key 'simulation.end_time_s': missing required value"), std::string::npos);
+}
+
+struct ImpossibleValue {
+    std::string from, to, key, expect;
+};
+
+TEST(CaseParser, PhysicallyImpossibleValues) {
+    const std::vector<ImpossibleValue> cases = {
+        {"radius_m = 0.01", "radius_m = -0.01", "particles[0].radius_m", "must be > 0"},
+        {"youngs_modulus_pa = 1e8\n\n[[materials]]", "youngs_modulus_pa = -1e8\n\n[[materials]]",
+         "materials[0].youngs_modulus_pa", "must be > 0"},
+        {"density_kg_m3 = 7800", "density_kg_m3 = 0", "materials[0].density_kg_m3", "must be > 0"},
+        {"restitution = 0.9", "restitution = 0", "interactions[0].restitution", "must be in (0, 1]"},
+        {"restitution = 0.9", "restitution = 1.2", "interactions[0].restitution", "must be in (0, 1]"},
+        {"mu_static = 0.4\n\n", "mu_static = -0.1\n\n", "interactions[0].mu_static", "must be >= 0"},
+        {"mu_dynamic = 0.3", "mu_dynamic = 0.5", "interactions[1].mu_dynamic", "must not exceed mu_static"},
+        {"poisson_ratio = 0.37", "poisson_ratio = 0.5", "materials[1].poisson_ratio", "must be in (-1, 0.5)"},
+        {"poisson_ratio = 0.37", "poisson_ratio = -1", "materials[1].poisson_ratio", "must be in (-1, 0.5)"},
+        {"end_time_s = 0.1", "end_time_s = 0", "simulation.end_time_s", "must be > 0"},
+        {"normal = [0, 1, 0]", "normal = [0, 0, 0]", "walls[0].normal", "non-zero direction"},
+    };
+    for (const auto& c : cases) {
+        const std::string text = replace(valid_case(), c.from, c.to);
+        const std::string msg = error_of(text);
+        expect_located(msg, text, c.to, c.key);
+        EXPECT_NE(msg.find(c.expect), std::string::npos) << msg;
+    }
+}
+
+TEST(CaseParser, UnknownNamesAreReportedWithTheValidOnes) {
+    const std::string t1 =
+        replace(valid_case(), "material = \"steel\"\n\n[[walls]]", "material = \"steal\"\n\n[[walls]]");
+    const std::string m1 = error_of(t1);
+    expect_located(m1, t1, "material = \"steal\"", "particles[0].material");
+    EXPECT_NE(m1.find("did you mean 'steel'?"), std::string::npos) << m1;
+
+    const std::string t2 =
+        replace(valid_case(), "end_time_s = 0.1", "end_time_s = 0.1\nnormal_model = \"hooke\"");
+    const std::string m2 = error_of(t2);
+    expect_located(m2, t2, "normal_model", "simulation.normal_model");
+    EXPECT_NE(m2.find("valid: hertz_mindlin, linear_hysteretic"), std::string::npos) << m2;
+
+    const std::string t3 =
+        replace(valid_case(), "end_time_s = 0.1", "end_time_s = 0.1\nrolling_model = \"epsd2\"");
+    EXPECT_NE(error_of(t3).find("did you mean 'epsd'?"), std::string::npos);
+}
+
+TEST(CaseParser, MissingInteractionPair) {
+    const std::string text =
+        replace(valid_case(),
+                "[[interactions]]\nmaterials = [\"steel\", \"acrylic\"]\nrestitution = 0.5\nmu_static = "
+                "0.4\nmu_dynamic = 0.3\n",
+                "");
+    const std::string msg = error_of(text);
+    EXPECT_NE(msg.find("no [[interactions]] entry for materials [\"steel\", \"acrylic\"]"), std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("wall 'floor'"), std::string::npos) << msg;
+}
+
+TEST(CaseParser, DuplicatesAreRejected) {
+    const std::string t1 = valid_case() +
+                           "\n[[interactions]]\nmaterials = [\"acrylic\", \"steel\"]\nrestitution = "
+                           "0.5\nmu_static = 0.1\n";
+    EXPECT_NE(error_of(t1).find("is given twice"), std::string::npos);
+    const std::string t2 =
+        valid_case() +
+        "\n[[walls]]\nname = \"floor\"\ntype = \"plane\"\nmaterial = \"acrylic\"\npoint_m = [0, "
+        "0, 0]\nnormal = [1, 0, 0]\n";
+    EXPECT_NE(error_of(t2).find("defined twice"), std::string::npos);
+}
+
+TEST(CaseParser, TomlSyntaxErrorHasFileAndLine) {
+    const std::string text = valid_case() + "\n[output]\nvtk_interval_s = = 1\n";
+    const std::string msg = error_of(text);
+    EXPECT_NE(msg.find("case.toml:" + std::to_string(line_of(text, "= = 1")) + ":"), std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("TOML syntax error"), std::string::npos) << msg;
+}
+
+TEST(CaseParser, StlWallChecks) {
+    const std::string wall = "\n[[walls]]\nname = \"drum\"\ntype = \"stl\"\nmaterial = \"acrylic\"\nfile = "
+                             "\"no-such.stl\"\n";
+    const std::string text = valid_case() + wall;
+    const std::string msg = error_of(text);
+    expect_located(msg, text, "no-such.stl", "walls[1].file");
+    EXPECT_NE(msg.find("STL file not found"), std::string::npos) << msg;
+    const std::string t2 = valid_case() + replace(wall, "file = \"no-such.stl\"", "normal = [0, 1, 0]");
+    EXPECT_NE(error_of(t2).find("applies only to type = \"plane\""), std::string::npos);
+}
+
+TEST(CaseParser, BlockChecks) {
+    const std::string block = "\n[[blocks]]\nmaterial = \"steel\"\nradius_m = 0.01\nmin_corner_m = [0, 0, "
+                              "0]\nmax_corner_m = [0.1, 0.1, 0.1]\narrangement = \"random\"\n";
+    EXPECT_NE(error_of(valid_case() + block).find("a random block needs count"), std::string::npos);
+    const std::string lattice = replace(block, "arrangement = \"random\"", "spacing_m = 0.015");
+    EXPECT_NE(error_of(valid_case() + lattice).find("or the lattice overlaps"), std::string::npos);
+    const std::string small =
+        replace(block, "max_corner_m = [0.1, 0.1, 0.1]", "max_corner_m = [0.1, 0.015, 0.1]");
+    EXPECT_NE(error_of(valid_case() + small).find("box is too small"), std::string::npos);
+    const CaseSpec c =
+        parse_case(valid_case() + replace(block, "arrangement = \"random\"", "count = 5"), "case.toml");
+    EXPECT_DOUBLE_EQ(c.blocks[0].spacing_m, 0.0202);
+}
+
+TEST(CaseParser, OverridesAreValidatedAndReportedAsCommandLine) {
+    const CaseSpec c = parse_case(valid_case(), "case.toml", {{"simulation.end_time_s", "0.25"}});
+    EXPECT_EQ(c.simulation.end_time_s, 0.25);
+    const std::string msg = error_of(valid_case(), {{"simulation.end_time_s", "-1"}});
+    EXPECT_NE(msg.find("command line: key 'simulation.end_time_s': must be > 0"), std::string::npos) << msg;
+    const std::string m2 = error_of(valid_case(), {{"simulation.end_tim_s", "1"}});
+    EXPECT_NE(m2.find("did you mean 'end_time_s'?"), std::string::npos) << m2;
+    // a bare word is taken as a string
+    const CaseSpec c2 =
+        parse_case(valid_case(), "case.toml", {{"simulation.normal_model", "linear_hysteretic"}});
+    EXPECT_EQ(c2.simulation.normal_model, dem::NormalModel::LinearHysteretic);
+}
+
+TEST(CaseParser, ResolvedTomlRoundTrip) {
+    const std::string block = "\n[[blocks]]\nmaterial = \"steel\"\nradius_min_m = 0.004\nradius_max_m = "
+                              "0.0061\nmin_corner_m = [0, 0.05, 0]\nmax_corner_m = [0.1, 0.1, "
+                              "0.1]\narrangement = \"random\"\ncount = 20\nseed = 9\n";
+    const std::string rot = "[walls.rotation]\naxis_dir = [0, 0, 2]\nomega_rad_s = 0.1\nramp_end_s = 0.3\n";
+    const CaseSpec a = parse_case(valid_case() + rot + block, "case.toml");
+    const std::string ra = resolved_toml(a);
+    const CaseSpec b = parse_case(ra, "case.toml");
+    EXPECT_EQ(ra, resolved_toml(b));
+    EXPECT_EQ(b.blocks[0].radius_max_m, 0.0061);
+    EXPECT_EQ(b.walls[0].rotation.axis_dir.z, 1.0);
+    EXPECT_EQ(b.walls[0].rotation.ramp_end_s, 0.3);
+    EXPECT_EQ(b.simulation.gravity_m_s2.y, -9.81);
+}
+
+TEST(CaseParser, MillCaseDefaultsAndOverrides) {
+    const CaseSpec c = parse_case("[mill]\n", "mill.toml", {speed_override(0.6), fill_override(0.35)});
+    ASSERT_TRUE(c.mill);
+    EXPECT_EQ(c.mill->operating.speed_frac, 0.6);
+    EXPECT_EQ(c.mill->operating.fill_frac, 0.35);
+    EXPECT_EQ(c.mill->geometry.n_lifters, 30);
+    EXPECT_EQ(c.simulation.rolling_model, dem::RollingModel::EPSD);
+    ASSERT_EQ(c.materials.size(), 3u); // Table 2
+    ASSERT_EQ(c.interactions.size(), 3u);
+    EXPECT_EQ(c.interactions[0].values.restitution, 0.91);
+    EXPECT_EQ(c.mill->operating.ball_density_kg_m3, c.materials[0].density_kg_m3);
+    const CaseSpec back = parse_case(resolved_toml(c), "mill.toml");
+    EXPECT_EQ(resolved_toml(back), resolved_toml(c));
+
+    CaseSpec d = c;
+    apply_override(d, {"operating.speed_frac", "0.9"});
+    EXPECT_EQ(d.mill->operating.speed_frac, 0.9);
+    EXPECT_EQ(d.source_path, "mill.toml");
+}
+
+TEST(CaseParser, MillCaseBadValues) {
+    EXPECT_NE(error_of("[mill]\n[operating]\nfill_frac = 0.6\n").find("outside the load-mass table"),
+              std::string::npos);
+    EXPECT_NE(error_of("[mill]\nring_material = \"tecnyl\"\n").find("did you mean 'technyl'?"),
+              std::string::npos);
+    EXPECT_NE(error_of("[mill]\n[mill.lifter]\nfront_face_angle_deg = 95\n")
+                  .find("mill.lifter.front_face_angle_deg"),
+              std::string::npos);
+    EXPECT_NE(
+        error_of(valid_case() + "\n[operating]\nspeed_frac = 0.7\n").find("applies only to a mill case"),
+        std::string::npos);
+}
+
+TEST(CaseParser, ShippedCasesParse) {
+    for (const char* name : {"box-drop.toml", "rotating-drum-small.toml", "setupd100.toml", "quick.toml"}) {
+        const std::string path = std::string(MILLSENSE_SOURCE_DIR) + "/cases/" + name;
+        if (!std::ifstream(path)) continue; // the mill cases belong to another module
+        SCOPED_TRACE(name);
+        const CaseSpec c = load_case(path);
+        EXPECT_EQ(resolved_toml(parse_case(resolved_toml(c), path)), resolved_toml(c));
+    }
+}
