@@ -71,52 +71,81 @@ BinRange bin_range(const Channel& ch, const AngularGrid& grid, double start, std
     return {static_cast<std::size_t>(lo - a), static_cast<std::size_t>(hi - a), phi};
 }
 
+// Mean over bin j of the piecewise-linear interpolant through the finite
+// samples: second-order accurate whether samples are sparser or denser than
+// the bins, and impulse preserving. Fails (returns false, says why) when the
+// bin is not bracketed by samples or two neighbouring finite samples are
+// further apart than max_gap.
+bool bin_value(const Channel& ch, const AngularGrid& grid, double start, std::size_t j, double max_gap,
+               double& out, std::string& why) {
+    const BinRange r = bin_range(ch, grid, start, j);
+    double a = r.centre - 0.5 * grid.bin_rad, b = r.centre + 0.5 * grid.bin_rad;
+    const std::size_t n = ch.value.size();
+    constexpr double deg = 180.0 / 3.14159265358979323846;
+    std::optional<std::size_t> left, right;
+    for (std::size_t i = r.lo; i-- > 0;) {
+        if (a - ch.angle(i) > max_gap) break;
+        if (std::isfinite(ch.value[i])) {
+            left = i;
+            break;
+        }
+    }
+    for (std::size_t i = r.hi; i < n; ++i) {
+        if (ch.angle(i) - b > max_gap) break;
+        if (std::isfinite(ch.value[i])) {
+            right = i;
+            break;
+        }
+    }
+    // The recording starts or ends inside this bin: average over the covered part.
+    auto first_in_bin = [&]() -> std::optional<std::size_t> {
+        for (std::size_t i = r.lo; i < r.hi; ++i)
+            if (std::isfinite(ch.value[i])) return i;
+        return std::nullopt;
+    };
+    auto last_in_bin = [&]() -> std::optional<std::size_t> {
+        for (std::size_t i = r.hi; i-- > r.lo;)
+            if (std::isfinite(ch.value[i])) return i;
+        return std::nullopt;
+    };
+    if (!left && r.lo == 0)
+        if (auto f = first_in_bin()) left = *f, a = ch.angle(*f);
+    if (!right && r.hi == n)
+        if (auto l = last_in_bin()) right = *l, b = ch.angle(*l);
+    if (!left || !right || !(b > a)) {
+        why = fmt::format(
+            "no valid sample within {:.2f} deg of the bin at {:.2f} deg (gap, NaN or end of data)",
+            max_gap * deg, wrap_2pi(r.centre) * deg);
+        return false;
+    }
+    double integral = 0, prev_x = ch.angle(*left), prev_v = ch.value[*left];
+    auto segment = [&](double x, double v) {
+        if (x - prev_x > max_gap) return false;
+        const double lo = std::max(a, prev_x), hi = std::min(b, x);
+        if (hi > lo && x > prev_x) {
+            const double mid = 0.5 * (lo + hi), w = (mid - prev_x) / (x - prev_x);
+            integral += (hi - lo) * (prev_v * (1 - w) + v * w);
+        }
+        prev_x = x, prev_v = v;
+        return true;
+    };
+    bool ok = true;
+    for (std::size_t i = r.lo; i < r.hi && ok; ++i)
+        if (i != *left && i != *right && std::isfinite(ch.value[i])) ok = segment(ch.angle(i), ch.value[i]);
+    ok = ok && segment(ch.angle(*right), ch.value[*right]);
+    if (!ok) {
+        why = fmt::format("gap wider than {:.2f} deg at {:.2f} deg", max_gap * deg, wrap_2pi(r.centre) * deg);
+        return false;
+    }
+    out = integral / (b - a);
+    return true;
+}
+
 std::optional<std::vector<double>> resample(const PulseSource& src, const AngularGrid& grid, double max_gap,
                                             std::string& why) {
-    const Channel& ch = src.channel;
-    const std::size_t n = ch.value.size();
     std::vector<double> out(grid.n);
-    for (std::size_t j = 0; j < grid.n; ++j) {
-        const BinRange r = bin_range(ch, grid, src.start_rad, j);
-        double sum = 0;
-        std::size_t cnt = 0;
-        for (std::size_t i = r.lo; i < r.hi; ++i)
-            if (std::isfinite(ch.value[i])) sum += ch.value[i], ++cnt;
-        if (cnt > 0) {
-            out[j] = sum / static_cast<double>(cnt);
-            continue;
-        }
-        // Empty bin: interpolate between the nearest finite samples, but only
-        // across a hole no wider than max_gap.
-        std::optional<std::size_t> left, right;
-        for (std::size_t i = r.lo; i-- > 0;) {
-            if (r.centre - ch.angle(i) > max_gap) break;
-            if (std::isfinite(ch.value[i])) {
-                left = i;
-                break;
-            }
-        }
-        for (std::size_t i = r.hi; i < n; ++i) {
-            if (ch.angle(i) - r.centre > max_gap) break;
-            if (std::isfinite(ch.value[i])) {
-                right = i;
-                break;
-            }
-        }
-        const double deg = 180.0 / 3.14159265358979323846;
-        if (!left || !right) {
-            why = fmt::format("no valid sample within {:.2f} deg of {:.2f} deg (gap, NaN or end of data)",
-                              max_gap * deg, wrap_2pi(r.centre) * deg);
-            return std::nullopt;
-        }
-        const double a0 = ch.angle(*left), a1 = ch.angle(*right);
-        if (a1 - a0 > max_gap) {
-            why = fmt::format("gap of {:.2f} deg at {:.2f} deg", (a1 - a0) * deg, wrap_2pi(r.centre) * deg);
-            return std::nullopt;
-        }
-        const double w = a1 > a0 ? (r.centre - a0) / (a1 - a0) : 0.5;
-        out[j] = ch.value[*left] * (1 - w) + ch.value[*right] * w;
-    }
+    for (std::size_t j = 0; j < grid.n; ++j)
+        if (!bin_value(src.channel, grid, src.start_rad, j, max_gap, out[j], why)) return std::nullopt;
     return out;
 }
 

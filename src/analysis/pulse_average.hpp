@@ -48,11 +48,12 @@ struct PulseAverage {
     std::vector<std::string> rejected;       // "label: reason" for each pulse left out
 };
 
-/// Each pulse is put on the grid by averaging the samples whose face angle
-/// falls in a bin (impulse preserving when samples are denser than bins) and
-/// by linear interpolation where a bin holds no sample. A pulse with a hole
-/// wider than max_gap_rad (gaps, NaN runs) is rejected, never interpolated
-/// across. The random part is evaluated per sample: value - mean(angle).
+/// Each pulse is put on the grid as the bin mean of the piecewise-linear
+/// interpolant through its finite samples (impulse preserving, second-order
+/// accurate for samples sparser or denser than the bins). A pulse with a hole
+/// wider than max_gap_rad (time gap, NaN run) is rejected with its reason,
+/// never interpolated across. The random part is evaluated per sample:
+/// value - mean(angle), its RMS pooled per bin over all pulses.
 PulseAverage average_pulses(const std::vector<PulseSource>& sources, const AngularGrid& grid,
                             double max_gap_rad);
 

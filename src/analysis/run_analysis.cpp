@@ -13,12 +13,12 @@ namespace {
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Linear interpolation of y(x) on increasing x.
+// Linear interpolation of y(x) on increasing x, extrapolating linearly past
+// the ends (window bounds sit up to half a sample beyond the interval midpoints).
 double interp(const std::vector<double>& x, const std::vector<double>& y, double xq) {
     auto it = std::lower_bound(x.begin(), x.end(), xq);
-    if (it == x.begin()) return y.front();
-    if (it == x.end()) return y.back();
-    const auto i = static_cast<std::size_t>(it - x.begin());
+    std::size_t i = static_cast<std::size_t>(it - x.begin());
+    i = std::clamp<std::size_t>(i, 1, x.size() - 1);
     const double w = (xq - x[i - 1]) / (x[i] - x[i - 1]);
     return y[i - 1] * (1 - w) + y[i] * w;
 }
@@ -105,11 +105,18 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
     // Steady-state window (whole revolutions, at least 2).
     if (!in.window_start_s)
         throw Error(fmt::format("{}: no steady state: summary.json has no window_start_s", in.source));
-    res.window_start_s = std::max(*in.window_start_s, t.front());
-    res.window_end_s = std::min(in.window_end_s.value_or(t.back()), t.back());
-    if (*in.window_start_s < t.front() - 1e-9 || (in.window_end_s && *in.window_end_s > t.back() + 1e-9))
+    // The window may reach 1.5 sample intervals past the first/last sample
+    // (samples are interval midpoints); further than that it is clipped.
+    const double slack = 1.5 * (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+    res.window_start_s = *in.window_start_s;
+    res.window_end_s = in.window_end_s.value_or(t.back());
+    if (res.window_start_s < t.front() - slack || res.window_end_s > t.back() + slack) {
         res.warnings.push_back(
-            "steady-state window extends beyond the signals; clipped to the recorded samples");
+            fmt::format("steady-state window [{}, {}] s extends beyond the signals [{}, {}] s; clipped",
+                        res.window_start_s, res.window_end_s, t.front(), t.back()));
+        res.window_start_s = std::max(res.window_start_s, t.front());
+        res.window_end_s = std::min(res.window_end_s, t.back());
+    }
     const double a_start = interp(t, mill, res.window_start_s), a_end = interp(t, mill, res.window_end_s);
     res.revolutions = (a_end - a_start) / kTwoPi;
     if (!(res.window_end_s > res.window_start_s) || res.revolutions < 2 - 1e-6)
@@ -283,6 +290,11 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
     } else {
         res.warnings.push_back("no front_view.csv: load-shape angles (toe, shoulder, impact) not computed");
     }
+    // One line per distinct problem (N and P of a face share their gaps).
+    std::vector<std::string> unique;
+    for (auto& w : res.warnings)
+        if (std::find(unique.begin(), unique.end(), w) == unique.end()) unique.push_back(std::move(w));
+    res.warnings = std::move(unique);
     return res;
 }
 

@@ -1,0 +1,162 @@
+#include "fixture.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/csv_table.hpp"
+#include "analysis/pulse_average.hpp"
+
+namespace ms::analysis::testing {
+
+constexpr double kPiT = 3.14159265358979323846;
+
+double Bump::at(double a) const {
+    double d = std::remainder(a - centre_deg * kPiT / 180, 2 * kPiT);
+    const double w = half_width_deg * kPiT / 180;
+    return std::abs(d) < w ? peak * 0.5 * (1 + std::cos(kPiT * d / w)) : 0.0;
+}
+
+double Bump::mean_over_revolution() const {
+    return peak * (half_width_deg * kPiT / 180) / (2 * kPiT);
+}
+
+FaceProfiles default_profiles() {
+    FaceProfiles p;
+    // Loosely the paper's Fig. 21 shapes: FF loaded from toe to shoulder, BF hit by cataracts above the toe.
+    p.normal[face_index(Face::FF)] = {320, 70, 200};
+    p.parallel[face_index(Face::FF)] = {330, 50, 60};
+    p.normal[face_index(Face::AL)] = {300, 60, 120};
+    p.parallel[face_index(Face::AL)] = {310, 50, -50};
+    p.normal[face_index(Face::BF)] = {200, 40, 80};
+    p.parallel[face_index(Face::BF)] = {210, 30, 40};
+    p.normal[face_index(Face::TF)] = {340, 40, 60};
+    p.parallel[face_index(Face::TF)] = {350, 30, 45};
+    return p;
+}
+
+RunInput make_run(const FixtureSpec& spec, const FaceProfiles& prof) {
+    RunInput in;
+    in.source = "fixture";
+    in.omega_rad_s = spec.omega_rad_s;
+    in.geometry = spec.geometry;
+    const double period = 2 * kPiT / spec.omega_rad_s;
+    in.window_start_s = spec.window_first_rev * period;
+    in.window_end_s = spec.revolutions_total * period;
+    for (std::size_t k = 0; k < spec.theta0_deg.size(); ++k)
+        in.sensors.push_back({"vs" + std::to_string(k + 1),
+                              spec.lifter.empty() ? static_cast<int>(k) : spec.lifter[k],
+                              spec.theta0_deg[k] * kPiT / 180});
+    const FaceAngles fa = face_angles(spec.geometry);
+    const LeverArms arms = lever_arms(spec.geometry, LeverArmChoice::Paper);
+    const double alpha = spec.geometry.front_face_angle_rad;
+    const auto n =
+        static_cast<std::size_t>(std::llround(spec.revolutions_total * period * spec.sample_rate_hz));
+    CsvTable& t = in.signals;
+    t.source = "fixture signals.csv";
+    t.columns = {"t_s", "mill_angle_rad", "omega_rad_s"};
+    for (const auto& s : in.sensors)
+        for (Face f : kFaces)
+            for (const char* q : {"fx_n", "fy_n", "fz_n", "tz_nm"})
+                t.columns.push_back(sheet_column(s.name, f, q));
+    for (const char* c : {"ring_tz_nm", "cover1_tz_nm", "cover2_tz_nm"})
+        t.columns.push_back(c);
+    t.data.assign(t.columns.size(), std::vector<double>(n));
+    std::mt19937_64 rng(spec.seed);
+    std::normal_distribution<double> noise(0.0, spec.noise_n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double time = (static_cast<double>(i) + 0.5) / spec.sample_rate_hz;
+        const double mill = spec.omega_rad_s * time;
+        std::size_t c = 0;
+        t.data[c++][i] = time;
+        t.data[c++][i] = mill;
+        t.data[c++][i] = spec.omega_rad_s;
+        for (const auto& s : in.sensors)
+            for (Face f : kFaces) {
+                const int fi = face_index(f);
+                const double th = s.theta0_rad + fa.offset_rad(f) + mill;
+                const FaceFrame fr = face_frame(f, th, alpha);
+                auto g = to_global(fr, {prof.normal[fi].at(th), prof.parallel[fi].at(th)});
+                g[0] += spec.noise_n > 0 ? noise(rng) : 0.0;
+                g[1] += spec.noise_n > 0 ? noise(rng) : 0.0;
+                t.data[c++][i] = g[0];
+                t.data[c++][i] = g[1];
+                t.data[c++][i] = 0.0;
+                const double torque = paper_face_torque_nm(f, to_local(fr, g[0], g[1]), alpha, arms);
+                t.data[c++][i] = spec.tz_exact_at_paper_arms ? -torque : -1.05 * torque;
+            }
+        // Ring: every lifter carries the deterministic profile (what eq. 24 assumes).
+        double ring = 0;
+        for (int l = 0; l < spec.geometry.n_lifters; ++l)
+            for (Face f : kFaces) {
+                const int fi = face_index(f);
+                const double th = in.sensors[0].theta0_rad + fa.offset_rad(f) + mill -
+                                  l * 2 * kPiT / spec.geometry.n_lifters;
+                ring +=
+                    paper_face_torque_nm(f, {prof.normal[fi].at(th), prof.parallel[fi].at(th)}, alpha, arms);
+            }
+        t.data[c++][i] = -ring;
+        t.data[c++][i] = 0.0;
+        t.data[c++][i] = 0.0;
+        t.row_line.push_back(static_cast<long>(i) + 2);
+    }
+    in.p_dem_ring_w = analytic_p_forces_w(spec, prof, arms);
+    in.p_dem_mill_w = *in.p_dem_ring_w * 1.1;
+    return in;
+}
+
+void write_run(const std::filesystem::path& dir, const FixtureSpec& spec, const FaceProfiles& prof) {
+    const RunInput in = make_run(spec, prof);
+    std::filesystem::create_directories(dir);
+    std::vector<const std::vector<double>*> cols;
+    for (const auto& c : in.signals.data)
+        cols.push_back(&c);
+    write_text_atomic(dir / "signals.csv",
+                      "# millsense test fixture\n# sample_rate_hz = " + std::to_string(spec.sample_rate_hz) +
+                          "\n" + format_csv(in.signals.columns, cols));
+    nlohmann::json s;
+    s["omega_rad_s"] = spec.omega_rad_s;
+    s["speed_frac"] = 0.75;
+    s["fill_frac"] = 0.30;
+    s["p_dem_ring_w"] = *in.p_dem_ring_w;
+    s["p_dem_cover1_w"] = 0.0;
+    s["p_dem_cover2_w"] = 0.0;
+    s["p_dem_mill_w"] = *in.p_dem_mill_w;
+    s["window_start_s"] = *in.window_start_s;
+    s["window_end_s"] = *in.window_end_s;
+    s["geometry"] = {{"diameter_m", spec.geometry.diameter_m},
+                     {"length_m", 0.06},
+                     {"n_lifters", spec.geometry.n_lifters},
+                     {"lifter_height_m", spec.geometry.lifter_height_m},
+                     {"lifter_base_width_m", spec.geometry.base_width_m},
+                     {"front_face_angle_deg", spec.geometry.front_face_angle_rad * 180 / kPiT}};
+    s["sensors"] = nlohmann::json::array();
+    for (const auto& si : in.sensors)
+        s["sensors"].push_back(
+            {{"name", si.name}, {"lifter", si.lifter}, {"theta0_deg", si.theta0_rad * 180 / kPiT}});
+    write_text_atomic(dir / "summary.json", s.dump(2));
+}
+
+double analytic_p_forces_w(const FixtureSpec& spec, const FaceProfiles& prof, const LeverArms& arms) {
+    const double a = spec.geometry.front_face_angle_rad;
+    auto mn = [&](Face f) { return prof.normal[face_index(f)].mean_over_revolution(); };
+    auto mp = [&](Face f) { return prof.parallel[face_index(f)].mean_over_revolution(); };
+    const double t1 = arms.ff_m * (mn(Face::FF) * std::cos(a) + mp(Face::FF) * std::sin(a)) // eq. 27
+                      + arms.al_m * mp(Face::AL)                                            // eq. 28
+                      - arms.bf_m * mn(Face::BF)                                            // eq. 29
+                      + arms.tf_m * mp(Face::TF);                                           // eq. 30
+    return spec.omega_rad_s * spec.geometry.n_lifters * t1;
+}
+
+std::filesystem::path fresh_dir(const std::string& name) {
+    auto d = std::filesystem::temp_directory_path() /
+             ("millsense_test_analysis_" + std::to_string(::getpid())) / name;
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    return d;
+}
+
+} // namespace ms::analysis::testing

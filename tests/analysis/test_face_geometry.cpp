@@ -1,0 +1,95 @@
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "analysis/face_geometry.hpp"
+
+using namespace ms::analysis;
+
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180;
+}
+
+// Paper §4.2.1 quotes the SetupD100 values; they are printed to 3 decimals.
+TEST(FaceGeometry, SetupD100AnglesMatchPaper) {
+    const FaceAngles fa = face_angles(LifterGeometry{});
+    EXPECT_NEAR(fa.gamma_rad / kDeg, 1.836, 0.002);
+    EXPECT_NEAR(fa.epsilon_rad / kDeg, 4.762, 0.005);
+    EXPECT_NEAR(fa.beta_rad / kDeg, 5.853, 0.01);
+    EXPECT_NEAR(fa.xi_rad / kDeg, 8.927, 0.005);
+}
+
+// The printed eqs. 17 and 19 use directions that are not perpendicular to the
+// normals of eqs. 16 and 18 (dot product 2 sin cos != 0): reason for the
+// corrected frames. Ours are orthonormal and invert exactly.
+TEST(FaceGeometry, FramesOrthonormalAndInverse) {
+    const double alpha = 30 * kDeg;
+    const double th = 37 * kDeg;
+    const double printed17_dot16 =
+        std::cos(alpha + th) * std::sin(alpha + th) + std::sin(alpha + th) * std::cos(alpha + th);
+    const double printed19_dot18 = std::sin(th) * std::cos(th) + std::cos(th) * std::sin(th);
+    EXPECT_GT(std::abs(printed17_dot16), 0.1);
+    EXPECT_GT(std::abs(printed19_dot18), 0.1);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-500, 500), ang(0, 6.283185307179586);
+    for (Face f : kFaces)
+        for (int k = 0; k < 200; ++k) {
+            const FaceFrame fr = face_frame(f, ang(rng), alpha);
+            EXPECT_NEAR(fr.nx * fr.nx + fr.ny * fr.ny, 1, 1e-14);
+            EXPECT_NEAR(fr.px * fr.px + fr.py * fr.py, 1, 1e-14);
+            EXPECT_NEAR(fr.nx * fr.px + fr.ny * fr.py, 0, 1e-14);
+            const double fx = u(rng), fy = u(rng);
+            const auto g = to_global(fr, to_local(fr, fx, fy));
+            EXPECT_NEAR(g[0], fx, 1e-10);
+            EXPECT_NEAR(g[1], fy, 1e-10);
+        }
+}
+
+// Normals as printed (eqs. 16, 18, 20, 22) are kept exactly.
+TEST(FaceGeometry, NormalsAsPrinted) {
+    const double a = 30 * kDeg, th = 123 * kDeg, fx = 3, fy = -7;
+    EXPECT_NEAR(to_local(face_frame(Face::FF, th, a), fx, fy).normal_n,
+                fx * std::sin(a + th) - fy * std::cos(a + th), 1e-12);
+    EXPECT_NEAR(to_local(face_frame(Face::AL, th, a), fx, fy).normal_n, fx * std::cos(th) + fy * std::sin(th),
+                1e-12);
+    EXPECT_NEAR(to_local(face_frame(Face::BF, th, a), fx, fy).normal_n,
+                -fx * std::sin(th) + fy * std::cos(th), 1e-12);
+    EXPECT_NEAR(to_local(face_frame(Face::TF, th, a), fx, fy).parallel_n,
+                fx * std::sin(th) - fy * std::cos(th), 1e-12);
+}
+
+// Derivation check: eqs. 27-30 equal -(r x F)_z for the force applied at the
+// face centre (radius = the lever arm, angle = the face angle), i.e. the
+// paper's resisting-positive torque. Exact identity, so 1e-9 relative.
+TEST(FaceGeometry, PaperTorqueIsMinusCrossProductAtFaceCentre) {
+    const LifterGeometry g;
+    const LeverArms arms = lever_arms(g, LeverArmChoice::Paper);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-500, 500), ang(0, 6.283185307179586);
+    for (Face f : kFaces)
+        for (int k = 0; k < 100; ++k) {
+            const double th = ang(rng), fx = u(rng), fy = u(rng);
+            const LocalForce lf = to_local(face_frame(f, th, g.front_face_angle_rad), fx, fy);
+            const double r = arms.of(f);
+            const double tz = r * std::cos(th) * fy - r * std::sin(th) * fx;
+            EXPECT_NEAR(paper_face_torque_nm(f, lf, g.front_face_angle_rad, arms), -tz,
+                        1e-9 * (1 + std::abs(tz)));
+        }
+}
+
+// Sign conventions of the paper: compressive F_N on FF resists (T > 0), on BF aids (eq. 29, T < 0).
+TEST(FaceGeometry, SignConventions) {
+    const LifterGeometry g;
+    const LeverArms arms = lever_arms(g, LeverArmChoice::Paper);
+    EXPECT_GT(paper_face_torque_nm(Face::FF, {100, 0}, g.front_face_angle_rad, arms), 0);
+    EXPECT_LT(paper_face_torque_nm(Face::BF, {100, 0}, g.front_face_angle_rad, arms), 0);
+    // Particles at rest on the FF of a lifter at 0 deg (right side, face looks up): gravity pushes down, into
+    // the face.
+    const double th_ff = face_angles(g).epsilon_rad;
+    EXPECT_GT(to_local(face_frame(Face::FF, th_ff, g.front_face_angle_rad), 0, -10).normal_n, 0);
+    // Lever arms: paper FF arm (eq. 27) is shorter than the face-centre distance by about h/2.
+    const LeverArms c = lever_arms(g, LeverArmChoice::Centroid);
+    EXPECT_NEAR(c.ff_m - arms.ff_m, 0.5 * g.lifter_height_m, 0.005);
+    EXPECT_DOUBLE_EQ(c.bf_m, arms.bf_m);
+}
