@@ -94,6 +94,21 @@ TachoEdges detect_tacho_edges(std::span<const double> t, std::span<const double>
     return te;
 }
 
+DemReference dem_reference_from_run(const std::filesystem::path& run_dir, double bin_deg, int discard) {
+    const RunInput in = load_run(run_dir);
+    AnalyzeOptions opt;
+    opt.bin_deg = bin_deg;
+    opt.discard = discard;
+    const RunAnalysis r = analyze_run(in, opt);
+    DemReference d;
+    d.source = run_dir.string();
+    d.p_dem_mill_w = in.p_dem_mill_w;
+    d.omega_rad_s = r.omega_rad_s;
+    d.fn_ff = r.faces[face_index(Face::FF)].normal.mean;
+    d.fn_bf = r.faces[face_index(Face::BF)].normal.mean;
+    return d;
+}
+
 ExperimentAnalysis analyze_experiment(const CsvTable& data, const ExperimentOptions& opt,
                                       std::optional<DemReference> dem) {
     ExperimentAnalysis res;

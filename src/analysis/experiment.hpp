@@ -42,6 +42,9 @@ struct DemReference {
     std::vector<double> fn_ff, fn_bf; // average F_N,FF and F_N,BF on the same grid
 };
 
+/// Analyses the DEM run folder (same bin and options as the experiment) for the comparison.
+DemReference dem_reference_from_run(const std::filesystem::path& run_dir, double bin_deg, int discard);
+
 struct ExperimentAnalysis {
     ExperimentOptions options;
     AngularGrid grid;

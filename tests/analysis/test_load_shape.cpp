@@ -1,0 +1,72 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "analysis/load_shape.hpp"
+
+using namespace ms::analysis;
+
+namespace {
+constexpr double kPiL = 3.14159265358979323846;
+constexpr double kR = 0.4725, kH = 0.034, kOmega = 3.4;
+
+bool in_arc(double deg, double from, double to) { // CCW arc from -> to
+    const double d = std::fmod(deg - from + 720.0, 360.0);
+    return d <= std::fmod(to - from + 720.0, 360.0);
+}
+
+// Bed co-rotating on the arc [toe, shoulder] (CCW), a dilute cataract stream
+// hitting the free shell from `impact` to 200 deg, nothing elsewhere.
+CsvTable front_view(double toe, double shoulder, double impact, bool stream, double bed_occ = 0.55) {
+    CsvTable t;
+    t.source = "front_view.csv";
+    t.columns = {"x_m", "y_m", "occupancy", "vx_m_s", "vy_m_s"};
+    t.data.resize(5);
+    const double cell = 0.01;
+    for (double x = -kR + cell / 2; x < kR; x += cell)
+        for (double y = -kR + cell / 2; y < kR; y += cell) {
+            const double r = std::hypot(x, y);
+            if (r > kR) continue;
+            double deg = std::atan2(y, x) * 180 / kPiL;
+            if (deg < 0) deg += 360;
+            double occ = 0, vx = 0, vy = 0;
+            if (r > 0.2 && in_arc(deg, toe, shoulder)) {
+                occ = bed_occ, vx = -kOmega * y, vy = kOmega * x; // rigid rotation with the drum
+            } else if (stream && r > 0.3 && in_arc(deg, impact, 200)) {
+                occ = 0.05, vx = -2.0, vy = -2.0; // falling down-left: outward on the left shell
+            }
+            t.data[0].push_back(x), t.data[1].push_back(y), t.data[2].push_back(occ), t.data[3].push_back(vx),
+                t.data[4].push_back(vy);
+            t.row_line.push_back(static_cast<long>(t.row_line.size()) + 2);
+        }
+    return t;
+}
+} // namespace
+
+// Angles known by construction; the detector works on ~2 deg bins whose
+// edges need not coincide with the construction angles: 3 deg tolerance.
+TEST(LoadShape, FindsToeShoulderAndImpact) {
+    const LoadShape ls = load_shape_from_front_view(front_view(220, 40, 150, true), kR, kH, kOmega);
+    ASSERT_TRUE(ls.computed);
+    EXPECT_NEAR(ls.toe_deg, 220, 3);
+    EXPECT_NEAR(ls.shoulder_deg, 40, 3);
+    EXPECT_NEAR(ls.impact_deg, 150, 3);
+    EXPECT_FALSE(ls.impact_is_toe);
+}
+
+TEST(LoadShape, NoCataractMeansImpactAtToe) {
+    const LoadShape ls = load_shape_from_front_view(front_view(230, 30, 0, false), kR, kH, kOmega);
+    ASSERT_TRUE(ls.computed);
+    EXPECT_TRUE(ls.impact_is_toe);
+    EXPECT_DOUBLE_EQ(ls.impact_deg, ls.toe_deg);
+    EXPECT_FALSE(ls.warnings.empty());
+}
+
+TEST(LoadShape, DegenerateViewsAreReportedNotGuessed) {
+    const LoadShape empty = load_shape_from_front_view(front_view(230, 30, 0, false, 0.0), kR, kH, kOmega);
+    EXPECT_FALSE(empty.computed);
+    EXPECT_FALSE(empty.warnings.empty());
+    const LoadShape full = load_shape_from_front_view(front_view(0, 359.9, 0, false), kR, kH, kOmega);
+    EXPECT_FALSE(full.computed);
+    EXPECT_FALSE(full.warnings.empty());
+}
