@@ -35,13 +35,20 @@ extern "C" void on_stop_signal(int sig) {
 
 constexpr const char* kCheckpointMagic = "millsense-generic-checkpoint 1";
 
-/// Steps between outputs for an interval (0: never). Outputs fall on whole
-/// steps, so their times are exact multiples of dt and a resumed run hits
-/// the same ones.
-std::uint64_t every_steps(double interval_s, double dt) {
-    if (interval_s <= 0) return 0;
-    return static_cast<std::uint64_t>(std::max(1.0, std::round(interval_s / dt)));
-}
+/// Whether an output with this interval falls on step s: when t = s dt
+/// crosses a multiple of the interval. A pure function of the step count, so
+/// a resumed run writes at the same steps as an uninterrupted one.
+struct Ticker {
+    double interval_s = 0, dt = 1;
+    bool on() const { return interval_s > 0; }
+    bool due(std::uint64_t s) const {
+        if (!on() || s == 0) return false;
+        return index(s) > index(s - 1);
+    }
+    std::uint64_t index(std::uint64_t s) const {
+        return static_cast<std::uint64_t>(std::floor(static_cast<double>(s) * dt / interval_s + 1e-9));
+    }
+};
 
 struct LoopState {
     std::uint64_t vtk_frames = 0, csv_frames = 0;
@@ -159,33 +166,30 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
     const double dt = w.dt();
     const auto end_step = static_cast<std::uint64_t>(std::ceil(c.simulation.end_time_s / dt - 1e-9));
     const OutputSpec& o = c.output;
-    const std::uint64_t k_groups = w.groups.empty() ? 0 : every_steps(o.groups_csv_interval_s, dt);
-    const std::uint64_t k_vtk = every_steps(o.vtk_interval_s, dt);
-    const std::uint64_t k_csv = every_steps(o.particles_csv_interval_s, dt);
-    std::uint64_t k_ckpt = every_steps(o.checkpoint_interval_s, dt);
-    // Checkpoints fall on group-row boundaries, so no partial mean is lost.
-    if (k_ckpt && k_groups) k_ckpt = (k_ckpt + k_groups - 1) / k_groups * k_groups;
+    const Ticker k_groups{w.groups.empty() ? 0.0 : o.groups_csv_interval_s, dt};
+    const Ticker k_vtk{o.vtk_interval_s, dt}, k_csv{o.particles_csv_interval_s, dt};
+    const Ticker k_ckpt{o.checkpoint_interval_s, dt};
     log.info(fmt::format("{} particles, {} walls, {} groups, dt = {:.4g} s, {} steps to t = {} s, {} threads",
                          w.particles.size(), w.walls.size(), w.groups.size(), dt, end_step,
                          c.simulation.end_time_s, omp_get_max_threads()));
 
     const std::string groups_path = (fs::path(dir) / "groups.csv").string();
-    if (resume && k_groups) truncate_csv_after(groups_path, w.time() + 0.5 * dt);
+    if (resume && k_groups.on()) truncate_csv_after(groups_path, w.time() + 0.5 * dt);
     std::unique_ptr<GroupSeriesWriter> groups;
-    if (k_groups)
+    if (k_groups.on())
         groups = std::make_unique<GroupSeriesWriter>(groups_path, w.groups, w.settings(),
                                                      resume ? CsvAppender::Mode::Append
                                                             : CsvAppender::Mode::Create);
     const fs::path vtk_dir = fs::path(dir) / "vtk", csv_dir = fs::path(dir) / "particles";
-    if (k_vtk) fs::create_directories(vtk_dir);
-    if (k_csv) fs::create_directories(csv_dir);
+    if (k_vtk.on()) fs::create_directories(vtk_dir);
+    if (k_csv.on()) fs::create_directories(csv_dir);
     PvdSeries pvd_particles((vtk_dir / "particles.pvd").string()), pvd_mesh((vtk_dir / "mesh.pvd").string());
-    if (resume && k_vtk)
+    if (resume && k_vtk.on())
         pvd_particles.load_existing(w.time() + 0.5 * dt), pvd_mesh.load_existing(w.time() + 0.5 * dt);
     const bool meshes = o.vtk_meshes && has_mesh_walls(w);
     auto frame_outputs = [&] {
         const std::uint64_t s = w.step_count();
-        if (k_vtk && s % k_vtk == 0) {
+        if ((k_vtk.on() && s == 0) || k_vtk.due(s)) {
             const std::string name = fmt::format("{:06d}", st.vtk_frames++);
             if (o.vtk_particles) {
                 write_particles_vtp((vtk_dir / ("particles_" + name + ".vtp")).string(), w.particles);
@@ -197,7 +201,7 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
                 w.reset_triangle_force_sums(); // force_time_avg: mean over the interval before each frame
             }
         }
-        if (k_csv && s % k_csv == 0)
+        if ((k_csv.on() && s == 0) || k_csv.due(s))
             write_particles_csv((csv_dir / fmt::format("particles_{:06d}.csv", st.csv_frames++)).string(),
                                 w.particles, w.materials, w.time());
     };
@@ -211,19 +215,23 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
     const auto wall_start = std::chrono::steady_clock::now();
     auto last_wall_ckpt = wall_start;
     int stopped_by = 0;
+    bool ckpt_pending = false;
     while (w.step_count() < end_step) {
         w.step();
         const std::uint64_t s = w.step_count();
         bool at_row = true;
         if (groups) {
             groups->accumulate(w.group_loads());
-            at_row = s % k_groups == 0;
+            at_row = k_groups.due(s);
             if (at_row) groups->write_row(w.time());
         }
         frame_outputs();
         progress.update(w.time(), (s - first_step) * n);
+        // Checkpoints wait for a group-row boundary, so no partial mean is lost.
+        ckpt_pending = ckpt_pending || k_ckpt.due(s);
         if (!at_row) continue;
-        bool ckpt = k_ckpt && s % k_ckpt == 0;
+        bool ckpt = ckpt_pending;
+        ckpt_pending = false;
         if (o.checkpoint_interval_wall_s > 0) {
             const auto now = std::chrono::steady_clock::now();
             if (std::chrono::duration<double>(now - last_wall_ckpt).count() >= o.checkpoint_interval_wall_s)
@@ -245,7 +253,9 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
                         static_cast<int>(stopped_by), w.time(), dir));
         return 128 + stopped_by;
     }
-    if (k_ckpt || o.checkpoint_interval_wall_s > 0) write_checkpoint(dir, c, w, st);
+    if (groups && w.step_count() > 0 && !k_groups.due(w.step_count()))
+        groups->write_row(w.time()); // last partial interval
+    if (k_ckpt.on() || o.checkpoint_interval_wall_s > 0) write_checkpoint(dir, c, w, st);
 
     nlohmann::json j = world_summary(c, w);
     const dem::EnergyReport e = w.energy();

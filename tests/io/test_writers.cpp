@@ -1,0 +1,236 @@
+// Writers: VTK XML PolyData parsed back (header, counts, appended block sizes,
+// values), PVD index, CSV appender robustness (partial lines, kill -9), atomic files.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "common/error.hpp"
+#include "io/csv_writer.hpp"
+#include "io/file_util.hpp"
+#include "io/vtk_writer.hpp"
+
+using namespace ms;
+using namespace ms::io;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("ms_io_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+/// Minimal reader of what VtpBuilder writes: enough of the VTK XML format to
+/// check that every declared array has exactly its bytes in the appended block.
+struct ParsedVtp {
+    std::size_t points = 0, verts = 0, polys = 0;
+    struct Array {
+        std::string name, type;
+        int components = 1;
+        std::size_t offset = 0;
+        std::string bytes;
+    };
+    std::vector<Array> arrays;
+    const Array& get(const std::string& name) const {
+        for (const auto& a : arrays)
+            if (a.name == name) return a;
+        throw std::runtime_error("no array " + name);
+    }
+};
+
+ParsedVtp parse_vtp(const std::string& text) {
+    ParsedVtp p;
+    const auto marker = text.find("<AppendedData encoding=\"raw\">");
+    EXPECT_NE(marker, std::string::npos);
+    const std::string xml = text.substr(0, marker);
+    EXPECT_NE(xml.find("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+                       "header_type=\"UInt64\">"),
+              std::string::npos);
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(
+        xml, m, std::regex(R"re(NumberOfPoints="(\d+)" NumberOfVerts="(\d+)".*NumberOfPolys="(\d+)")re")));
+    p.points = std::stoul(m[1]), p.verts = std::stoul(m[2]), p.polys = std::stoul(m[3]);
+    const std::size_t data_start = text.find('_', marker) + 1;
+    const std::regex arr(
+        R"re(<DataArray type="(\w+)"(?: Name="(\w+)")? NumberOfComponents="(\d+)" format="appended" offset="(\d+)"/>)re");
+    for (auto it = std::sregex_iterator(xml.begin(), xml.end(), arr); it != std::sregex_iterator(); ++it) {
+        ParsedVtp::Array a;
+        a.type = (*it)[1], a.name = (*it)[2].matched ? (*it)[2].str() : "Points";
+        a.components = std::stoi((*it)[3]), a.offset = std::stoul((*it)[4]);
+        std::uint64_t n = 0;
+        std::memcpy(&n, text.data() + data_start + a.offset, sizeof n);
+        a.bytes = text.substr(data_start + a.offset + 8, n);
+        EXPECT_EQ(a.bytes.size(), n) << a.name;
+        p.arrays.push_back(a);
+    }
+    // the last array ends right before the closing newline of the block
+    EXPECT_EQ(text.substr(text.size() - 30), std::string("\n  </AppendedData>\n</VTKFile>\n").substr(0, 30));
+    return p;
+}
+
+std::size_t type_size(const std::string& t) {
+    return t == "Float64" || t == "Int64" ? 8 : 4;
+}
+
+template <class T> std::vector<T> values(const ParsedVtp::Array& a) {
+    std::vector<T> v(a.bytes.size() / sizeof(T));
+    std::memcpy(v.data(), a.bytes.data(), a.bytes.size());
+    return v;
+}
+
+} // namespace
+
+TEST(VtkWriter, ParticlesParseBack) {
+    dem::Particles p;
+    for (int i = 0; i < 7; ++i)
+        p.add({0.1 * i, 0.2, -0.3 * i}, {1.0 * i, 0, 0}, {0, 0, 2.0 * i}, 0.01 + 0.001 * i, 7800, 0);
+    p.force = p.vel;
+    const fs::path d = temp_dir("vtp");
+    const std::string path = (d / "p.vtp").string();
+    write_particles_vtp(path, p);
+    const ParsedVtp v = parse_vtp(read_file(path));
+    EXPECT_EQ(v.points, 7u);
+    EXPECT_EQ(v.verts, 7u);
+    EXPECT_EQ(v.polys, 0u);
+    for (const auto& a : v.arrays) {
+        const std::size_t cells = (a.name == "connectivity" || a.name == "offsets") ? v.verts : v.points;
+        EXPECT_EQ(a.bytes.size(), cells * a.components * type_size(a.type)) << a.name;
+    }
+    for (const char* name : {"id", "radius", "material", "velocity", "angular_velocity", "force", "Points"})
+        EXPECT_NO_THROW(v.get(name)) << name;
+    const auto pts = values<double>(v.get("Points"));
+    EXPECT_EQ(pts[3 * 4 + 2], p.pos[4].z); // raw binary: bit-exact
+    EXPECT_EQ(values<double>(v.get("radius"))[6], p.radius[6]);
+    EXPECT_EQ(values<std::int64_t>(v.get("offsets")).back(), 7);
+    EXPECT_EQ(values<double>(v.get("angular_velocity"))[3 * 5 + 2], 10.0);
+}
+
+TEST(VtkWriter, MeshParseBack) {
+    MeshFrame m;
+    m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    m.triangles = {{0, 1, 2}, {1, 3, 2}};
+    m.force = {{1, 2, 3}, {4, 5, 6}};
+    m.group = {0, 1};
+    m.wall = {0, 0};
+    m.force_time_avg = {{0.5, 0, 0}, {0, 0.5, 0}};
+    const fs::path d = temp_dir("mesh");
+    write_mesh_vtp((d / "m.vtp").string(), m);
+    const ParsedVtp v = parse_vtp(read_file((d / "m.vtp").string()));
+    EXPECT_EQ(v.points, 4u);
+    EXPECT_EQ(v.polys, 2u);
+    EXPECT_EQ(values<std::int64_t>(v.get("connectivity")), (std::vector<std::int64_t>{0, 1, 2, 1, 3, 2}));
+    EXPECT_EQ(values<std::int64_t>(v.get("offsets")), (std::vector<std::int64_t>{3, 6}));
+    EXPECT_EQ(values<double>(v.get("force"))[5], 6.0);
+    EXPECT_EQ(values<std::int32_t>(v.get("group"))[1], 1);
+    EXPECT_EQ(values<double>(v.get("force_time_avg")).size(), 6u);
+}
+
+TEST(VtkWriter, PvdSeriesIsRewrittenAndReloaded) {
+    const fs::path d = temp_dir("pvd");
+    const std::string path = (d / "s.pvd").string();
+    {
+        PvdSeries s(path);
+        s.add(0.0, "f_000000.vtp");
+        s.add(0.01, "f_000001.vtp");
+        s.add(0.02, "f_000002.vtp");
+    }
+    const std::string text = read_file(path);
+    EXPECT_NE(text.find("<VTKFile type=\"Collection\""), std::string::npos);
+    EXPECT_NE(text.find("timestep=\"0.01\" group=\"\" part=\"0\" file=\"f_000001.vtp\""), std::string::npos);
+    PvdSeries again(path);
+    again.load_existing(0.015); // resume at t = 0.015: the last frame is dropped
+    EXPECT_EQ(again.size(), 2u);
+    EXPECT_EQ(read_file(path).find("f_000002"), std::string::npos);
+}
+
+TEST(FileUtil, AtomicWriteLeavesNoTemporary) {
+    const fs::path d = temp_dir("atomic");
+    const std::string path = (d / "a.json").string();
+    write_file_atomic(path, "{\"x\": 1}\n");
+    write_file_atomic(path, "{\"x\": 2}\n");
+    EXPECT_EQ(read_file(path), "{\"x\": 2}\n");
+    EXPECT_EQ(std::distance(fs::directory_iterator(d), fs::directory_iterator()), 1);
+    EXPECT_THROW(write_file_atomic((d / "no/such/dir/x").string(), "x"), Error);
+}
+
+TEST(CsvWriter, RowsRoundTripExactly) {
+    const fs::path d = temp_dir("csv");
+    const std::string path = (d / "s.csv").string();
+    const std::vector<double> r1{0.001, 1.0 / 3.0, -2.5e-17}, r2{0.002, 1e300, 0};
+    {
+        CsvAppender csv(path, {"force exerted by the particles on the wall, N"}, {"t_s", "a", "b"},
+                        CsvAppender::Mode::Create);
+        csv.row(r1);
+        csv.row(r2);
+        EXPECT_THROW(csv.row(std::vector<double>{1.0}), Error);
+    }
+    const CsvTable t = read_csv(path);
+    EXPECT_EQ(t.comments.at(0), "force exerted by the particles on the wall, N");
+    EXPECT_EQ(t.columns, (std::vector<std::string>{"t_s", "a", "b"}));
+    ASSERT_EQ(t.rows.size(), 2u);
+    EXPECT_EQ(t.rows[0], r1); // shortest round-trip text reads back bit-exact
+    EXPECT_EQ(t.rows[1], r2);
+}
+
+TEST(CsvWriter, PartialLineIsIgnoredAndCutOnAppend) {
+    const fs::path d = temp_dir("partial");
+    const std::string path = (d / "s.csv").string();
+    {
+        CsvAppender csv(path, {}, {"t_s", "v"}, CsvAppender::Mode::Create);
+        csv.row(std::vector<double>{0.1, 1});
+    }
+    { std::ofstream(path, std::ios::app) << "0.2,4"; } // a crash mid-row
+    const CsvTable t = read_csv(path);
+    EXPECT_TRUE(t.had_partial_line);
+    EXPECT_EQ(t.rows.size(), 1u);
+    {
+        CsvAppender csv(path, {}, {"t_s", "v"}, CsvAppender::Mode::Append);
+        csv.row(std::vector<double>{0.2, 2});
+    }
+    EXPECT_EQ(read_file(path), "t_s,v\n0.1,1\n0.2,2\n");
+    EXPECT_THROW(CsvAppender(path, {}, {"t_s", "w"}, CsvAppender::Mode::Append), Error);
+    EXPECT_EQ(truncate_csv_after(path, 0.15), 1u);
+    EXPECT_EQ(read_file(path), "t_s,v\n0.1,1\n");
+    { std::ofstream(path, std::ios::app) << "0.3,x\n"; }
+    try {
+        read_csv(path);
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("s.csv:3: column 'v': 'x' is not a number"), std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(CsvWriter, KillNineLeavesCompleteRows) {
+    const fs::path d = temp_dir("kill");
+    const std::string path = (d / "s.csv").string();
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        CsvAppender csv(path, {"child"}, {"t_s", "a", "b", "c"}, CsvAppender::Mode::Create);
+        for (long i = 0;; ++i) {
+            csv.row(
+                std::vector<double>{static_cast<double>(i) * 1e-3, 1.0 / 3.0, -static_cast<double>(i), 42.0});
+            if (i % 7 == 0) csv.flush(); // a batch of rows
+        }
+    }
+    // let it write for a while, then kill it without warning
+    for (int k = 0; k < 200 && (!fs::exists(path) || fs::file_size(path) < 200000); ++k)
+        ::usleep(5000);
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    const CsvTable t = read_csv(path); // throws if any complete row is malformed
+    ASSERT_GT(t.rows.size(), 10u);
+    for (std::size_t i = 0; i < t.rows.size(); ++i)
+        ASSERT_EQ(t.rows[i][2], -static_cast<double>(i));
+}
