@@ -1,0 +1,66 @@
+// Verification: the automatic time step (issue 2, item 6). dt = fraction *
+// Rayleigh time of the smallest particle, T_R = pi r sqrt(rho/G) / (0.1631 nu
+// + 0.8766), G = E / (2 (1 + nu)) (Li et al., the form used by EDEM/Rocky),
+// and a warning when dt is too large for the Hertz contact duration at the
+// expected impact speed (t_c = 2.868 (m*^2/(R* E*^2 v))^(1/5), ball-ball).
+#include <gtest/gtest.h>
+
+#include "verification_util.hpp"
+
+namespace ms::dem::verify {
+namespace {
+
+// Two materials and two sizes: the smallest Rayleigh time (small, soft
+// particle) must set dt. Tolerance 1e-12: the same closed form evaluated in
+// a different order; only rounding differs.
+TEST(VerificationTimeStep, RayleighFractionOfSmallestParticle) {
+    World w;
+    const MaterialId a = add_material(w, kBall), b = add_material(w, kLiner);
+    w.materials.set_interaction(a, a, interaction(0.5, 0.5, 0.4));
+    w.materials.set_interaction(a, b, interaction(0.5, 0.5, 0.4));
+    w.materials.set_interaction(b, b, interaction(0.5, 0.5, 0.4));
+    w.particles.add({0, 0, 0}, {}, {}, 0.006, kBall.rho, a);
+    w.particles.add({0.1, 0, 0}, {}, {}, 0.004, kLiner.rho, b);
+    w.particles.add({0.2, 0, 0}, {}, {}, 0.003, kBall.rho, a);
+    EngineSettings es;
+    es.gravity = {0, 0, 0};
+    es.rayleigh_fraction = 0.2;
+    w.setup(es);
+    const double t_r = std::min({rayleigh_time(0.006, kBall.rho, kBall.youngs, kBall.nu),
+                                 rayleigh_time(0.004, kLiner.rho, kLiner.youngs, kLiner.nu),
+                                 rayleigh_time(0.003, kBall.rho, kBall.youngs, kBall.nu)});
+    EXPECT_LT(rel_err(w.dt(), 0.2 * t_r), 1e-12) << w.dt() << " vs " << 0.2 * t_r;
+    RecordProperty("dt_s", sci(w.dt()));
+}
+
+// One 5 mm ball: ratio t_c / dt with dt = f T_R. Far below and far above any
+// sensible threshold (the engine warns below 10 steps per contact).
+double contact_steps(double fraction, double v) {
+    const double r = 0.005, m = sphere_mass(r, kBall.rho);
+    const double e_star = effective_modulus(kBall.youngs, kBall.nu, kBall.youngs, kBall.nu);
+    return hertz_contact_time(0.5 * m, 0.5 * r, e_star, v) /
+           (fraction * rayleigh_time(r, kBall.rho, kBall.youngs, kBall.nu));
+}
+
+std::size_t warnings_for(double fraction, double v) {
+    World w;
+    const MaterialId a = add_material(w, kBall);
+    w.materials.set_interaction(a, a, interaction(0.5, 0.5, 0.4));
+    w.particles.add({0, 0, 0}, {}, {}, 0.005, kBall.rho, a);
+    EngineSettings es;
+    es.gravity = {0, 0, 0};
+    es.rayleigh_fraction = fraction;
+    es.expected_impact_speed_m_s = v;
+    w.setup(es);
+    return w.warnings().size();
+}
+
+TEST(VerificationTimeStep, WarnsWhenContactIsUnderResolved) {
+    ASSERT_GT(contact_steps(0.1, 0.1), 30.0); // well resolved
+    ASSERT_LT(contact_steps(0.8, 100), 3.0);  // two or three steps per contact
+    EXPECT_EQ(warnings_for(0.1, 0.1), 0u);
+    EXPECT_GE(warnings_for(0.8, 100), 1u);
+}
+
+} // namespace
+} // namespace ms::dem::verify
