@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "analysis/csv_table.hpp"
