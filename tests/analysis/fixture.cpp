@@ -152,9 +152,23 @@ double analytic_p_forces_w(const FixtureSpec& spec, const FaceProfiles& prof, co
     return spec.omega_rad_s * spec.geometry.n_lifters * t1;
 }
 
+namespace {
+std::filesystem::path test_root() {
+    return std::filesystem::temp_directory_path() / ("millsense_test_analysis_" + std::to_string(::getpid()));
+}
+// Removes this process's temporary folders when the test program ends.
+struct TempCleanup : ::testing::Environment {
+    void TearDown() override {
+        std::error_code ec;
+        std::filesystem::remove_all(test_root(), ec);
+    }
+};
+[[maybe_unused]] ::testing::Environment* const kCleanup =
+    ::testing::AddGlobalTestEnvironment(new TempCleanup);
+} // namespace
+
 std::filesystem::path fresh_dir(const std::string& name) {
-    auto d = std::filesystem::temp_directory_path() /
-             ("millsense_test_analysis_" + std::to_string(::getpid())) / name;
+    auto d = test_root() / name;
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
     return d;
