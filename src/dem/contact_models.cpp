@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 
 namespace ms::dem {
 
@@ -24,7 +26,8 @@ static double hertz_restitution(double beta) {
     const double c = kHertzDampingCoeff * beta * std::sqrt(1.5);
     auto acc = [c](double d, double ddot) {
         if (d <= 0) return 0.0;
-        const double f = std::pow(d, 1.5) + c * std::pow(d, 0.25) * ddot;
+        const double sd = std::sqrt(d);
+        const double f = d * sd + c * std::sqrt(sd) * ddot;
         return -std::max(f, 0.0);
     };
     // contact time for v0 = 1, m = K = 1 is ~3.2; 20000 RK4 steps are ample
@@ -44,6 +47,11 @@ static double hertz_restitution(double beta) {
 
 double hertz_damping_ratio(double e) {
     if (e >= 1) return 0;
+    // the same e is asked for by every material pair and test: remember it
+    static std::mutex mutex;
+    static std::map<double, double> cache;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = cache.find(e); it != cache.end()) return it->second;
     double lo = 0, hi = 5.0; // restitution falls monotonically with beta
     for (int it = 0; it < 60; ++it) {
         const double mid = 0.5 * (lo + hi);

@@ -230,7 +230,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
     // reference positions for the next rebuild test
     im.ref_pos = p.pos;
     for (std::size_t wi = 0; wi < nw; ++wi) {
-        if (!w.walls[wi].kinematics.moving()) {
+        if (!w.walls[wi].kinematics.moving() || w.walls[wi].mesh.triangles.empty()) {
             im.ref_body[wi].clear();
             continue;
         }

@@ -23,7 +23,7 @@ WallPose Wall::pose_at(double t) const {
     WallPose p;
     p.axis_point = kinematics.axis_point;
     p.axis_dir = normalized(kinematics.axis_dir);
-    p.angle = kinematics.angle_at(t);
+    p.set(kinematics.angle_at(t));
     p.omega = kinematics.omega_at(t);
     return p;
 }

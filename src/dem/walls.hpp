@@ -30,17 +30,26 @@ struct Kinematics {
     double angle_at(double t) const;
 };
 
-/// A point on the wall surface: the wall's velocity there at the current time.
+/// The pose of a turning wall at one instant: rotation by `angle` about the
+/// axis. cos/sin are computed once per step, not once per particle.
 struct WallPose {
-    double angle = 0; // rad, body frame -> world rotation about axis_dir
-    double omega = 0; // rad/s
-    Vec3 axis_point, axis_dir;
-    Vec3 to_world(const Vec3& body) const { return axis_point + rotate(body - axis_point, axis_dir, angle); }
-    Vec3 to_body(const Vec3& world) const {
-        return axis_point + rotate(world - axis_point, axis_dir, -angle);
+    double angle = 0;    // rad, body frame -> world rotation about axis_dir
+    double omega = 0;    // rad/s
+    double c = 1, s = 0; // cos(angle), sin(angle)
+    Vec3 axis_point, axis_dir{0, 0, 1};
+
+    void set(double a) {
+        angle = a;
+        c = std::cos(a);
+        s = std::sin(a);
     }
-    Vec3 dir_to_world(const Vec3& d) const { return rotate(d, axis_dir, angle); }
-    Vec3 dir_to_body(const Vec3& d) const { return rotate(d, axis_dir, -angle); }
+    Vec3 rot(const Vec3& v, double sn) const {
+        return v * c + cross(axis_dir, v) * sn + axis_dir * (dot(axis_dir, v) * (1 - c));
+    }
+    Vec3 dir_to_world(const Vec3& d) const { return rot(d, s); }
+    Vec3 dir_to_body(const Vec3& d) const { return rot(d, -s); }
+    Vec3 to_world(const Vec3& body) const { return axis_point + dir_to_world(body - axis_point); }
+    Vec3 to_body(const Vec3& world) const { return axis_point + dir_to_body(world - axis_point); }
     Vec3 velocity_at(const Vec3& world) const { return cross(axis_dir * omega, world - axis_point); }
     Vec3 angular_velocity() const { return axis_dir * omega; }
 };

@@ -24,15 +24,17 @@ SensorLayout make_layout(const mill::MillMesh& mesh, const mill::MillGeometrySpe
         L.sensors.push_back(s);
     };
     if (spec.all_lifters) {
-        for (int i = 0; i < n; ++i) add(i, std::fmod(geom.first_lifter_back_face_deg + i * pitch, 360.0));
+        for (int i = 0; i < n; ++i)
+            add(i, std::fmod(geom.first_lifter_back_face_deg + i * pitch, 360.0));
     } else {
         for (double th : spec.theta0_deg) {
             double k = (th - geom.first_lifter_back_face_deg) / pitch;
             const double kr = std::round(k);
             if (std::abs(k - kr) * pitch > 0.5)
-                throw Error(fmt::format("sensors.theta0_deg = {}: no lifter back face within 0.5 deg (lifters every "
-                                        "{:.4g} deg from {} deg)",
-                                        th, pitch, geom.first_lifter_back_face_deg));
+                throw Error(
+                    fmt::format("sensors.theta0_deg = {}: no lifter back face within 0.5 deg (lifters every "
+                                "{:.4g} deg from {} deg)",
+                                th, pitch, geom.first_lifter_back_face_deg));
             const int lifter = ((static_cast<int>(kr) % n) + n) % n;
             add(lifter, geom.first_lifter_back_face_deg + lifter * pitch);
         }
@@ -73,7 +75,8 @@ bool SignalRecorder::accumulate(const dem::World& w) {
             acc_[q++] += L.torque_axis * dt;
         }
     double ring = 0;
-    for (dem::GroupId g : layout_.ring_groups) ring += loads[g].torque_axis;
+    for (dem::GroupId g : layout_.ring_groups)
+        ring += loads[g].torque_axis;
     acc_[q++] += ring * dt;
     acc_[q++] += loads[layout_.cover1].torque_axis * dt;
     acc_[q++] += loads[layout_.cover2].torque_axis * dt;
@@ -86,7 +89,8 @@ bool SignalRecorder::accumulate(const dem::World& w) {
     pending_.omega_rad_s = motion_.omega_at(pending_.t_mid_s);
     const std::size_t nsheet = layout_.sensors.size() * 16;
     pending_.sheet.resize(nsheet);
-    for (std::size_t k = 0; k < nsheet; ++k) pending_.sheet[k] = acc_[k] / t_acc_;
+    for (std::size_t k = 0; k < nsheet; ++k)
+        pending_.sheet[k] = acc_[k] / t_acc_;
     pending_.ring_tz_nm = acc_[nsheet] / t_acc_;
     pending_.cover1_tz_nm = acc_[nsheet + 1] / t_acc_;
     pending_.cover2_tz_nm = acc_[nsheet + 2] / t_acc_;
@@ -117,7 +121,8 @@ void SignalRecorder::set_state(const std::vector<double>& s) {
 
 std::string format_row(const SensorSample& s) {
     std::string r = fmt::format("{:.17g},{:.17g},{:.17g}", s.t_mid_s, s.mill_angle_rad, s.omega_rad_s);
-    for (double v : s.sheet) r += fmt::format(",{:.10g}", v);
+    for (double v : s.sheet)
+        r += fmt::format(",{:.10g}", v);
     r += fmt::format(",{:.10g},{:.10g},{:.10g}\n", s.ring_tz_nm, s.cover1_tz_nm, s.cover2_tz_nm);
     return r;
 }

@@ -18,8 +18,8 @@ namespace ms::sensors {
 /// (the order of mill::LifterFace).
 struct SensorLayout {
     struct Sensor {
-        std::string name;   // "vs1", ...
-        int lifter = 0;     // lifter index in the mesh
+        std::string name;      // "vs1", ...
+        int lifter = 0;        // lifter index in the mesh
         double theta0_deg = 0; // back-face angle at t = 0
         std::array<dem::GroupId, 4> sheets{};
     };

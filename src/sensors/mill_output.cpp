@@ -1,0 +1,176 @@
+#include "sensors/mill_output.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "common/error.hpp"
+#include "io/csv_writer.hpp"
+#include "io/file_util.hpp"
+#include "io/vtk_writer.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ms::sensors {
+
+void WindowSums::begin(const dem::World& w) {
+    *this = WindowSums{};
+    t0_ = w.time();
+    const dem::EnergyReport e = w.energy();
+    drive0_ = e.drive_work_j;
+    diss0_ = e.dissipated_j;
+    mech0_ = e.kinetic_j + e.potential_j;
+}
+
+void WindowSums::add_step(const dem::World& w, const SensorLayout& layout, double dt) {
+    const auto& L = w.group_loads();
+    double ring = 0;
+    for (dem::GroupId g : layout.ring_groups)
+        ring += L[g].torque_axis;
+    ring_ += ring * dt;
+    c1_ += L[layout.cover1].torque_axis * dt;
+    c2_ += L[layout.cover2].torque_axis * dt;
+    time_ += dt;
+    if (++steps_ % 200 == 0) {
+        overlap_sum_ += w.mean_overlap_ratio();
+        overlap_max_ = std::max(overlap_max_, w.max_overlap_ratio());
+        ++overlap_n_;
+    }
+}
+
+WindowResult WindowSums::result(const dem::World& w, double omega) const {
+    WindowResult r;
+    if (time_ <= 0) return r;
+    r.p_ring_w = -ring_ / time_ * omega;
+    r.p_cover1_w = -c1_ / time_ * omega;
+    r.p_cover2_w = -c2_ / time_ * omega;
+    const dem::EnergyReport e = w.energy();
+    const double span = w.time() - t0_;
+    r.drive_power_w = (e.drive_work_j - drive0_) / span;
+    r.dissipation_w = (e.dissipated_j - diss0_) / span;
+    r.energy_change_w = (e.kinetic_j + e.potential_j - mech0_) / span;
+    r.mean_overlap_ratio =
+        overlap_n_ ? overlap_sum_ / static_cast<double>(overlap_n_) : w.mean_overlap_ratio();
+    r.max_overlap_ratio = std::max(overlap_max_, w.max_overlap_ratio());
+    return r;
+}
+
+MillRunFolder::MillRunFolder(const std::string& dir, bool force) : dir_(dir) {
+    for (const char* f : {"summary.json", "signals.csv", "case.resolved.toml", "checkpoint.bin"})
+        if (fs::exists(fs::path(dir) / f) && !force)
+            throw Error(fmt::format(
+                "{} already holds a run ({} exists): choose another --out or pass --force", dir, f));
+    fs::create_directories(fs::path(dir) / "vtk");
+    log_.open(fs::path(dir) / "log.txt", std::ios::out | std::ios::trunc);
+    if (!log_) throw Error(fmt::format("cannot write {}/log.txt", dir));
+}
+
+void MillRunFolder::log(const std::string& line) {
+    log_ << line << '\n';
+    log_.flush();
+    fmt::print(stderr, "{}\n", line);
+}
+
+void MillRunFolder::write_case(const std::string& toml) {
+    io::write_file_atomic((fs::path(dir_) / "case.resolved.toml").string(), toml);
+}
+
+void MillRunFolder::write_geometry(const mill::MillMesh& mesh) {
+    mill::export_stl(mesh, (fs::path(dir_) / "geometry").string(), false);
+}
+
+void MillRunFolder::open_signals(const std::vector<std::string>& columns) {
+    const std::vector<std::string> comments{
+        "millsense virtual-sensor signals. Forces: exerted BY the particles ON the sheet, N, global frame "
+        "(z = drum axis, y up, gravity -y).",
+        "*_tz_nm: z-torque about the drum axis of those contact forces (sum of r x F), N m.",
+        "Each row is the mean over one sample interval; t_s is its midpoint, mill_angle_rad the drum angle "
+        "there "
+        "(angles from +x, counter-clockwise, growing with omega t)."};
+    signals_ = std::make_unique<io::CsvAppender>((fs::path(dir_) / "signals.csv").string(), comments, columns,
+                                                 io::CsvAppender::Mode::Create);
+}
+
+void MillRunFolder::append_signal(const SensorSample& s) {
+    row_.clear();
+    row_.insert(row_.end(), {s.t_mid_s, s.mill_angle_rad, s.omega_rad_s});
+    row_.insert(row_.end(), s.sheet.begin(), s.sheet.end());
+    row_.insert(row_.end(), {s.ring_tz_nm, s.cover1_tz_nm, s.cover2_tz_nm});
+    signals_->row(row_);
+    // whole rows reach the disk in batches: a kill leaves complete lines
+    if (++rows_since_flush_ >= 50) {
+        signals_->flush();
+        rows_since_flush_ = 0;
+    }
+}
+
+void MillRunFolder::close_signals() {
+    if (signals_) signals_->flush();
+    signals_.reset();
+}
+
+void MillRunFolder::write_front_view(const std::string& csv) {
+    io::write_file_atomic((fs::path(dir_) / "front_view.csv").string(), csv);
+}
+
+void MillRunFolder::write_mesh_average(const dem::World& w, const mill::MillMesh&) {
+    const double n = static_cast<double>(std::max<std::uint64_t>(w.triangle_force_steps(), 1));
+    for (std::size_t wi = 0; wi < w.walls.size(); ++wi) {
+        const dem::Wall& wall = w.walls[wi];
+        if (wall.mesh.triangles.empty()) continue; // plane walls (covers) have no triangles
+        const dem::WallPose pose = wall.pose_at(w.time());
+        io::MeshFrame f;
+        for (const Vec3& v : wall.mesh.vertices)
+            f.points.push_back(pose.to_world(v));
+        f.triangles = wall.mesh.triangles;
+        f.force.assign(wall.mesh.n_triangles(), Vec3{});
+        f.force_time_avg = w.triangle_force_sums()[wi];
+        for (auto& x : f.force_time_avg)
+            x = x / n;
+        for (dem::GroupId g : wall.mesh.triangle_group)
+            f.group.push_back(g);
+        f.wall.assign(wall.mesh.n_triangles(), static_cast<std::int32_t>(wi));
+        io::write_mesh_vtp((fs::path(dir_) / "vtk" / fmt::format("{}_force_avg.vtp", wall.name)).string(), f);
+    }
+}
+
+void MillRunFolder::write_particles_vtk(const dem::World& w) {
+    io::write_particles_vtp((fs::path(dir_) / "vtk" / "particles_final.vtp").string(), w.particles);
+}
+
+void MillRunFolder::write_summary(const std::string& json) {
+    io::write_file_atomic((fs::path(dir_) / "summary.json").string(), json + "\n");
+}
+
+Progress::Progress(bool quiet) : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0) {
+    start_ = last_ = std::chrono::steady_clock::now();
+}
+
+void Progress::update(double t, double t_end, std::uint64_t steps, std::size_t particles,
+                      MillRunFolder& out) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (since < (tty_ ? 0.5 : 10.0)) return;
+    last_ = now;
+    const double el = std::chrono::duration<double>(now - start_).count();
+    const double frac = std::clamp(t / t_end, 1e-9, 1.0);
+    const double eta = el / frac * (1 - frac);
+    const double rate = static_cast<double>(steps) * static_cast<double>(particles) / el;
+    const std::string line =
+        fmt::format("t = {:.3f}/{:.3f} s  {:3.0f} %  ETA {}m{:02d}s  {:.2f} M particle-steps/s", t, t_end,
+                    100 * frac, static_cast<int>(eta) / 60, static_cast<int>(eta) % 60, rate / 1e6);
+    if (tty_)
+        fmt::print(stderr, "\r{}   ", line);
+    else
+        out.log(line);
+}
+
+void Progress::finish() {
+    if (tty_ && !quiet_) fmt::print(stderr, "\n");
+}
+
+} // namespace ms::sensors

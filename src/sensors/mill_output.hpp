@@ -1,0 +1,78 @@
+#pragma once
+// The run folder of a mill job and the window sums behind summary.json.
+#include <chrono>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dem/world.hpp"
+#include "io/csv_writer.hpp"
+#include "mill/mill_mesh.hpp"
+#include "sensors/virtual_sensors.hpp"
+
+namespace ms::sensors {
+
+struct WindowResult {
+    double p_ring_w = 0, p_cover1_w = 0, p_cover2_w = 0; // -mean(tz) * omega
+    double drive_power_w = 0;                            // mean power delivered by the walls (engine counter)
+    double dissipation_w = 0;                            // mean power dissipated in contacts
+    double energy_change_w = 0; // d(kinetic + potential)/dt over the window (~0 in steady state)
+    double mean_overlap_ratio = 0, max_overlap_ratio = 0;
+};
+
+/// Sums over the analysis window: torques (for P_DEM, eqs. 4-7), energy
+/// counters and overlap statistics.
+class WindowSums {
+  public:
+    void begin(const dem::World& w);
+    void add_step(const dem::World& w, const SensorLayout& layout, double dt);
+    WindowResult result(const dem::World& w, double omega_rad_s) const;
+
+  private:
+    double t0_ = 0, time_ = 0, ring_ = 0, c1_ = 0, c2_ = 0;
+    double drive0_ = 0, diss0_ = 0, mech0_ = 0;
+    double overlap_sum_ = 0, overlap_max_ = 0;
+    std::size_t overlap_n_ = 0, steps_ = 0;
+};
+
+/// Run folder: refuses to write into a folder that holds a run unless forced;
+/// the log and signals are appended and flushed as they grow, everything else
+/// is written to a temporary name and renamed.
+class MillRunFolder {
+  public:
+    MillRunFolder(const std::string& dir, bool force);
+    const std::string& dir() const { return dir_; }
+    void log(const std::string& line);
+    void write_case(const std::string& toml);
+    void write_geometry(const mill::MillMesh& mesh);
+    void open_signals(const std::vector<std::string>& columns);
+    void append_signal(const SensorSample& s);
+    void close_signals();
+    void write_front_view(const std::string& csv);
+    /// Time-averaged force per triangle over the window (Fig. 4b "nodal forces").
+    void write_mesh_average(const dem::World& w, const mill::MillMesh& mesh);
+    void write_particles_vtk(const dem::World& w);
+    void write_summary(const std::string& json);
+
+  private:
+    std::string dir_;
+    std::ofstream log_;
+    std::unique_ptr<io::CsvAppender> signals_;
+    std::vector<double> row_;
+    std::size_t rows_since_flush_ = 0;
+};
+
+/// One updating line on a terminal, periodic log lines otherwise.
+class Progress {
+  public:
+    explicit Progress(bool quiet);
+    void update(double t, double t_end, std::uint64_t steps, std::size_t particles, MillRunFolder& out);
+    void finish();
+
+  private:
+    bool quiet_, tty_;
+    std::chrono::steady_clock::time_point start_, last_;
+};
+
+} // namespace ms::sensors

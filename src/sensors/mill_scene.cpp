@@ -1,0 +1,94 @@
+#include "sensors/mill_scene.hpp"
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+#include "mill/filling.hpp"
+
+namespace ms::sensors {
+
+namespace {
+
+dem::EngineSettings engine_settings(const io::SimulationSpec& s) {
+    dem::EngineSettings e;
+    e.normal = s.normal_model;
+    e.rolling = s.rolling_model;
+    e.gravity = s.gravity_m_s2;
+    e.dt_s = s.dt_s;
+    e.rayleigh_fraction = s.rayleigh_fraction;
+    e.expected_impact_speed_m_s = s.expected_impact_speed_m_s;
+    e.skin_fraction = s.skin_fraction;
+    e.sort_every_rebuilds = s.sort_every_rebuilds;
+    e.linear_stiffness_scale = s.linear_stiffness_scale_pa;
+    e.tangential_ratio = s.tangential_stiffness_ratio;
+    e.rolling_damping_ratio = s.rolling_damping_ratio;
+    e.uniform_hertz_damping_formula = s.hertz_damping_formula;
+    // the drum axis: torques of wall groups are about z through the origin
+    e.torque_axis_point = {0, 0, 0};
+    e.torque_axis_dir = {0, 0, 1};
+    e.accumulate_triangle_forces = true;
+    return e;
+}
+
+MillScene describe(const io::CaseSpec& spec) {
+    if (!spec.mill) throw Error(fmt::format("{}: the case has no [mill] table", spec.source_path));
+    const io::MillCaseSpec& m = *spec.mill;
+    MillScene sc;
+    sc.mesh = m.geometry.user_stl.empty()
+                  ? mill::build_mill_mesh(m.geometry, 0)
+                  : mill::load_mill_mesh_from_stl(m.geometry.user_stl, 0, m.geometry.length_m);
+    sc.op = mill::resolve_operating(m.geometry, m.operating);
+    sc.motion.axis_point = {0, 0, 0};
+    sc.motion.axis_dir = {0, 0, 1};
+    sc.motion.omega_rad_s = sc.op.omega_rad_s;
+    sc.motion.ramp_start_s = m.schedule.settle_s;
+    sc.motion.ramp_end_s = m.schedule.settle_s + m.schedule.ramp_s;
+    sc.ramp_end_s = sc.motion.ramp_end_s;
+    sc.revolution_s = 2 * kPi / sc.op.omega_rad_s;
+    sc.layout = make_layout(sc.mesh, m.geometry, m.sensors);
+    sc.settings = engine_settings(spec.simulation);
+    return sc;
+}
+
+} // namespace
+
+MillScene describe_mill_scene(const io::CaseSpec& spec) {
+    return describe(spec);
+}
+
+MillScene build_mill_scene(const io::CaseSpec& spec, dem::World& w) {
+    MillScene sc = describe(spec);
+    const io::MillCaseSpec& m = *spec.mill;
+    for (const auto& mat : spec.materials)
+        w.materials.add(mat);
+    for (const auto& in : spec.interactions)
+        w.materials.set_interaction(w.materials.id(in.material_a), w.materials.id(in.material_b), in.values);
+    const dem::MaterialId ball = w.materials.id(m.ball_material);
+    const dem::MaterialId ring = w.materials.id(m.ring_material);
+    const dem::MaterialId cover = w.materials.id(m.cover_material);
+
+    // walls first, then groups in mesh order so world ids = mesh ids
+    const auto base_wall = static_cast<std::uint16_t>(w.walls.size());
+    if (!w.groups.empty()) throw Error("a mill case cannot be combined with other walls");
+    auto walls = mill::make_mill_walls(sc.mesh, ring, cover, sc.motion);
+    // The covers are flat discs: simulate them as planes of the same group (one
+    // exact contact instead of a triangle search; the disc meshes stay for
+    // output). The drum's ring keeps every particle within the disc radius.
+    walls[1].mesh = dem::TriangleMesh{};
+    walls[1].planes = {dem::Plane{{0, 0, 0}, {0, 0, 1}, sc.mesh.cover1_group()}};
+    walls[2].mesh = dem::TriangleMesh{};
+    walls[2].planes = {dem::Plane{{0, 0, m.geometry.length_m}, {0, 0, -1}, sc.mesh.cover2_group()}};
+    for (auto& wall : walls)
+        w.add_wall(std::move(wall));
+    for (std::size_t g = 0; g < sc.mesh.group_names.size(); ++g)
+        w.add_group(sc.mesh.group_names[g], static_cast<std::uint16_t>(base_wall + sc.mesh.group_wall[g]));
+
+    const double density = w.materials[ball].density_kg_m3;
+    const auto pos = mill::fill_positions(m.geometry, sc.op.ball_count, sc.op.ball_radius_m,
+                                          static_cast<unsigned>(m.schedule.seed));
+    for (const Vec3& x : pos)
+        w.particles.add(x, {}, {}, sc.op.ball_radius_m, density, ball);
+    return sc;
+}
+
+} // namespace ms::sensors

@@ -1,0 +1,20 @@
+#include "sensors/steady_state.hpp"
+
+#include <cmath>
+
+namespace ms::sensors {
+
+bool SteadyStateDetector::add_revolution(double mean_torque) {
+    means_.push_back(mean_torque);
+    const int n = static_cast<int>(means_.size());
+    if (n >= max_) {
+        forced_ = true;
+        return true;
+    }
+    if (n < 2 || n < min_ + 1) return false;
+    const double a = means_[n - 2], b = means_[n - 1];
+    const double scale = std::max(std::abs(a), std::abs(b));
+    return scale == 0 || std::abs(a - b) <= tol_ * scale;
+}
+
+} // namespace ms::sensors

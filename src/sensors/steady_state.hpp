@@ -1,0 +1,28 @@
+#pragma once
+// Steady-state detection on whole revolutions of the drive: the mean ring
+// torque of each revolution after the ramp is compared with the previous one;
+// the load is steady once two consecutive means agree within a tolerance.
+#include <vector>
+
+namespace ms::sensors {
+
+class SteadyStateDetector {
+  public:
+    /// tolerance: relative difference of consecutive revolution means;
+    /// max_transient: revolutions after which the window starts anyway.
+    SteadyStateDetector(double tolerance = 0.03, int min_transient = 1, int max_transient = 6)
+        : tol_(tolerance), min_(min_transient), max_(max_transient) {}
+    /// Add the mean ring torque of one completed revolution. Returns true when
+    /// the next revolution may start the analysis window.
+    bool add_revolution(double mean_torque);
+    bool forced() const { return forced_; }
+    const std::vector<double>& means() const { return means_; }
+
+  private:
+    double tol_;
+    int min_, max_;
+    bool forced_ = false;
+    std::vector<double> means_;
+};
+
+} // namespace ms::sensors
