@@ -94,6 +94,7 @@ TEST(VerificationDeterminism, OneAndTwoThreadsBitwiseIdenticalMesh) {
 class DriveWork : public ::testing::TestWithParam<NormalModel> {};
 
 TEST_P(DriveWork, RotatingWallDriveWorkBalances) {
+    const SingleThread one_thread;
     World w;
     const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
     w.materials.set_interaction(ball, ball, interaction(0.5, 0.5, 0.4, 0.02));

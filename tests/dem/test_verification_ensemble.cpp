@@ -38,6 +38,7 @@ double total_mechanical_energy(const World& w, double e_star_pp, double e_star_p
 // (t_c at twice the largest component speed, the fastest plausible pair
 // impact) the issue asks for a drift below 0.1 % over 1e5 steps.
 TEST(VerificationEnsemble, ElasticGasEnergyDriftOver1e5Steps) {
+    const SingleThread one_thread;
     World w;
     const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
     w.materials.set_interaction(ball, ball, interaction(1, 0, 0));
@@ -73,6 +74,7 @@ TEST(VerificationEnsemble, ElasticGasEnergyDriftOver1e5Steps) {
 // issue's criterion; the residual motion changes the momentum by far less
 // than 0.5 % of M g times the window (checked via the kinetic energy).
 TEST(VerificationEnsemble, SettledPackingWallsCarryTheWeight) {
+    const SingleThread one_thread;
     World w;
     const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
     w.materials.set_interaction(ball, ball, interaction(0.3, 0.5, 0.4, 0.05));

@@ -28,6 +28,7 @@ constexpr double kG = 9.81;
 class ObliqueSliding : public ::testing::TestWithParam<NormalModel> {};
 
 TEST_P(ObliqueSliding, ReboundMatchesImpulseSolution) {
+    const SingleThread one_thread;
     ImpactSpec s;
     s.model = GetParam();
     s.restitution = 0.5;
@@ -72,6 +73,7 @@ INSTANTIATE_TEST_SUITE_P(VerificationFriction, ObliqueSliding,
 // Ft / Fn can exceed mu_s for that single step (a discretisation artefact
 // shared with LIGGGHTS' incremental spring, worth < 1e-3 of the impulse).
 TEST(VerificationFriction, SmallIncidenceSticksLinearReversal) {
+    const SingleThread one_thread;
     ImpactSpec s;
     s.model = NormalModel::LinearHysteretic;
     s.restitution = 1;
@@ -98,6 +100,7 @@ TEST(VerificationFriction, SmallIncidenceSticksLinearReversal) {
 // unloading (Fn -> 0). Checked: the tangential impulse is far below the
 // gross-sliding value mu_k (1 + e) m vn and the contact sticks most of the time.
 TEST(VerificationFriction, SmallIncidenceSticksHertz) {
+    const SingleThread one_thread;
     ImpactSpec s;
     s.model = NormalModel::HertzMindlin;
     s.restitution = 0.5;
@@ -120,6 +123,7 @@ TEST(VerificationFriction, SmallIncidenceSticksHertz) {
 // the sphere starts at its Hertz equilibrium overlap, so Fn = m g to < 1e-3;
 // 1 % for the sliding friction, which is mu_k Fn by construction.
 TEST(VerificationFriction, StaticOnsetAndDynamicFriction) {
+    const SingleThread one_thread;
     World w;
     const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
     const double mu_s = 0.5, mu_k = 0.3;
@@ -238,6 +242,7 @@ double fitted_slope(const RollingRun& run, double t0, double t1) {
 }
 
 TEST(VerificationRolling, ConstantTorqueDeceleratesAtFiveSeventhsMuRG) {
+    const SingleThread one_thread;
     const double mu_r = 0.05, v0 = 0.2;
     const double a = 5.0 / 7.0 * mu_r * kG, t_stop = v0 / a;
     const RollingRun run = run_rolling(RollingModel::ConstantTorque, mu_r, v0, 1.3 * t_stop);
@@ -275,6 +280,7 @@ TEST(VerificationRolling, ConstantTorqueDeceleratesAtFiveSeventhsMuRG) {
 // damps the oscillation: the rotation angle after the stop must stay within a
 // few times that elastic angle, and the angular velocity must decay.
 TEST(VerificationRolling, EpsdDeceleratesAndComesToRest) {
+    const SingleThread one_thread;
     const double mu_r = 0.05, v0 = 0.2, r = 0.005;
     const double a = 5.0 / 7.0 * mu_r * kG, t_stop = v0 / a;
     const RollingRun run = run_rolling(RollingModel::EPSD, mu_r, v0, 1.5 * t_stop);

@@ -23,6 +23,7 @@ namespace ms::dem::verify {
 namespace {
 
 TEST(VerificationImpact, HertzSphereWallDurationAndPeakForce) {
+    const SingleThread one_thread;
     ImpactSpec s;
     s.model = NormalModel::HertzMindlin;
     s.restitution = 1;
@@ -38,6 +39,7 @@ TEST(VerificationImpact, HertzSphereWallDurationAndPeakForce) {
 }
 
 TEST(VerificationImpact, HertzSphereSphereDurationAndPeakForce) {
+    const SingleThread one_thread;
     ImpactSpec s;
     s.model = NormalModel::HertzMindlin;
     s.restitution = 1;
@@ -60,6 +62,7 @@ TEST(VerificationImpact, HertzSphereSphereDurationAndPeakForce) {
 class LinearImpact : public ::testing::TestWithParam<std::tuple<bool, double>> {};
 
 TEST_P(LinearImpact, DurationAndPeakForce) {
+    const SingleThread one_thread;
     const auto [pair, e] = GetParam();
     ImpactSpec s;
     s.model = NormalModel::LinearHysteretic;
@@ -96,6 +99,7 @@ INSTANTIATE_TEST_SUITE_P(VerificationImpact, LinearImpact,
 class Restitution : public ::testing::TestWithParam<std::tuple<NormalModel, bool, double>> {};
 
 TEST_P(Restitution, AchievedAndDissipationBooked) {
+    const SingleThread one_thread;
     const auto [model, pair, e] = GetParam();
     ImpactSpec s;
     s.model = model;

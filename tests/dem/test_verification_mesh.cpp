@@ -28,6 +28,7 @@ struct SpotCase {
 class MeshRest : public ::testing::TestWithParam<SpotCase> {};
 
 TEST_P(MeshRest, OneContactCarryingTheWeight) {
+    const SingleThread one_thread;
     const SpotCase spot = GetParam();
     World w;
     const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);

@@ -14,6 +14,7 @@ namespace {
 // particle) must set dt. Tolerance 1e-12: the same closed form evaluated in
 // a different order; only rounding differs.
 TEST(VerificationTimeStep, RayleighFractionOfSmallestParticle) {
+    const SingleThread one_thread;
     World w;
     const MaterialId a = add_material(w, kBall), b = add_material(w, kLiner);
     w.materials.set_interaction(a, a, interaction(0.5, 0.5, 0.4));
@@ -56,6 +57,7 @@ std::size_t warnings_for(double fraction, double v) {
 }
 
 TEST(VerificationTimeStep, WarnsWhenContactIsUnderResolved) {
+    const SingleThread one_thread;
     ASSERT_GT(contact_steps(0.1, 0.1), 30.0); // well resolved
     ASSERT_LT(contact_steps(0.8, 100), 3.0);  // two or three steps per contact
     EXPECT_EQ(warnings_for(0.1, 0.1), 0u);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "dem/world.hpp"
 
@@ -157,6 +158,21 @@ inline std::size_t add_mesh_wall(World& w, const std::string& name, MaterialId m
 }
 
 // ---------------------------------------------------------------- settings and state
+
+/// Runs a test's scenes on one OpenMP thread (restored on exit). The physics
+/// does not depend on the thread count (VerificationDeterminism proves it
+/// bitwise), and these scenes are small: at 2 threads every step pays ~6
+/// fork/joins, which cost 5-9x the CPU time on a shared 2-core machine.
+class SingleThread {
+  public:
+    SingleThread() : previous_(omp_get_max_threads()) { omp_set_num_threads(1); }
+    ~SingleThread() { omp_set_num_threads(previous_); }
+    SingleThread(const SingleThread&) = delete;
+    SingleThread& operator=(const SingleThread&) = delete;
+
+  private:
+    int previous_;
+};
 
 /// Impact settings: no gravity, explicit time step, no spatial sorting surprises.
 inline EngineSettings impact_settings(NormalModel model, double dt_s) {
