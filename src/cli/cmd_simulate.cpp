@@ -15,7 +15,7 @@ namespace {
 
 struct SimulateArgs {
     std::string case_path, out_dir, resume_dir;
-    bool force = false, dry_run = false, json = false;
+    bool force = false, dry_run = false, json = false, quiet = false;
     int threads = 0;
     double speed = -1, fill = -1;
     std::vector<std::string> sets;
@@ -28,6 +28,7 @@ int run_simulate(const SimulateArgs& a) {
     opts.threads = a.threads;
     opts.dry_run = a.dry_run;
     opts.json = a.json;
+    opts.quiet = a.quiet;
     opts.resume_dir = a.resume_dir;
     if (a.speed >= 0) opts.overrides.push_back(io::speed_override(a.speed));
     if (a.fill >= 0) opts.overrides.push_back(io::fill_override(a.fill));
@@ -83,6 +84,7 @@ const RegisterCommand kRegister{
                       "Resolve the case and build the scene; run and write nothing");
         sub->add_flag("--json", args->json,
                       "With --dry-run: print the resolved condition as one JSON object");
+        sub->add_flag("--quiet", args->quiet, "No progress line (log lines still go to stderr)");
         sub->add_option("--resume", args->resume_dir,
                         "Continue the run in this folder from its last checkpoint");
         return [args] { return run_simulate(*args); };

@@ -367,12 +367,15 @@ CaseSpec parse_case(const std::string& toml_text, const std::string& path,
     p.output();
     const std::vector<std::string> mill_tables{"operating", "sensors", "schedule"};
     if (root.contains("mill")) {
-        const TomlReader top(root, path, "", &p.overridden);
         p.spec.mill = parse_mill_tables([&](const std::string& name) { return p.table(name); }, p.spec,
                                         [&](const std::string& rel) { return p.resolve_path(rel); });
     } else {
         for (const auto& t : mill_tables)
             if (root.contains(t)) {
+                for (const auto& key : p.overridden)
+                    if (key.rfind(t + ".", 0) == 0)
+                        throw input_error("command line", 0, key,
+                                          "applies only to a mill case; " + path + " has no [mill] table");
                 const TomlReader top(root, path, "", &p.overridden);
                 top.fail(t, "[" + t + "] applies only to a mill case; add a [mill] table");
             }

@@ -226,7 +226,7 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
             if (at_row) groups->write_row(w.time());
         }
         frame_outputs();
-        progress.update(w.time(), (s - first_step) * n);
+        if (!opts.quiet) progress.update(w.time(), (s - first_step) * n);
         // Checkpoints wait for a group-row boundary, so no partial mean is lost.
         ckpt_pending = ckpt_pending || k_ckpt.due(s);
         if (!at_row) continue;
