@@ -2,7 +2,7 @@
 // The one place where a contact's force is assembled from the evaluators.
 // Particle-particle and particle-wall contacts both call resolve_contact, so a
 // model is written once and both contact kinds use the same constants.
-#include "dem/contact_models.hpp"
+#include "dem/contact_evaluators.hpp"
 
 namespace ms::dem {
 

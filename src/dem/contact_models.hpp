@@ -127,3 +127,6 @@ double hertz_contact_time(double m_eff, double r_eff, double e_star, double v);
 double rayleigh_time(double radius, double density, double youngs, double poisson);
 
 } // namespace ms::dem
+
+// inline definitions of the evaluators (hot path)
+#include "dem/contact_evaluators.hpp"

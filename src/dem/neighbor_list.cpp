@@ -123,7 +123,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
                 }
     };
     const auto ni = static_cast<long>(n);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (ni >= kParallelMin)
     for (long ii = 0; ii < ni; ++ii) {
         std::uint32_t c = 0;
         visit(static_cast<std::size_t>(ii), [&](std::uint32_t) { ++c; });
@@ -154,7 +154,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
     };
     // old_row_of_id maps id -> old slot; after a sort the slots moved but the
     // old CSR is still indexed by old slot, which is what the map holds
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (ni >= kParallelMin)
     for (long ii = 0; ii < ni; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         std::uint32_t k = im.row_start[i];
@@ -200,7 +200,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
             }
         }
     };
-#pragma omp parallel
+#pragma omp parallel if (ni >= kParallelMin)
     {
         std::vector<std::uint32_t> scratch;
         scratch.reserve(64);
@@ -215,7 +215,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
     for (std::size_t i = 0; i < n; ++i)
         im.wall_start[i + 1] = im.wall_start[i] + wcount[i];
     im.wall_cand.resize(im.wall_start[n]);
-#pragma omp parallel
+#pragma omp parallel if (ni >= kParallelMin)
     {
         std::vector<std::uint32_t> scratch;
         scratch.reserve(64);

@@ -128,7 +128,7 @@ bool World::needs_rebuild() const {
     const double lim2 = 0.25 * im.skin * im.skin;
     const auto ni = static_cast<long>(n);
     int flag = 0;
-#pragma omp parallel for reduction(| : flag)
+#pragma omp parallel for reduction(| : flag) if (ni >= kParallelMin)
     for (long i = 0; i < ni; ++i) {
         if (norm2(particles.pos[i] - im.ref_pos[i]) > lim2) flag |= 1;
         for (std::size_t w = 0; w < walls.size(); ++w)
@@ -145,7 +145,7 @@ void World::step() {
     const double h = 0.5 * dt_;
     const auto ni = static_cast<long>(p.size());
     long bad = -1;
-#pragma omp parallel for reduction(max : bad)
+#pragma omp parallel for reduction(max : bad) if (ni >= kParallelMin)
     for (long i = 0; i < ni; ++i) {
         p.vel[i] += p.force[i] * (p.inv_mass[i] * h);
         p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);
@@ -167,7 +167,7 @@ void World::step() {
         ++rebuilds_;
     }
     compute_forces(true);
-#pragma omp parallel for
+#pragma omp parallel for if (ni >= kParallelMin)
     for (long i = 0; i < ni; ++i) {
         p.vel[i] += p.force[i] * (p.inv_mass[i] * h);
         p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);

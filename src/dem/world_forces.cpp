@@ -29,6 +29,18 @@ void World::compute_forces(bool account) {
 
 namespace {
 
+// Velocities at the force time t + dt, to second order: the loop runs after
+// the drift, when vel holds v(t + dt/2); adding the last force's half kick
+// gives v(t + dt) + O(dt^2). Damping and the energy booked as dissipation then
+// use the velocity that belongs to the positions, so energy balances close to
+// O(dt^2) instead of O(dt).
+inline Vec3 predicted_velocity(const Particles& p, std::size_t i, double h) {
+    return p.vel[i] + p.force[i] * (p.inv_mass[i] * h);
+}
+inline Vec3 predicted_omega(const Particles& p, std::size_t i, double h) {
+    return p.omega[i] + p.torque[i] * (p.inv_inertia[i] * h);
+}
+
 struct LocalContact {
     WallContact c;
     bool plane;
@@ -64,13 +76,14 @@ template <class N, class R> void World::force_pass() {
     Impl& im = *impl_;
     Particles& p = particles;
     const auto ni = static_cast<long>(p.size());
-    const double dt = dt_;
+    const double dt = dt_, h = 0.5 * dt_;
+    const bool par = ni >= kParallelMin;
 
     // 1. pair kernel
-#pragma omp parallel for schedule(dynamic, 128)
+#pragma omp parallel for schedule(dynamic, 128) if (par)
     for (long ii = 0; ii < ni; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
-        const Vec3 xi = p.pos[i], vi = p.vel[i], wi = p.omega[i];
+        const Vec3 xi = p.pos[i], vi = predicted_velocity(p, i, h), wi = predicted_omega(p, i, h);
         const double ri = p.radius[i], mi = p.mass[i], Ii = 1.0 / p.inv_inertia[i];
         for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
             const std::uint32_t j = im.partner[k];
@@ -87,13 +100,16 @@ template <class N, class R> void World::force_pass() {
             const Vec3 n = d / dist;
             const double overlap = rsum - dist;
             const Vec3 ci = n * -(ri - 0.5 * overlap), cj = n * (rj - 0.5 * overlap);
-            const Vec3 vrel = (vi + cross(wi, ci)) - (p.vel[j] + cross(p.omega[j], cj));
+            const Vec3 vj = predicted_velocity(p, j, h), wj = predicted_omega(p, j, h);
+            const Vec3 vrel = (vi + cross(wi, ci)) - (vj + cross(wj, cj));
             ContactState c;
             c.overlap = overlap;
             c.n = n;
             c.vn = dot(vrel, n);
             c.vt = vrel - n * c.vn;
-            Vec3 wrel = wi - p.omega[j];
+            // rolling reads the half-step spin the torque will act on: the cap of
+            // the constant-torque model must not count the last torque twice
+            Vec3 wrel = p.omega[i] - p.omega[j];
             c.omega_rel = wrel - n * dot(wrel, n);
             const double mj = p.mass[j], Ij = 1.0 / p.inv_inertia[j];
             c.r_eff = ri * rj / rsum;
@@ -112,7 +128,7 @@ template <class N, class R> void World::force_pass() {
 
     // 2. per particle: gravity, gathered pair results, wall contacts
     long overflow = 0;
-#pragma omp parallel for schedule(dynamic, 128) reduction(+ : overflow)
+#pragma omp parallel for schedule(dynamic, 128) reduction(+ : overflow) if (par)
     for (long ii = 0; ii < ni; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         Vec3 f = settings_.gravity * p.mass[i], t{};
@@ -129,7 +145,7 @@ template <class N, class R> void World::force_pass() {
         WallSlot* slots = &wall_slots_[i * kWallSlots];
         for (int q = 0; q < kWallSlots; ++q)
             slots[q].touched = 0;
-        const Vec3 xi = p.pos[i];
+        const Vec3 xi = p.pos[i], vi = predicted_velocity(p, i, h), wi = predicted_omega(p, i, h);
         const double ri = p.radius[i], mi = p.mass[i], Ii = 1.0 / p.inv_inertia[i];
         std::uint32_t cand_k = im.wall_start[i];
         const std::uint32_t cand_end = im.wall_start[i + 1];
@@ -173,7 +189,7 @@ template <class N, class R> void World::force_pass() {
                 const Vec3 arm = n * -(ri - 0.5 * wc.overlap);
                 const Vec3 cpt = xi + arm;
                 const Vec3 vw = pose.velocity_at(cpt);
-                const Vec3 vrel = p.vel[i] + cross(p.omega[i], arm) - vw;
+                const Vec3 vrel = vi + cross(wi, arm) - vw;
                 ContactState c;
                 c.overlap = wc.overlap;
                 c.n = n;
@@ -228,7 +244,7 @@ void World::account_step() {
     std::vector<double> diss(nchunk, 0.0), drive(nchunk, 0.0);
     const Vec3 a0 = settings_.torque_axis_point;
     const auto nc = static_cast<long>(nchunk);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (long cc = 0; cc < nc; ++cc) {
         const auto c = static_cast<std::size_t>(cc);
         GroupLoad* g = &partial[c * ng];

@@ -9,6 +9,10 @@
 
 namespace ms::dem {
 
+/// Below this many particles the loops run on one thread: opening a parallel
+/// region costs more than the work (measured: 9x CPU time on a 200-sphere gas).
+inline constexpr long kParallelMin = 2000;
+
 struct PairResult {
     Vec3 force{};    // on i
     Vec3 torque_i{}; // total torque on i
