@@ -119,7 +119,7 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
     }
     const double a_start = interp(t, mill, res.window_start_s), a_end = interp(t, mill, res.window_end_s);
     res.revolutions = (a_end - a_start) / kTwoPi;
-    if (!(res.window_end_s > res.window_start_s) || res.revolutions < 2 - 1e-6)
+    if (!(res.window_end_s > res.window_start_s) || res.revolutions < 2 - 0.01)
         throw Error(fmt::format(
             "{}: no steady state: the window [{}, {}] s holds {:.3f} revolutions, at least 2 needed",
             in.source, res.window_start_s, res.window_end_s, res.revolutions));

@@ -19,8 +19,8 @@ struct AnalyzeOptions {
     double theta_ref_deg = 135.0; // front-face reference position for pulse separation
     double bin_deg = 0.5;         // angular grid
     int discard = 1;              // leading pulses dropped per sensor
-    LeverArmChoice lever_arms = LeverArmChoice::Paper;
-    bool write_pulses = true; // pulses_<face>.csv
+    LeverArmChoice lever_arms = LeverArmChoice::Centroid; // eq. 27 corrected (docs/analysis.md)
+    bool write_pulses = true;                             // pulses_<face>.csv
 };
 
 struct FaceResult {

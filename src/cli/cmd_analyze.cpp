@@ -33,14 +33,15 @@ ms::cli::RegisterCommand reg_analyze("analyze", [](CLI::App& app) {
                                       "forces, torques, P_Forces vs P_DEM,Ring, load-shape angles");
     auto run_dir = std::make_shared<std::string>();
     auto opt = std::make_shared<AnalyzeOptions>();
-    auto arms = std::make_shared<std::string>("paper");
+    auto arms = std::make_shared<std::string>("centroid");
     auto no_pulses = std::make_shared<bool>(false);
     sub->add_option("RUN_DIR", *run_dir, "run folder with signals.csv and summary.json")->required();
     sub->add_option("--theta-ref", opt->theta_ref_deg, "front-face reference angle for pulse separation, deg")
         ->capture_default_str();
     sub->add_option("--bin", opt->bin_deg, "angular grid, deg (must divide 360)")->capture_default_str();
     sub->add_option("--discard", opt->discard, "leading pulses dropped per sensor")->capture_default_str();
-    sub->add_option("--lever-arms", *arms, "lever arms of eqs. 27-30: paper (as printed) or centroid")
+    sub->add_option("--lever-arms", *arms,
+                    "lever arms of eqs. 27-30: centroid (eq. 27 corrected, default) or paper (as printed)")
         ->check(CLI::IsMember({"paper", "centroid"}))
         ->capture_default_str();
     sub->add_flag("--no-pulses", *no_pulses, "do not write pulses_<face>.csv");

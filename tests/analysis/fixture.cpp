@@ -52,7 +52,7 @@ RunInput make_run(const FixtureSpec& spec, const FaceProfiles& prof) {
                               spec.lifter.empty() ? static_cast<int>(k) : spec.lifter[k],
                               spec.theta0_deg[k] * kPiT / 180});
     const FaceAngles fa = face_angles(spec.geometry);
-    const LeverArms arms = lever_arms(spec.geometry, LeverArmChoice::Paper);
+    const LeverArms arms = lever_arms(spec.geometry, LeverArmChoice::Centroid);
     const double alpha = spec.geometry.front_face_angle_rad;
     const auto n =
         static_cast<std::size_t>(std::llround(spec.revolutions_total * period * spec.sample_rate_hz));

@@ -57,7 +57,7 @@ TEST(RunAnalysis, RecoversAveragesNoiseAndPower) {
     }
     // Eq. 32 in closed form; noise averages out to ~1e-4 relative, bin
     // discretisation of the bumps is second order: 0.2 %.
-    const double p = analytic_p_forces_w(spec, prof, r.arms_paper);
+    const double p = analytic_p_forces_w(spec, prof, r.arms_centroid);
     EXPECT_NEAR(r.p_forces_w, p, 2e-3 * std::abs(p));
     EXPECT_NEAR(r.p_forces_exact_w, p, 2e-3 * std::abs(p)); // fixture tz = -(paper torque)
     EXPECT_LT(r.diff_forces_dem_pct, 0.2);
@@ -166,7 +166,7 @@ TEST(RunAnalysis, NonUniformSamplingIsHandledAndReported) {
         warned |= w.find("non-uniform sampling") != std::string::npos;
     EXPECT_TRUE(warned);
     EXPECT_LT(max_error(r, prof, Face::FF, true), 0.01 * prof.normal[0].peak);
-    const double p = analytic_p_forces_w(spec, prof, r.arms_paper);
+    const double p = analytic_p_forces_w(spec, prof, r.arms_centroid);
     EXPECT_NEAR(r.p_forces_w, p, 2e-3 * std::abs(p));
 }
 
