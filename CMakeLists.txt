@@ -69,10 +69,45 @@ if(MILLSENSE_TESTS)
       target_link_libraries(test_${mod} PRIVATE ${test_libs_${mod}} GTest::gtest_main)
       target_compile_definitions(test_${mod} PRIVATE MILLSENSE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
       if(mod STREQUAL "e2e")
-        target_compile_definitions(test_${mod} PRIVATE MILLSENSE_BINARY="$<TARGET_FILE:millsense>")
+        # One simulated + analysed run of the reduced case, made once by a ctest
+        # fixture and read by every end-to-end test.
+        set(e2e_dir ${CMAKE_BINARY_DIR}/e2e-quick)
+        target_compile_definitions(test_${mod} PRIVATE MILLSENSE_BINARY="$<TARGET_FILE:millsense>"
+                                   MILLSENSE_E2E_DIR="${e2e_dir}")
         add_dependencies(test_${mod} millsense)
+        add_test(NAME e2e_quick_run
+                 COMMAND sh -c "$<TARGET_FILE:millsense> simulate ${CMAKE_SOURCE_DIR}/cases/quick.toml --out ${e2e_dir} --force --quiet && $<TARGET_FILE:millsense> analyze ${e2e_dir}")
+        set_tests_properties(e2e_quick_run PROPERTIES FIXTURES_SETUP quick_run LABELS e2e TIMEOUT 900)
+        gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${mod} FIXTURES_REQUIRED quick_run)
+      else()
+        gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${mod})
       endif()
-      gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${mod})
     endif()
+  endforeach()
+endif()
+
+# ---- Fuzzing (docs/fuzzing.md; scripts/fuzz.sh) and validation tests --------
+# The validation tests in tests/io also read signal files with the analysis
+# reader, so test_io links ms_analysis (which depends on ms_common only).
+if(MILLSENSE_TESTS AND TARGET test_io)
+  target_link_libraries(test_io PRIVATE ms_analysis)
+endif()
+option(MILLSENSE_FUZZ "Build the libFuzzer targets (clang++ only)" OFF)
+if(MILLSENSE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MILLSENSE_FUZZ needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  # The libraries get coverage instrumentation and the sanitizers; only the
+  # fuzz executables link libFuzzer's main.
+  set(fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                 -fno-omit-frame-pointer -g -O1)
+  foreach(lib ms_dem ms_mill ms_analysis ms_io)
+    target_compile_options(${lib} PRIVATE ${fuzz_flags})
+  endforeach()
+  foreach(target case_parser stl_reader io_csv analysis_csv)
+    add_executable(fuzz_${target} ${CMAKE_SOURCE_DIR}/fuzz/fuzz_${target}.cpp)
+    target_compile_options(fuzz_${target} PRIVATE ${fuzz_flags})
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(fuzz_${target} PRIVATE ms_io ms_analysis ms_dem)
   endforeach()
 endif()

@@ -1,0 +1,107 @@
+// End-to-end checks of the mill job on the reduced SetupD100 case (issue 3
+// "Tests" and issue 4 item 2), all on one shared run of cases/quick.toml.
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "quick_run.hpp"
+
+namespace fs = std::filesystem;
+using e2e::quick_run_dir;
+using e2e::read_json;
+
+TEST(E2E, QuickRunPowersArePositiveAndAddUp) {
+    const auto s = read_json(quick_run_dir() + "/summary.json");
+    const double ring = s["p_dem_ring_w"], c1 = s["p_dem_cover1_w"], c2 = s["p_dem_cover2_w"];
+    RecordProperty("p_dem_ring_w", std::to_string(ring));
+    EXPECT_GT(ring, 0.0);
+    EXPECT_GT(c1, 0.0);
+    EXPECT_GT(c2, 0.0);
+    // eq. 7, exactly (the same numbers summed)
+    EXPECT_DOUBLE_EQ(s["p_dem_mill_w"].get<double>(), ring + c1 + c2);
+    // the two covers see the same load (paper §3.3.1): within 15 % on 4 revolutions
+    EXPECT_NEAR(c1 / c2, 1.0, 0.15);
+}
+
+TEST(E2E, QuickRunEnergyBalanceWithinThreePercent) {
+    // issue 3 item 6: in steady state the mean drive power equals the mean
+    // dissipation rate; 3 % covers the O(dt^2) bookkeeping error and the
+    // change of mechanical energy over a finite window
+    const auto s = read_json(quick_run_dir() + "/summary.json");
+    const double err = s["energy_balance_rel_err"];
+    RecordProperty("energy_balance_rel_err", std::to_string(err));
+    EXPECT_LT(std::abs(err), 0.03);
+    // the drive power measured by the engine's wall accounting equals the
+    // power from the torques (two independent sums over the same contacts)
+    EXPECT_NEAR(s["drive_power_w"].get<double>(), s["p_dem_mill_w"].get<double>(),
+                0.01 * s["p_dem_mill_w"].get<double>());
+}
+
+TEST(E2E, QuickRunBackFaceTorqueOpposesFrontFace) {
+    const auto a = read_json(quick_run_dir() + "/analysis/analysis.json");
+    const double ff = a["t_ff_nm"], bf = a["t_bf_nm"];
+    EXPECT_GT(ff, 0.0) << "front face resists the rotation";
+    EXPECT_LT(bf, 0.0) << "back face is pushed in the sense of rotation (eq. 29)";
+    EXPECT_LT(a["t_bf_exact_nm"].get<double>(), 0.0);
+    EXPECT_GT(a["t_ff_exact_nm"].get<double>(), 0.0);
+}
+
+TEST(E2E, QuickRunPowerFromForces) {
+    // issue 4: P_Forces from the virtual sensors against P_DEM,Ring from the
+    // engine, at most the paper's largest difference, 2.69 %
+    const auto a = read_json(quick_run_dir() + "/analysis/analysis.json");
+    const double diff = a["diff_forces_dem_pct"];
+    RecordProperty("diff_forces_dem_pct", std::to_string(diff));
+    EXPECT_LE(diff, 2.69);
+    EXPECT_GE(a["n_pulses"].get<int>(), 6);
+}
+
+TEST(E2E, QuickRunFolderHoldsEveryOutput) {
+    const std::string d = quick_run_dir();
+    for (const char* f : {"case.resolved.toml", "signals.csv", "summary.json", "log.txt", "front_view.csv",
+                          "geometry/ring.stl", "vtk/ring_force_avg.vtp", "vtk/particles_final.vtp",
+                          "analysis/analysis.json", "analysis/average_forces.csv", "analysis/torques.csv"})
+        EXPECT_TRUE(fs::exists(fs::path(d) / f)) << f;
+    const auto s = read_json(d + "/summary.json");
+    for (const char* k :
+         {"speed_frac", "omega_rad_s", "fill_frac", "load_mass_kg", "ball_count", "dt_s", "steps", "wall_s",
+          "particle_steps_per_s", "p_dem_ring_w", "p_dem_cover1_w", "p_dem_cover2_w", "p_dem_mill_w",
+          "energy_balance_rel_err", "window_start_s", "window_end_s"})
+        EXPECT_TRUE(s.contains(k)) << k;
+    // the window spans whole revolutions
+    const double revs = (s["window_end_s"].get<double>() - s["window_start_s"].get<double>()) *
+                        s["omega_rad_s"].get<double>() / (2 * M_PI);
+    EXPECT_NEAR(revs, s["window_revolutions"].get<double>(), 0.01);
+}
+
+TEST(E2E, SimulateRefusesARunFolderWithoutForce) {
+    const std::string d = quick_run_dir();
+    const auto before = fs::last_write_time(fs::path(d) / "summary.json");
+    const auto size = fs::file_size(fs::path(d) / "signals.csv");
+    const int rc = e2e::run(e2e::binary() + " simulate " + std::string(MILLSENSE_SOURCE_DIR) +
+                                "/cases/quick.toml --out " + d,
+                            d + ".refuse.log");
+    EXPECT_NE(rc, 0);
+    EXPECT_EQ(fs::last_write_time(fs::path(d) / "summary.json"), before);
+    EXPECT_EQ(fs::file_size(fs::path(d) / "signals.csv"), size);
+}
+
+TEST(E2E, DryRunJsonReportsConditionAndMeasuredGeometry) {
+    const std::string log = (fs::temp_directory_path() / "millsense-e2e-dry.json").string();
+    const int rc = e2e::run(e2e::binary() + " simulate " + std::string(MILLSENSE_SOURCE_DIR) +
+                                "/cases/setupd100.toml --speed 0.75 --fill 0.30 --dry-run --json 2>/dev/null",
+                            log);
+    ASSERT_EQ(rc, 0);
+    const auto j = read_json(log);
+    for (const char* k :
+         {"speed_frac", "omega_rad_s", "fill_frac", "load_mass_kg", "ball_count", "dt_s", "n_triangles",
+          "gamma_deg", "epsilon_deg", "beta_deg", "xi_deg", "internal_volume_m3"})
+        EXPECT_TRUE(j.contains(k)) << k;
+    EXPECT_NEAR(j["omega_rad_s"].get<double>(), 0.75 * 4.5567, 1e-3);
+    EXPECT_NEAR(j["gamma_deg"].get<double>(), 1.836, 0.01);
+    EXPECT_NEAR(j["epsilon_deg"].get<double>(), 4.762, 0.01);
+    EXPECT_NEAR(j["beta_deg"].get<double>(), 5.853, 0.01);
+    EXPECT_NEAR(j["xi_deg"].get<double>(), 8.927, 0.01);
+    EXPECT_EQ(j["ball_count"].get<int>(), 10143); // 55.49 kg of 11 mm balls at 7850 kg/m^3
+}
