@@ -111,3 +111,47 @@ if(MILLSENSE_FUZZ)
     target_link_libraries(fuzz_${target} PRIVATE ms_io ms_analysis ms_dem)
   endforeach()
 endif()
+
+# ---- Report (`millsense report`, docs/report.md) ------------------------------
+# The plotting script is Python 3 + matplotlib + numpy (Debian packages). Its
+# files are copied next to the executable (build/report/) at configure time,
+# and the source path is compiled in as a fallback. The interpreter is the
+# first of /usr/bin/python3, python3 that imports matplotlib and numpy (a
+# pyenv or venv python3 first on PATH usually lacks Debian's packages).
+file(GLOB report_py CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/report/*.py)
+foreach(f ${report_py})
+  get_filename_component(report_name ${f} NAME)
+  configure_file(${f} ${CMAKE_BINARY_DIR}/report/${report_name} COPYONLY)
+endforeach()
+install(FILES ${report_py} DESTINATION share/millsense/report)
+if(NOT MILLSENSE_PYTHON)
+  set(report_python python3)
+  foreach(candidate /usr/bin/python3 python3)
+    execute_process(COMMAND ${candidate} -c "import matplotlib, numpy" RESULT_VARIABLE report_rc
+                    OUTPUT_QUIET ERROR_QUIET)
+    if(report_rc EQUAL 0)
+      set(report_python ${candidate})
+      break()
+    endif()
+  endforeach()
+  if(NOT report_rc EQUAL 0)
+    message(STATUS "report: no Python 3 with matplotlib and numpy found (apt-get install python3-matplotlib)")
+  endif()
+else()
+  set(report_python ${MILLSENSE_PYTHON})
+endif()
+target_compile_definitions(millsense PRIVATE
+  MILLSENSE_REPORT_SCRIPT_SOURCE="${CMAKE_SOURCE_DIR}/src/report/millsense_report.py"
+  MILLSENSE_PYTHON_DEFAULT="${report_python}")
+if(MILLSENSE_TESTS)
+  foreach(t run_report sweep_report missing_inputs errors_surface real_run)
+    add_test(NAME report.${t}
+             COMMAND ${report_python} ${CMAKE_SOURCE_DIR}/tests/report/test_report.py
+                     --millsense $<TARGET_FILE:millsense> ReportTest.test_${t})
+    set_tests_properties(report.${t} PROPERTIES LABELS report TIMEOUT 120 SKIP_RETURN_CODE 77)
+  endforeach()
+  if(TEST e2e_quick_run) # a copy of the end-to-end run of the reduced case, when it is built
+    set_tests_properties(report.real_run PROPERTIES FIXTURES_REQUIRED quick_run
+                         ENVIRONMENT MILLSENSE_REPORT_REAL_RUN=${CMAKE_BINARY_DIR}/e2e-quick)
+  endif()
+endif()

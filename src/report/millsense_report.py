@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""millsense report DIR: publication figures of a run or sweep folder.
+
+Run folder (summary.json, analysis/): paper Figs. 11, 12, 13, 15, 21, 24 and
+the power/energy table. Sweep folder (summary.csv, cases/<name>/): Figs. 25a-f,
+16a and 26. Writes DIR/report/*.png (300 dpi), *.svg and index.html.
+
+A figure whose input is missing is skipped with a note on the index page;
+exit status 0 when every figure could be drawn or was skipped for a missing
+input, 3 when a figure failed unexpectedly (the rest of the report is still
+written), 2 when DIR is neither a run nor a sweep folder or the Python
+packages are missing. Usage: docs/report.md.
+"""
+
+import argparse
+import html
+import os
+import sys
+import traceback
+
+PROG = "millsense report"
+
+
+def fail(msg, code=2):
+    print(f"{PROG}: error: {msg}", file=sys.stderr)
+    sys.exit(code)
+
+
+try:
+    import numpy  # noqa: F401
+    import matplotlib  # noqa: F401
+except ImportError as e:
+    fail(f"{e.name} is not installed for {sys.executable} (Debian: apt-get install python3-numpy "
+         "python3-matplotlib; or point MILLSENSE_PYTHON at a Python 3 that has them)")
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree or next to the binary
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report_html  # noqa: E402
+import report_io as rio  # noqa: E402
+import report_style as st  # noqa: E402
+
+
+def folder_kind(d):
+    if os.path.isfile(os.path.join(d, "summary.csv")) or os.path.isdir(os.path.join(d, "cases")):
+        return "sweep"
+    if os.path.isfile(os.path.join(d, "summary.json")):
+        return "run"
+    return None
+
+
+class Outcome:
+    """What happened to the figures: drawn, skipped (missing input), failed (a bug)."""
+
+    def __init__(self):
+        self.drawn, self.skipped, self.failed = [], [], []
+
+
+def draw(page, outcome, name, title, caption, make):
+    try:
+        result = make()
+    except rio.MissingInput as e:
+        page.skipped(title, str(e))
+        outcome.skipped.append((name, str(e)))
+        print(f"{PROG}: note: {name} skipped: {e}", file=sys.stderr)
+        return
+    except Exception as e:  # a bug or unexpected data: keep going, say so loudly
+        traceback.print_exc()
+        page.skipped(title, f"failed: {type(e).__name__}: {e}")
+        outcome.failed.append((name, f"{type(e).__name__}: {e}"))
+        return
+    files, notes = result if isinstance(result, tuple) else (result, [])
+    page.figure(title, caption, files, notes)
+    outcome.drawn.append((name, files))
+
+
+def report_run(run_dir, out_dir):
+    import report_run as rr
+
+    ctx = rr.RunContext(run_dir)
+    s = ctx.summary or {}
+    label = []
+    if isinstance(s.get("speed_frac"), (int, float)):
+        label.append(f"{100 * s['speed_frac']:.0f} % of critical speed")
+    if isinstance(s.get("fill_frac"), (int, float)):
+        label.append(f"{100 * s['fill_frac']:.0f} % fill")
+    folder = os.path.basename(os.path.abspath(run_dir))
+    page = report_html.IndexPage(f"millsense run report: {folder}",
+                                 f"Run folder <code>{html.escape(folder)}</code> (the folder above this page)"
+                                 + (f", {', '.join(label)}" if label else "")
+                                 + ". Torques: positive when they resist the rotation; angles from +x, "
+                                 "counter-clockwise (the direction of rotation).")
+    rows = rr.power_table(ctx)
+    if rows:
+        page.table("Power and energy", ["quantity", "value", "unit"], rows,
+                   "From summary.json (DEM, over the steady-state window) and analysis/analysis.json "
+                   "(virtual-sensor methodology).")
+    else:
+        page.skipped("Power and energy", "summary.json and analysis/analysis.json missing or unreadable")
+    outcome = Outcome()
+    for name, title, caption, fn in rr.RUN_FIGURES:
+        draw(page, outcome, name, title, caption, lambda fn=fn: fn(ctx, out_dir))
+    return page, outcome
+
+
+def report_sweep(sweep_dir, out_dir):
+    import report_sweep as rs
+
+    sw = rs.SweepContext(sweep_dir)
+    folder = os.path.basename(os.path.abspath(sweep_dir))
+    page = report_html.IndexPage(f"millsense sweep report: {folder}",
+                                 f"Sweep folder <code>{html.escape(folder)}</code> (the folder above this page): "
+                                 "one row of summary.csv per operating condition. Torques: positive when they resist the "
+                                 "rotation.")
+    outcome = Outcome()
+    for name, title, caption, fn in rs.SWEEP_FIGURES:
+        draw(page, outcome, name, title, caption, lambda fn=fn: fn(sw, out_dir))
+    header, rows = sw.table_rows()
+    if rows:
+        page.table("Summary table", header, rows, "summary.csv, shown with fewer digits.")
+    if sw.case_links:
+        page.links("Case folders", sw.case_links)
+    return page, outcome
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
+    ap.add_argument("dir", metavar="DIR", help="run folder or sweep folder")
+    ap.add_argument("--out", help="output folder (default DIR/report)")
+    ap.add_argument("--kind", choices=["auto", "run", "sweep"], default="auto")
+    args = ap.parse_args(argv)
+    d = args.dir
+    if not os.path.isdir(d):
+        fail(f"{d}: no such folder")
+    kind = folder_kind(d) if args.kind == "auto" else args.kind
+    if kind is None:
+        fail(f"{d}: neither a run folder (summary.json) nor a sweep folder (summary.csv or cases/)")
+    out_dir = args.out or os.path.join(d, "report")
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as e:
+        fail(f"{out_dir}: cannot create folder: {e.strerror}")
+    st.apply_style()
+    page, outcome = report_run(d, out_dir) if kind == "run" else report_sweep(d, out_dir)
+    index = os.path.join(out_dir, "index.html")
+    page.write(index)
+    print(f"{kind} report: {len(outcome.drawn)} figures, {len(outcome.skipped)} skipped, "
+          f"{len(outcome.failed)} failed; wrote {index}")
+    if outcome.failed:
+        print(f"{PROG}: error: figure(s) failed: " + "; ".join(f"{n}: {m}" for n, m in outcome.failed),
+              file=sys.stderr)
+        return 3
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,136 @@
+"""Front view of the load (paper Figs. 24 and 26): particles at the end of the
+run coloured by speed, and the time-averaged speed map of front_view.csv."""
+
+import math
+import os
+
+import numpy as np
+from matplotlib.collections import LineCollection
+from matplotlib.patches import Circle
+
+import report_io as rio
+import report_style as st
+
+
+def final_mill_angle_rad(run_dir, summary):
+    """Drum angle when particles_final.vtp was written (end of the run).
+
+    The last signals.csv row is the middle of the last sample interval, so
+    the angle is advanced by omega over the remaining half interval."""
+    t_end = rio.json_number(summary, "steps", "summary.json") * rio.json_number(summary, "dt_s", "summary.json")
+    omega = rio.json_number(summary, "omega_rad_s", "summary.json")
+    path = os.path.join(run_dir, "signals.csv")
+    try:
+        with open(path, "rb") as f:
+            f.seek(max(0, os.path.getsize(path) - 65536))
+            last = f.read().decode("utf-8", "replace").strip().splitlines()[-1].split(",")
+        return float(last[1]) + omega * (t_end - float(last[0]))
+    except (OSError, ValueError, IndexError):
+        return omega * t_end  # no record: assume a constant speed from t = 0
+
+
+def ring_section(run_dir, angle_rad):
+    """Cross-section of the ring (shell and lifters) turned to angle_rad, or None."""
+    try:
+        seg = rio.section_segments(rio.read_stl_triangles(os.path.join(run_dir, "geometry", "ring.stl")))
+    except rio.MissingInput:
+        return None
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    x, y = seg[..., 0], seg[..., 1]
+    return np.stack([c * x - s * y, s * x + c * y], axis=-1)
+
+
+def draw_mill(ax, radius_m, section):
+    if section is not None and len(section):
+        ax.add_collection(LineCollection(section, colors="0.2", linewidths=0.5))
+    else:
+        ax.add_patch(Circle((0, 0), radius_m, fill=False, lw=0.6, color="0.2"))
+    lim = 1.04 * radius_m
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_aspect("equal")
+    ax.grid(False)
+    ax.set_xlabel("$x$ (m)")
+    ax.set_ylabel("$y$ (m)")
+
+
+def draw_load_angles(ax, radius_m, analysis):
+    """Toe, shoulder and impact rays from analysis.json (angles from +x, CCW)."""
+    if not analysis:
+        return
+    for key, label, style in (("toe_deg", "toe", "--"), ("shoulder_deg", "shoulder", ":"),
+                              ("impact_deg", "impact", "-.")):
+        v = analysis.get(key)
+        if isinstance(v, (int, float)) and math.isfinite(v):
+            a = math.radians(v)
+            ax.plot([0, radius_m * math.cos(a)], [0, radius_m * math.sin(a)], style, color="k", lw=0.7,
+                    label=f"{label} {v:.0f}°")
+
+
+def particles_panel(ax, run_dir, summary, radius_m, vmax):
+    parts = rio.read_vtp(os.path.join(run_dir, "vtk", "particles_final.vtp"))
+    if "velocity" not in parts:
+        raise rio.MissingInput("vtk/particles_final.vtp: no velocity array")
+    xyz = parts["points"]
+    speed = np.linalg.norm(parts["velocity"], axis=1)
+    radius = parts.get("radius", np.full(len(xyz), 0.01))
+    # Marker area in points^2 from the particle radius at the axes' scale.
+    fig_w_in = ax.figure.get_size_inches()[0]
+    pts_per_m = ax.get_position().width * fig_w_in * 72 / (2.08 * radius_m)
+    order = np.argsort(xyz[:, 2])  # back to front along the axis: the front cover side on top
+    sc = ax.scatter(xyz[order, 0], xyz[order, 1], s=(2 * radius[order] * pts_per_m) ** 2, c=speed[order],
+                    cmap=st.SPEED_CMAP, vmin=0, vmax=vmax, linewidths=0.15, edgecolors="0.15", rasterized=True)
+    angle = final_mill_angle_rad(run_dir, summary)
+    draw_mill(ax, radius_m, ring_section(run_dir, angle))
+    return sc, len(xyz), float(np.max(speed)) if len(speed) else 0.0
+
+
+def speed_map_panel(ax, run_dir, radius_m, vmax, occupancy_min=0.02):
+    fv = rio.read_front_view(os.path.join(run_dir, "front_view.csv"))
+    occ = fv["occupancy"]
+    speed = np.ma.masked_where(~(occ > occupancy_min), fv["speed"])
+    dx = np.diff(fv["x"]).mean() if fv["x"].size > 1 else 0.01
+    dy = np.diff(fv["y"]).mean() if fv["y"].size > 1 else 0.01
+    extent = (fv["x"][0] - dx / 2, fv["x"][-1] + dx / 2, fv["y"][0] - dy / 2, fv["y"][-1] + dy / 2)
+    im = ax.imshow(speed, origin="lower", extent=extent, cmap=st.SPEED_CMAP, vmin=0, vmax=vmax,
+                   interpolation="nearest", rasterized=True)
+    if np.nanmax(occ) > 0:
+        ax.contour(fv["x"], fv["y"], np.nan_to_num(occ), levels=[0.5 * np.nanpercentile(occ[occ > occupancy_min], 95)],
+                   colors="w", linewidths=0.6)
+    draw_mill(ax, radius_m, None)
+    return im, float(np.nanmax(fv["speed"]))
+
+
+def front_view_figure(ctx, out_dir, name="fig24_front_view"):
+    """Figs. 24/26: (a) particles at the end, (b) time-averaged speed map."""
+    summary = ctx.summary
+    if summary is None:
+        raise rio.MissingInput("summary.json missing")
+    radius_m = 0.5 * float(summary.get("geometry", {}).get("diameter_m", 0.945))
+    # Twice the shell speed: the carried load spans the lower half of the scale, fast cataracts saturate.
+    vmax = 2.0 * radius_m * rio.json_number(summary, "omega_rad_s", "summary.json")
+    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 3.3, 1, 2)
+    notes, mappable = [], None
+    try:
+        mappable, n, _ = particles_panel(axes[0, 0], ctx.run_dir, summary, radius_m, vmax)
+        axes[0, 0].set_title(f"particles at the end of the run ({n} balls)")
+    except rio.MissingInput as e:
+        notes.append(str(e))
+        axes[0, 0].set_axis_off()
+    try:
+        im, _ = speed_map_panel(axes[0, 1], ctx.run_dir, radius_m, vmax)
+        mappable = mappable or im
+        draw_load_angles(axes[0, 1], radius_m, ctx.analysis)
+        axes[0, 1].set_title("time-averaged speed (cells with solid fraction > 0.02)")
+        if axes[0, 1].get_legend_handles_labels()[0]:
+            axes[0, 1].legend(loc="upper left", bbox_to_anchor=(0.0, 0.93), fontsize=6, handlelength=2.5)
+    except rio.MissingInput as e:
+        notes.append(str(e))
+        axes[0, 1].set_axis_off()
+    if mappable is None:
+        raise rio.MissingInput("; ".join(notes))
+    for ax, letter in zip(axes[0], "ab"):
+        if ax.axison:
+            st.panel_label(ax, letter)
+    fig.colorbar(mappable, ax=axes[0, :].tolist(), shrink=0.85, label="speed $|v|$ (m/s)", extend="max")
+    return st.save_figure(fig, out_dir, name), notes

@@ -1,0 +1,67 @@
+"""The report's index page: every figure embedded (PNG) with links to its
+files, the tables, and a note for each figure that could not be made."""
+
+import html
+import os
+
+CSS = """
+body { font-family: sans-serif; max-width: 60em; margin: 1em auto; padding: 0 1em; color: #222; }
+h1 { font-size: 1.4em; } h2 { font-size: 1.15em; margin-top: 1.6em; }
+figure { margin: 1em 0 2em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
+figcaption { font-size: 0.9em; color: #333; }
+table { border-collapse: collapse; font-size: 0.9em; margin: 0.5em 0; }
+td, th { border: 1px solid #ccc; padding: 0.2em 0.6em; text-align: right; }
+td:first-child, th:first-child { text-align: left; }
+.skipped { background: #fff4e0; border-left: 4px solid #e69f00; padding: 0.4em 0.8em; margin: 0.6em 0; }
+.note { font-size: 0.85em; color: #555; }
+"""
+
+
+class IndexPage:
+    def __init__(self, title, intro):
+        self.title = title
+        self.intro = intro
+        self.sections = []  # html fragments in order
+
+    def table(self, heading, header, rows, note=None):
+        out = [f"<h2>{html.escape(heading)}</h2>"]
+        if note:
+            out.append(f'<p class="note">{html.escape(note)}</p>')
+        out.append("<table>")
+        if header:
+            out.append("<tr>" + "".join(f"<th>{html.escape(str(h))}</th>" for h in header) + "</tr>")
+        for r in rows:
+            out.append("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r) + "</tr>")
+        out.append("</table>")
+        self.sections.append("\n".join(out))
+
+    def figure(self, title, caption, files, notes=()):
+        png = next((f for f in files if f.endswith(".png")), None)
+        links = " · ".join(f'<a href="{html.escape(f)}">{html.escape(os.path.splitext(f)[1][1:].upper())}</a>'
+                           for f in files)
+        out = [f"<h2>{html.escape(title)}</h2>", "<figure>"]
+        if png:
+            out.append(f'<a href="{html.escape(png)}"><img src="{html.escape(png)}" alt="{html.escape(title)}"></a>')
+        out.append(f"<figcaption>{html.escape(caption)} Files: {links}.</figcaption>")
+        for n in notes:
+            out.append(f'<div class="skipped">Partly drawn: {html.escape(n)}</div>')
+        out.append("</figure>")
+        self.sections.append("\n".join(out))
+
+    def skipped(self, title, reason):
+        self.sections.append(f"<h2>{html.escape(title)}</h2>\n"
+                             f'<div class="skipped">Not drawn: {html.escape(reason)}</div>')
+
+    def links(self, heading, items):
+        lis = "".join(f'<li><a href="{html.escape(href)}">{html.escape(text)}</a></li>' for text, href in items)
+        self.sections.append(f"<h2>{html.escape(heading)}</h2>\n<ul>{lis}</ul>")
+
+    def write(self, path):
+        body = "\n".join(self.sections)
+        page = (f'<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+                f"<title>{html.escape(self.title)}</title>\n<style>{CSS}</style>\n</head>\n<body>\n"
+                f"<h1>{html.escape(self.title)}</h1>\n<p>{self.intro}</p>\n{body}\n</body>\n</html>\n")
+        tmp = path + ".tmp"
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(page)
+        os.replace(tmp, path)

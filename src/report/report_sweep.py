@@ -1,0 +1,278 @@
+"""Figures of a sweep folder (paper Figs. 25a-f, 16a, 26) from summary.csv
+and the run folders cases/<name>/ (matched to rows by their summary.json
+speed_frac and fill_frac, so the case naming scheme does not matter)."""
+
+import math
+import os
+
+import numpy as np
+
+import report_frontview as fv
+import report_io as rio
+import report_style as st
+
+SUMMARY_COLUMNS = ["speed_frac", "omega_rad_s", "fill_frac", "load_mass_kg", "ball_count", "p_dem_ring_w",
+                   "p_dem_covers_w", "p_dem_mill_w", "p_forces_w", "diff_forces_dem_pct", "t_ff_nm", "t_al_nm",
+                   "t_bf_nm", "t_tf_nm", "toe_deg", "shoulder_deg", "energy_balance_rel_err", "wall_s"]
+PAPER_PROFILE_SPEEDS = (0.55, 0.65, 0.75, 0.85, 0.95)  # Fig. 25e-f
+PAPER_FRONT_VIEW_SPEEDS = (0.65, 0.75, 0.85, 0.95)  # Fig. 26
+TARGET_FILL = 0.35
+
+
+def key(v):
+    return round(float(v), 4)
+
+
+class Case:
+    def __init__(self, name, path, summary):
+        self.name, self.path, self.summary = name, path, summary
+        self.speed = float(summary["speed_frac"])
+        self.fill = float(summary["fill_frac"])
+        self.analysis = None
+        try:
+            self.analysis = rio.read_json(os.path.join(path, "analysis", "analysis.json"))
+        except rio.MissingInput:
+            pass
+
+
+class SweepContext:
+    def __init__(self, sweep_dir):
+        self.dir = sweep_dir
+        self.cases = self._scan_cases()
+        self.source = os.path.join(sweep_dir, "summary.csv")
+        self.rows, self.columns, self.rows_note = [], [], None
+        try:
+            text_rows = rio.read_text_table(self.source)
+            self.columns = list(text_rows[0].keys())
+            self.rows = [{k: rio.to_float(v) for k, v in r.items()} | {"_text": r} for r in text_rows]
+        except rio.MissingInput as e:
+            self.rows_note = str(e)
+            self._rows_from_cases()
+        self.case_links = []
+        for c in sorted(self.cases.values(), key=lambda c: (c.fill, c.speed)):
+            rep = os.path.join(c.path, "report", "index.html")
+            target = os.path.join("..", "cases", c.name, "report", "index.html") if os.path.isfile(rep) \
+                else os.path.join("..", "cases", c.name, "")
+            self.case_links.append((f"{c.name}: {100 * c.speed:.0f} % speed, {100 * c.fill:.0f} % fill", target))
+
+    def _scan_cases(self):
+        out = {}
+        root = os.path.join(self.dir, "cases")
+        if not os.path.isdir(root):
+            return out
+        for name in sorted(os.listdir(root)):
+            path = os.path.join(root, name)
+            try:
+                s = rio.read_json(os.path.join(path, "summary.json"))
+                c = Case(name, path, s)
+            except (rio.MissingInput, KeyError, TypeError, ValueError):
+                continue  # unfinished or foreign folder
+            out[(key(c.speed), key(c.fill))] = c
+        return out
+
+    def _rows_from_cases(self):
+        """No summary.csv: the same columns from each case's summary.json and analysis.json."""
+        for c in self.cases.values():
+            merged = dict(c.summary) | dict(c.analysis or {})
+            self.rows.append({k: rio.to_float(merged.get(k)) for k in SUMMARY_COLUMNS})
+        self.columns = list(SUMMARY_COLUMNS)
+        if self.rows:
+            self.rows_note = f"{self.rows_note}; values taken from the case folders instead"
+
+    def need(self, *cols):
+        if not self.rows:
+            raise rio.MissingInput(self.rows_note or f"{self.source}: no rows")
+        missing = [c for c in cols if c not in self.columns]
+        if missing:
+            raise rio.MissingInput(f"{self.source}: missing column(s) {', '.join(missing)}")
+
+    def fills(self):
+        return sorted({key(r["fill_frac"]) for r in self.rows if math.isfinite(r["fill_frac"])})
+
+    def curve(self, fill, ycol, transform=None):
+        """(speeds %, values) of one fill, sorted by speed, non-finite values dropped."""
+        pts = []
+        for r in self.rows:
+            if key(r["fill_frac"]) != fill:
+                continue
+            y = transform(r) if transform else r[ycol]
+            if math.isfinite(r["speed_frac"]) and math.isfinite(y):
+                pts.append((100 * r["speed_frac"], y))
+        pts.sort()
+        return np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
+
+    def nearest_fill_cases(self, target=TARGET_FILL):
+        """Cases at the available fill nearest to target, sorted by speed."""
+        if not self.cases:
+            raise rio.MissingInput(f"{os.path.join(self.dir, 'cases')}: no case folder with summary.json")
+        fills = sorted({c.fill for c in self.cases.values()})
+        best = min(fills, key=lambda f: abs(f - target))
+        return best, sorted((c for c in self.cases.values() if key(c.fill) == key(best)), key=lambda c: c.speed)
+
+    def table_rows(self):
+        def cell(r, c):
+            v = r.get(c, float("nan"))
+            if not math.isfinite(v):
+                return r.get("_text", {}).get(c, "")
+            return f"{v:.0f}" if v == round(v) and abs(v) < 1e9 else f"{v:.4g}"
+
+        return self.columns, [[cell(r, c) for c in self.columns] for r in self.rows]
+
+
+def pick_speeds(cases, wanted, most):
+    """The paper's speeds when all present, else an even subset of at most `most` cases."""
+    by_speed = {key(c.speed): c for c in cases}
+    if all(key(s) in by_speed for s in wanted):
+        return [by_speed[key(s)] for s in wanted]
+    if len(cases) <= most:
+        return list(cases)
+    idx = np.unique(np.round(np.linspace(0, len(cases) - 1, most)).astype(int))
+    return [cases[i] for i in idx]
+
+
+def per_fill_panels(sw, panels, out_dir, name):
+    """One panel per (column or function, y label); one curve per fill."""
+    fills = sw.fills()
+    if not fills:
+        raise rio.MissingInput(f"{sw.source}: no finite fill_frac")
+    colours = st.sequence_colours(len(fills))
+    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 2.7, 1, len(panels))
+    drawn = 0
+    for ax, (ycol, transform, ylabel, letter) in zip(axes[0], panels):
+        for fill, colour in zip(fills, colours):
+            x, y = sw.curve(fill, ycol, transform)
+            if x.size:
+                ax.plot(x, y, "o-", color=colour, label=f"{100 * fill:.0f} %")
+                drawn += 1
+        ax.set_xlabel("speed (% of critical)")
+        ax.set_ylabel(ylabel)
+        st.panel_label(ax, letter)
+    if not drawn:
+        raise rio.MissingInput(f"{sw.source}: no finite values to plot")
+    # One legend for the figure: every panel has the same fills.
+    axes[0, -1].legend(loc="center left", bbox_to_anchor=(1.0, 0.5), title="fill level")
+    return st.save_figure(fig, out_dir, name)
+
+
+def fig25ab_power_torque(sw, out_dir):
+    sw.need("speed_frac", "fill_frac", "p_dem_ring_w", "omega_rad_s")
+
+    def torque(r):
+        return r["p_dem_ring_w"] / r["omega_rad_s"] if r["omega_rad_s"] > 0 else float("nan")
+
+    return per_fill_panels(sw, [("p_dem_ring_w", None, "power $P_{DEM,Ring}$ (W)", "a"),
+                                (None, torque, "torque $T_{DEM,Ring} = P_{DEM,Ring}/\\omega$ (N m)", "b")],
+                           out_dir, "fig25ab_power_torque")
+
+
+def fig25cd_face_torques(sw, out_dir):
+    sw.need("speed_frac", "fill_frac", "t_ff_nm", "t_bf_nm")
+    return per_fill_panels(sw, [("t_ff_nm", None, "front-face torque $\\bar{T}_{FF}$ (N m)", "c"),
+                                ("t_bf_nm", None, "back-face torque $\\bar{T}_{BF}$ (N m)", "d")],
+                           out_dir, "fig25cd_face_torques")
+
+
+def fig25ef_forces(sw, out_dir):
+    fill, cases = sw.nearest_fill_cases()
+    chosen = pick_speeds(cases, PAPER_PROFILE_SPEEDS, 5)
+    colours = st.sequence_colours(len(chosen))
+    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 2.7, 1, 2, sharey=False)
+    notes, drawn = [], 0
+    for c, colour in zip(chosen, colours):
+        try:
+            t = rio.Table(os.path.join(c.path, "analysis", "average_forces.csv"), ["theta_deg", "FN_FF", "FN_BF"])
+        except rio.MissingInput as e:
+            notes.append(str(e))
+            continue
+        for ax, col in ((axes[0, 0], "FN_FF"), (axes[0, 1], "FN_BF")):
+            ax.plot(t["theta_deg"], t[col], color=colour, lw=0.8, label=f"{100 * c.speed:.0f} %")
+        drawn += 1
+    if not drawn:
+        raise rio.MissingInput("; ".join(notes) or "no case at the chosen fill")
+    for ax, face, letter in ((axes[0, 0], "FF", "e"), (axes[0, 1], "BF", "f")):
+        st.angle_axis(ax, f"face position $\\theta_{{{face}}}$ (deg)")
+        ax.set_ylabel(f"average normal force $F_{{N,{face}}}$ (N)")
+        ax.set_title(f"{st.FACE_NAMES[face]}, {100 * fill:.0f} % fill")
+        ax.axvspan(135, 250, color="0.93", zorder=0, lw=0)
+        st.panel_label(ax, letter)
+    axes[0, 1].legend(loc="center left", bbox_to_anchor=(1.0, 0.5), title="speed\n(% of critical)")
+    if abs(fill - TARGET_FILL) > 1e-6:
+        notes.append(f"no case at 35 % fill: the nearest fill, {100 * fill:.0f} %, is shown")
+    return st.save_figure(fig, out_dir, "fig25ef_normal_forces"), notes
+
+
+def fig16a_diff_map(sw, out_dir):
+    sw.need("speed_frac", "fill_frac", "diff_forces_dem_pct")
+    speeds = sorted({key(r["speed_frac"]) for r in sw.rows if math.isfinite(r["speed_frac"])})
+    fills = sw.fills()
+    grid = np.full((len(fills), len(speeds)), np.nan)
+    for r in sw.rows:
+        if math.isfinite(r["speed_frac"]) and math.isfinite(r["fill_frac"]):
+            grid[fills.index(key(r["fill_frac"])), speeds.index(key(r["speed_frac"]))] = r["diff_forces_dem_pct"]
+    if not np.isfinite(grid).any():
+        raise rio.MissingInput(f"{sw.source}: diff_forces_dem_pct has no finite value")
+    fig, axes = st.new_figure(st.SINGLE_COLUMN_IN, 2.9)
+    ax = axes[0, 0]
+    vmax = max(float(np.nanmax(grid)), 1e-9)
+    im = ax.imshow(np.ma.masked_invalid(grid), origin="lower", cmap="YlOrRd", vmin=0, vmax=vmax, aspect="auto")
+    for i in range(len(fills)):
+        for j in range(len(speeds)):
+            v = grid[i, j]
+            ax.text(j, i, "–" if not np.isfinite(v) else f"{v:.1f}", ha="center", va="center", fontsize=6,
+                    color="w" if np.isfinite(v) and v > 0.6 * vmax else "k")
+    ax.set_xticks(range(len(speeds)), [f"{100 * s:.0f}" for s in speeds])
+    ax.set_yticks(range(len(fills)), [f"{100 * f:.0f}" for f in fills])
+    ax.set_xlabel("speed (% of critical)")
+    ax.set_ylabel("fill level (%)")
+    ax.grid(False)
+    fig.colorbar(im, ax=ax, label="diff$_{Forces,DEM}$ (%), eq. 33")
+    return st.save_figure(fig, out_dir, "fig16a_diff_forces_dem")
+
+
+def fig26_front_views(sw, out_dir):
+    fill, cases = sw.nearest_fill_cases()
+    chosen = pick_speeds(cases, PAPER_FRONT_VIEW_SPEEDS, 4)
+    radius_m = 0.5 * float(chosen[0].summary.get("geometry", {}).get("diameter_m", 0.945))
+    omega_max = max(rio.json_number(c.summary, "omega_rad_s", "summary.json") for c in chosen)
+    vmax = 2.0 * radius_m * omega_max  # one colour scale for all panels
+    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 2.3, 1, len(chosen))
+    notes, mappable = [], None
+    for ax, c, letter in zip(axes[0], chosen, "abcdefgh"):
+        try:
+            mappable, _, _ = fv.particles_panel(ax, c.path, c.summary, radius_m, vmax)
+            ax.set_title(f"{100 * c.speed:.0f} % speed")
+            st.panel_label(ax, letter)
+            ax.set_xticks([-0.4, 0, 0.4])
+            ax.set_yticks([-0.4, 0, 0.4])
+            if ax is not axes[0, 0]:
+                ax.set_ylabel("")
+        except rio.MissingInput as e:
+            notes.append(f"{c.name}: {e}")
+            ax.set_axis_off()
+    if mappable is None:
+        raise rio.MissingInput("; ".join(notes))
+    fig.colorbar(mappable, ax=axes[0, :].tolist(), shrink=0.8, label="speed $|v|$ (m/s)", extend="max")
+    if abs(fill - TARGET_FILL) > 1e-6:
+        notes.append(f"no case at 35 % fill: the nearest fill, {100 * fill:.0f} %, is shown")
+    return st.save_figure(fig, out_dir, "fig26_front_views"), notes
+
+
+SWEEP_FIGURES = [
+    ("fig25ab_power_torque", "Fig. 25a-b: power and torque vs speed",
+     "(a) Power drawn by the ring (shell and lifters), P_DEM,Ring, and (b) its torque T_DEM,Ring = "
+     "P_DEM,Ring/ω, against the speed, one curve per fill level.", fig25ab_power_torque),
+    ("fig25cd_face_torques", "Fig. 25c-d: front-face and back-face torques vs speed",
+     "Mean torques of (c) the front faces and (d) the back faces of all lifters (eqs. 27, 29, 31), "
+     "positive when resisting the rotation: a negative T_BF is a back-face load that drives the mill.",
+     fig25cd_face_torques),
+    ("fig25ef_normal_forces", "Fig. 25e-f: F_N,FF and F_N,BF vs angle at 35 % fill",
+     "Average normal forces on (e) the front face and (f) the back face against the face angle, at the fill "
+     "nearest 35 %, one curve per speed (55-95 % of critical where available); grey: 135-250°, where the "
+     "paper finds cataracting balls landing on the back faces above the toe.", fig25ef_forces),
+    ("fig16a_diff_forces_dem", "Fig. 16a: diff_Forces,DEM over the grid",
+     "|P_Forces − P_DEM,Ring| / P_DEM,Ring (eq. 33) in % for each operating condition; – : no value.",
+     fig16a_diff_map),
+    ("fig26_front_views", "Fig. 26: front views at 35 % fill",
+     "Particles at the end of each run, seen along the drum axis and coloured by speed (one scale), at the "
+     "fill nearest 35 % and speeds of 65-95 % of critical where available.", fig26_front_views),
+]

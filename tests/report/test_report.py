@@ -1,0 +1,245 @@
+#!/usr/bin/env python3
+"""Tests of `millsense report` (registered with ctest by CMakeLists.txt).
+
+A synthetic run folder (run_fixture.py) is analysed by the real `millsense
+analyze`, so the report reads the analysis files as the analysis writes them;
+a fake sweep folder is built from copies of it with modified summary values.
+
+    python3 tests/report/test_report.py --millsense BUILD/millsense [ReportTest.test_run_report]
+
+Exit status 77 (ctest: skipped) when the only selected test was skipped.
+"""
+
+import argparse
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+sys.dont_write_bytecode = True
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import run_fixture  # noqa: E402
+
+MILLSENSE = None  # set by main()
+RUN_FIGURES = ["fig11_local_forces", "fig12_pulses", "fig13_decomposition", "fig15_torques",
+               "fig21_average_forces", "fig24_front_view"]
+SWEEP_FIGURES = ["fig25ab_power_torque", "fig25cd_face_torques", "fig25ef_normal_forces",
+                 "fig16a_diff_forces_dem", "fig26_front_views"]
+SUMMARY_COLUMNS = ["speed_frac", "omega_rad_s", "fill_frac", "load_mass_kg", "ball_count", "p_dem_ring_w",
+                   "p_dem_covers_w", "p_dem_mill_w", "p_forces_w", "diff_forces_dem_pct", "t_ff_nm", "t_al_nm",
+                   "t_bf_nm", "t_tf_nm", "toe_deg", "shoulder_deg", "energy_balance_rel_err", "wall_s"]
+PNG_300_DPI_PX_PER_M = round(300 / 0.0254)  # the pHYs chunk stores pixels per metre
+
+
+def millsense(*args, env=None):
+    e = dict(os.environ)
+    e.update(env or {})
+    return subprocess.run([MILLSENSE, *args], capture_output=True, text=True, env=e, timeout=300)
+
+
+def png_px_per_m(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    i = data.find(b"pHYs")
+    return int.from_bytes(data[i + 4:i + 8], "big") if i >= 0 else None
+
+
+class ReportTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="millsense-report-test-")
+        cls.run_dir = os.path.join(cls.tmp, "run")
+        run_fixture.make_run(cls.run_dir)
+        r = millsense("analyze", cls.run_dir)
+        if r.returncode != 0:
+            raise RuntimeError(f"millsense analyze failed on the fixture:\n{r.stdout}\n{r.stderr}")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def report(self, folder, expect_ok=True):
+        r = millsense("report", folder)
+        if expect_ok:
+            self.assertEqual(r.returncode, 0, f"report failed:\n{r.stdout}\n{r.stderr}")
+        return r
+
+    def assert_figures(self, folder, names):
+        out = os.path.join(folder, "report")
+        index_path = os.path.join(out, "index.html")
+        self.assertTrue(os.path.isfile(index_path))
+        with open(index_path, encoding="utf-8") as f:
+            index = f.read()
+        for name in names:
+            for ext in (".png", ".svg"):
+                path = os.path.join(out, name + ext)
+                self.assertTrue(os.path.isfile(path), f"{path} missing")
+                self.assertGreater(os.path.getsize(path), 1000, f"{path} is (nearly) empty")
+                self.assertIn(f'href="{name}{ext}"', index, f"index.html does not link {name}{ext}")
+            self.assertIn(f'<img src="{name}.png"', index)
+            self.assertEqual(png_px_per_m(os.path.join(out, name + ".png")), PNG_300_DPI_PX_PER_M,
+                             f"{name}.png is not 300 dpi")
+            with open(os.path.join(out, name + ".svg"), encoding="utf-8") as f:
+                head = f.read(2000)
+            self.assertIn("<svg", head)
+        self.assertNotIn("Not drawn", index)
+        return index
+
+    def test_run_report(self):
+        run = os.path.join(self.tmp, "run_copy")
+        shutil.copytree(self.run_dir, run)
+        r = self.report(run)
+        self.assertIn("6 figures, 0 skipped, 0 failed", r.stdout)
+        index = self.assert_figures(run, RUN_FIGURES)
+        # The power table carries the summary's and the analysis' powers.
+        with open(os.path.join(run, "summary.json")) as f:
+            p_ring = json.load(f)["p_dem_ring_w"]
+        self.assertIn("P_DEM,Ring", index)
+        self.assertIn(f"{p_ring:.4g}", index)
+        self.assertIn("diff_Forces,DEM", index)
+
+    def make_sweep(self, root, speeds, fills, missing_case=None):
+        """cases/<name>/ from copies of the run, summary.csv shaped like the paper's trends."""
+        with open(os.path.join(self.run_dir, "summary.json")) as f:
+            base = json.load(f)
+        omega_c = base["critical_speed_rad_s"]
+        rows = []
+        for fill in fills:
+            for speed in speeds:
+                name = f"s{round(100 * speed)}_f{round(100 * fill)}"
+                case = os.path.join(root, "cases", name)
+                if (speed, fill) != missing_case:
+                    shutil.copytree(self.run_dir, case, ignore=shutil.ignore_patterns("signals.csv", "report"))
+                    with open(os.path.join(case, "summary.json")) as f:
+                        s = json.load(f)
+                    s.update(speed_frac=speed, fill_frac=fill, omega_rad_s=speed * omega_c)
+                    with open(os.path.join(case, "summary.json"), "w") as f:
+                        json.dump(s, f)
+                    # Scale the average forces so the curves differ from case to case.
+                    path = os.path.join(case, "analysis", "average_forces.csv")
+                    with open(path) as f:
+                        lines = f.read().splitlines()
+                    k = speed / 0.75 * fill / 0.30
+                    with open(path, "w") as f:
+                        f.write(lines[0] + "\n")
+                        for line in lines[1:]:
+                            v = [float(x) for x in line.split(",")]
+                            f.write(",".join([f"{v[0]:g}"] + [f"{k * x:.6g}" for x in v[1:]]) + "\n")
+                p = 300 * fill / 0.3 * (1 - 2.5 * (speed - 0.8) ** 2)  # rises to 80 %, then falls
+                omega = speed * omega_c
+                row = dict(speed_frac=speed, omega_rad_s=omega, fill_frac=fill, load_mass_kg=185 * fill,
+                           ball_count=int(40000 * fill), p_dem_ring_w=p, p_dem_covers_w=0.3 * p,
+                           p_dem_mill_w=1.3 * p, p_forces_w=0.98 * p, diff_forces_dem_pct=2.0 * speed,
+                           t_ff_nm=1.4 * p / omega, t_al_nm=0.0, t_bf_nm=-0.45 * p / omega, t_tf_nm=0.05 * p / omega,
+                           toe_deg=230.0, shoulder_deg=50.0 + 20 * speed, energy_balance_rel_err=0.002, wall_s=600)
+                if (speed, fill) == missing_case:
+                    row.update(p_dem_ring_w="nan", diff_forces_dem_pct="nan")  # a failed case
+                rows.append(row)
+        with open(os.path.join(root, "summary.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=SUMMARY_COLUMNS)
+            w.writeheader()
+            w.writerows(rows)
+
+    def test_sweep_report(self):
+        sweep = os.path.join(self.tmp, "sweep")
+        speeds = [0.55, 0.65, 0.75, 0.85, 0.95]
+        self.make_sweep(sweep, speeds, [0.30, 0.35], missing_case=(0.65, 0.30))
+        r = self.report(sweep)
+        self.assertIn("5 figures, 0 skipped, 0 failed", r.stdout)
+        index = self.assert_figures(sweep, SWEEP_FIGURES)
+        self.assertIn("Summary table", index)
+        self.assertIn("cases/s95_f35/", index)  # link to each case folder
+        self.assertNotIn("nearest fill", index)  # 35 % is present
+
+    def test_missing_inputs(self):
+        """Only summary.json and signals.csv: figures needing more are skipped with a note, no crash."""
+        run = os.path.join(self.tmp, "bare_run")
+        os.makedirs(run)
+        for f in ("summary.json", "signals.csv"):
+            shutil.copy(os.path.join(self.run_dir, f), run)
+        r = self.report(run)
+        self.assertIn("1 figures, 5 skipped, 0 failed", r.stdout)
+        with open(os.path.join(run, "report", "index.html"), encoding="utf-8") as f:
+            index = f.read()
+        self.assertEqual(index.count("Not drawn"), 5)
+        self.assertIn("pulses_FF.csv: no such file", index)
+        self.assertTrue(os.path.isfile(os.path.join(run, "report", "fig11_local_forces.png")))
+        # A sweep whose 35 % fill is absent and whose summary.csv lacks a column: figures say so.
+        sweep = os.path.join(self.tmp, "odd_sweep")
+        self.make_sweep(sweep, [0.65, 0.85], [0.25, 0.45])
+        with open(os.path.join(sweep, "summary.csv")) as f:
+            rows = list(csv.DictReader(f))
+        with open(os.path.join(sweep, "summary.csv"), "w", newline="") as f:
+            cols = [c for c in SUMMARY_COLUMNS if c != "diff_forces_dem_pct"]
+            w = csv.DictWriter(f, fieldnames=cols, extrasaction="ignore")
+            w.writeheader()
+            w.writerows(rows)
+        os.remove(os.path.join(sweep, "cases", "s65_f25", "vtk", "particles_final.vtp"))
+        r = self.report(sweep)
+        self.assertIn("4 figures, 1 skipped, 0 failed", r.stdout)
+        with open(os.path.join(sweep, "report", "index.html"), encoding="utf-8") as f:
+            index = f.read()
+        self.assertIn("missing column(s) diff_forces_dem_pct", index)
+        self.assertIn("the nearest fill, 25 %, is shown", index)
+        self.assertIn("s65_f25: ", index)  # the front view without its particle file
+
+    def test_errors_surface(self):
+        empty = os.path.join(self.tmp, "empty")
+        os.makedirs(empty)
+        r = millsense("report", empty)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("neither a run folder", r.stderr)
+        self.assertIn("millsense: error: report of", r.stderr)
+        r = millsense("report", os.path.join(self.tmp, "no-such-folder"))
+        self.assertNotEqual(r.returncode, 0)
+        r = millsense("report", self.run_dir, env={"MILLSENSE_PYTHON": "/nonexistent/python3"})
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("cannot start the report interpreter '/nonexistent/python3'", r.stderr)
+        crash = os.path.join(self.tmp, "crash.py")
+        with open(crash, "w") as f:
+            f.write("raise SystemExit('boom: the script failed')\n")
+        r = millsense("report", self.run_dir, "--script", crash)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("boom: the script failed", r.stderr)
+        self.assertIn("exited with status 1", r.stderr)
+        r = millsense("report", self.run_dir, env={"MILLSENSE_REPORT_SCRIPT": "/nonexistent/x.py"})
+        self.assertIn("MILLSENSE_REPORT_SCRIPT /nonexistent/x.py: no such file", r.stderr)
+
+    def test_real_run(self):
+        """A copy of a simulated run (MILLSENSE_REPORT_REAL_RUN, e.g. the end-to-end quick run)."""
+        src = os.environ.get("MILLSENSE_REPORT_REAL_RUN")
+        if not src or not os.path.isfile(os.path.join(src, "analysis", "analysis.json")):
+            self.skipTest("MILLSENSE_REPORT_REAL_RUN is not an analysed run folder")
+        run = os.path.join(self.tmp, "real_run")
+        shutil.copytree(src, run, ignore=shutil.ignore_patterns("report"))
+        self.report(run)
+        self.assert_figures(run, RUN_FIGURES)
+        with open(os.path.join(run, "analysis", "analysis.json")) as f:
+            t_ff = json.load(f)["t_ff_nm"]
+        with open(os.path.join(run, "report", "index.html"), encoding="utf-8") as f:
+            self.assertIn(f"{t_ff:.4g}", f.read())
+
+
+def main():
+    global MILLSENSE
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--millsense", required=True)
+    ap.add_argument("tests", nargs="*")
+    args = ap.parse_args()
+    MILLSENSE = os.path.abspath(args.millsense)
+    loader = unittest.TestLoader()
+    suite = loader.loadTestsFromNames(args.tests, sys.modules[__name__]) if args.tests \
+        else loader.loadTestsFromTestCase(ReportTest)
+    result = unittest.TextTestRunner(verbosity=2).run(suite)
+    if not result.wasSuccessful():
+        return 1
+    ran_only_skips = result.testsRun > 0 and len(result.skipped) == result.testsRun
+    return 77 if ran_only_skips else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
