@@ -88,7 +88,7 @@ def report_run(run_dir, out_dir):
                                  f"Run folder <code>{html.escape(folder)}</code> (the folder above this page)"
                                  + (f", {', '.join(label)}" if label else "")
                                  + ". Torques: positive when they resist the rotation; angles from +x, "
-                                 "counter-clockwise (the direction of rotation).")
+                                 "counter-clockwise (the direction of rotation).", run_dir)
     rows = rr.power_table(ctx)
     if rows:
         page.table("Power and energy", ["quantity", "value", "unit"], rows,
@@ -110,13 +110,13 @@ def report_sweep(sweep_dir, out_dir):
     page = report_html.IndexPage(f"millsense sweep report: {folder}",
                                  f"Sweep folder <code>{html.escape(folder)}</code> (the folder above this page): "
                                  "one row of summary.csv per operating condition. Torques: positive when they resist the "
-                                 "rotation.")
+                                 "rotation.", sweep_dir)
     outcome = Outcome()
     for name, title, caption, fn in rs.SWEEP_FIGURES:
         draw(page, outcome, name, title, caption, lambda fn=fn: fn(sw, out_dir))
     header, rows = sw.table_rows()
     if rows:
-        page.table("Summary table", header, rows, "summary.csv, shown with fewer digits.")
+        page.table("Summary table", header, rows, sw.rows_note or "summary.csv, shown with fewer digits.")
     if sw.case_links:
         page.links("Case folders", sw.case_links)
     return page, outcome

@@ -18,15 +18,23 @@ td:first-child, th:first-child { text-align: left; }
 
 
 class IndexPage:
-    def __init__(self, title, intro):
+    def __init__(self, title, intro, base_dir):
         self.title = title
         self.intro = intro
         self.sections = []  # html fragments in order
+        # Messages name files relative to the report's folder (no machine-specific paths on the page).
+        self.prefixes = sorted({os.path.join(p, "") for p in (base_dir, os.path.abspath(base_dir))}, key=len,
+                               reverse=True)
+
+    def rel(self, text):
+        for p in self.prefixes:
+            text = text.replace(p, "")
+        return text
 
     def table(self, heading, header, rows, note=None):
         out = [f"<h2>{html.escape(heading)}</h2>"]
         if note:
-            out.append(f'<p class="note">{html.escape(note)}</p>')
+            out.append(f'<p class="note">{html.escape(self.rel(note))}</p>')
         out.append("<table>")
         if header:
             out.append("<tr>" + "".join(f"<th>{html.escape(str(h))}</th>" for h in header) + "</tr>")
@@ -44,13 +52,13 @@ class IndexPage:
             out.append(f'<a href="{html.escape(png)}"><img src="{html.escape(png)}" alt="{html.escape(title)}"></a>')
         out.append(f"<figcaption>{html.escape(caption)} Files: {links}.</figcaption>")
         for n in notes:
-            out.append(f'<div class="skipped">Partly drawn: {html.escape(n)}</div>')
+            out.append(f'<div class="skipped">Partly drawn: {html.escape(self.rel(n))}</div>')
         out.append("</figure>")
         self.sections.append("\n".join(out))
 
     def skipped(self, title, reason):
         self.sections.append(f"<h2>{html.escape(title)}</h2>\n"
-                             f'<div class="skipped">Not drawn: {html.escape(reason)}</div>')
+                             f'<div class="skipped">Not drawn: {html.escape(self.rel(reason))}</div>')
 
     def links(self, heading, items):
         lis = "".join(f'<li><a href="{html.escape(href)}">{html.escape(text)}</a></li>' for text, href in items)
