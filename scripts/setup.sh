@@ -4,7 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PKGS=(build-essential cmake libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libgtest-dev
-      python3 python3-matplotlib python3-numpy)
+      python3 python3-matplotlib python3-numpy
+      libopenmpi-dev openmpi-bin)  # MPI is optional for the build; the sweep tests run mpirun
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,134 @@
+#include "sweep/child_process.hpp"
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+
+namespace ms::sweep {
+
+std::string ChildExit::describe() const {
+    if (signal > 0) return fmt::format("killed by signal {} ({})", signal, ::strsignal(signal));
+    return fmt::format("exit code {}", exit_code);
+}
+
+ChildProcess ChildProcess::spawn(const std::vector<std::string>& args, const std::string& log_path) {
+    // Everything the child needs is prepared before fork: between fork and
+    // exec only async-signal-safe calls are allowed (the parent may have
+    // other threads, e.g. MPI's).
+    std::vector<char*> argv;
+    argv.reserve(args.size() + 1);
+    for (const auto& a : args)
+        argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (log_fd < 0) throw Error(fmt::format("{}: cannot open: {}", log_path, std::strerror(errno)));
+    const int devnull = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+    const pid_t parent = ::getpid();
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+        const int err = errno;
+        ::close(log_fd);
+        if (devnull >= 0) ::close(devnull);
+        throw Error(fmt::format("cannot start a child process: {}", std::strerror(err)));
+    }
+    if (pid == 0) {
+        ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (::getppid() != parent) ::_exit(125); // the sweep died before prctl took effect
+        if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+        ::dup2(log_fd, STDOUT_FILENO);
+        ::dup2(log_fd, STDERR_FILENO);
+        ::execv("/proc/self/exe", argv.data());
+        const char msg[] = "millsense sweep: exec of /proc/self/exe failed\n";
+        [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+        ::_exit(127);
+    }
+    ::close(log_fd);
+    if (devnull >= 0) ::close(devnull);
+    ChildProcess c;
+    c.pid_ = pid;
+    return c;
+}
+
+ChildProcess& ChildProcess::operator=(ChildProcess&& o) noexcept {
+    if (this != &o) {
+        this->~ChildProcess();
+        pid_ = o.pid_;
+        o.pid_ = -1;
+    }
+    return *this;
+}
+
+ChildProcess::~ChildProcess() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = -1;
+}
+
+std::optional<ChildExit> ChildProcess::poll() {
+    if (pid_ <= 0) return std::nullopt;
+    int status = 0;
+    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+    if (r == 0 || (r < 0 && errno == EINTR)) return std::nullopt;
+    ChildExit e;
+    if (r < 0) {
+        e.exit_code = 126; // lost (should not happen: only we reap our children)
+    } else if (WIFEXITED(status)) {
+        e.exit_code = WEXITSTATUS(status);
+    } else if (WIFSIGNALED(status)) {
+        e.signal = WTERMSIG(status);
+    }
+    pid_ = -1;
+    return e;
+}
+
+std::string command_text(const std::vector<std::string>& args) {
+    std::string out;
+    for (const auto& a : args) {
+        if (!out.empty()) out += ' ';
+        const bool plain =
+            !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                              "0123456789-_./=:,+@%") == std::string::npos;
+        if (plain) {
+            out += a;
+        } else {
+            out += '\'';
+            for (char ch : a)
+                out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+            out += '\'';
+        }
+    }
+    return out;
+}
+
+std::string file_tail(const std::string& path, int n_lines) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return "";
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string s = ss.str();
+    while (!s.empty() && s.back() == '\n')
+        s.pop_back();
+    std::size_t start = s.size();
+    for (int i = 0; i < n_lines; ++i) {
+        const auto nl = start == 0 ? std::string::npos : s.rfind('\n', start - 1);
+        if (nl == std::string::npos) return s;
+        start = nl;
+    }
+    return s.substr(start + 1);
+}
+
+} // namespace ms::sweep

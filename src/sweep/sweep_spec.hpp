@@ -1,0 +1,55 @@
+#pragma once
+// A sweep file: one base case and a grid of operating conditions (paper
+// Table 1 by default). Parsing and the case list live here; running them is
+// sweep_runner's job.
+#include <string>
+#include <vector>
+
+namespace ms::sweep {
+
+/// One operating condition of the grid. index is the position in the grid
+/// (speed-major: index = i_speed * n_fills + i_fill); it decides the shard
+/// and the MPI rank that runs the case.
+struct SweepCase {
+    int index = 0;
+    std::string name; // folder name under DIR/cases, e.g. "c75-j30" or "c75-j27.5"
+    double speed_frac = 0, fill_frac = 0;
+};
+
+struct SweepSpec {
+    std::string source_path;               // the sweep file as given (for messages)
+    std::string base_case;                 // absolute path of the base case
+    std::vector<double> speeds_frac;       // fractions of critical speed
+    std::vector<double> fills_frac;        // fractions of the internal volume
+    std::vector<std::string> sets;         // "KEY=VALUE" passed as --set to every simulate
+    std::vector<std::string> analyze_args; // extra arguments of every `analyze`
+};
+
+/// Table 1 of the paper: 55..95 % of critical speed in steps of 5 %, and
+/// 25..45 % fill in steps of 2.5 %.
+std::vector<double> table1_speeds_frac();
+std::vector<double> table1_fills_frac();
+
+/// Values from, from+step, ..., to (inclusive, to within step/1000), rounded
+/// to 1e-9 so that 0.55 + 2 * 0.05 prints as 0.65.
+std::vector<double> grid_range(double from, double to, double step);
+
+/// Read and validate a sweep file (format: docs/sweep.md). Throws ms::Error
+/// naming file, line and key.
+SweepSpec load_sweep(const std::string& path);
+SweepSpec parse_sweep(const std::string& toml_text, const std::string& path);
+
+/// "c<speed %>-j<fill %>", trailing zeros dropped: c75-j30, c72.5-j27.5.
+std::string case_name(double speed_frac, double fill_frac);
+std::vector<SweepCase> sweep_cases(const SweepSpec& s);
+
+/// --shard i/n: this process runs the cases with index % n == i.
+struct Shard {
+    int index = 0, count = 1;
+};
+Shard parse_shard(const std::string& text); // "i/n", 0 <= i < n; throws ms::Error
+inline bool in_shard(int case_index, Shard s) {
+    return case_index % s.count == s.index;
+}
+
+} // namespace ms::sweep

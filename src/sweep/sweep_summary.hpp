@@ -1,0 +1,55 @@
+#pragma once
+// DIR/summary.csv and DIR/summary.json: one row per finished condition, from
+// each case's summary.json (simulate) and analysis/analysis.json (analyze).
+// Both files are written atomically, so a reader never sees half a table.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "sweep/sweep_spec.hpp"
+#include "sweep/sweep_state.hpp"
+
+namespace ms::sweep {
+
+/// The summary columns, in order (issue 5 item 3).
+inline constexpr std::array<const char*, 18> kSummaryColumns{"speed_frac",
+                                                             "omega_rad_s",
+                                                             "fill_frac",
+                                                             "load_mass_kg",
+                                                             "ball_count",
+                                                             "p_dem_ring_w",
+                                                             "p_dem_covers_w",
+                                                             "p_dem_mill_w",
+                                                             "p_forces_w",
+                                                             "diff_forces_dem_pct",
+                                                             "t_ff_nm",
+                                                             "t_al_nm",
+                                                             "t_bf_nm",
+                                                             "t_tf_nm",
+                                                             "toe_deg",
+                                                             "shoulder_deg",
+                                                             "energy_balance_rel_err",
+                                                             "wall_s"};
+
+struct SummaryRow {
+    SweepCase c;
+    std::array<double, kSummaryColumns.size()> values{}; // NaN where a run did not report the value
+};
+
+/// The row of a finished case. Throws ms::Error if its JSON files are missing or unreadable.
+SummaryRow read_summary_row(const std::string& sweep_dir, const SweepCase& c);
+
+struct SweepSummary {
+    std::vector<SummaryRow> rows;     // finished cases, grid order
+    std::vector<CaseFailure> failed;  // recorded failures (or unreadable finished cases)
+    std::vector<std::string> missing; // neither finished nor failed (not run, or interrupted)
+    int total = 0;
+    bool complete() const { return failed.empty() && missing.empty(); }
+};
+
+SweepSummary collect_summary(const std::string& sweep_dir, const std::vector<SweepCase>& cases);
+std::string summary_csv(const SweepSummary& s);
+/// Writes DIR/summary.csv and DIR/summary.json.
+void write_summary(const std::string& sweep_dir, const SweepSummary& s, const std::string& base_case);
+
+} // namespace ms::sweep

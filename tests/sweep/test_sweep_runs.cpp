@@ -1,0 +1,246 @@
+// The sweep end to end, with the millsense binary on cases/tiny.toml (about
+// 6 s of one core per condition): resume after a kill, failures, shards +
+// merge, mpirun with 2 ranks. Each test uses its own folder under /tmp.
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSrc = MILLSENSE_SOURCE_DIR;
+const std::string kBinary = MILLSENSE_BINARY;
+
+struct TempDir {
+    fs::path path;
+    TempDir() {
+        path = fs::temp_directory_path() / ("millsense-sweep-test-" + std::to_string(::getpid()) + "-" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~TempDir() {
+        if (!::testing::Test::HasFailure()) fs::remove_all(path); // keep the evidence of a failure
+    }
+};
+
+/// A sweep file over cases/tiny.toml with the given grid.
+std::string write_sweep_file(const fs::path& dir, const std::string& speeds, const std::string& fills) {
+    const std::string path = (dir / "sweep.toml").string();
+    std::ofstream(path) << "[sweep]\nbase_case = \"" << kSrc << "/cases/tiny.toml\"\nspeed_frac = " << speeds
+                        << "\nfill_frac = " << fills << "\n";
+    return path;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// Start a command (argv[0] is the program path), output to log. Returns its pid.
+pid_t start(const std::vector<std::string>& args, const fs::path& log) {
+    std::vector<char*> argv;
+    for (const auto& a : args)
+        argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        std::FILE* f = std::freopen(log.c_str(), "a", stdout);
+        if (f) ::dup2(::fileno(stdout), STDERR_FILENO);
+        ::execv(argv[0], argv.data());
+        ::_exit(127);
+    }
+    return pid;
+}
+
+int wait_exit(pid_t pid) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int run(const std::vector<std::string>& args, const fs::path& log) {
+    return wait_exit(start(args, log));
+}
+
+std::vector<std::string> sweep_args(const std::string& file, const fs::path& out,
+                                    std::vector<std::string> extra) {
+    std::vector<std::string> a{kBinary, "sweep", file, "--out", out.string(), "--threads", "1"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+}
+
+std::vector<std::string> csv_lines(const fs::path& p) {
+    std::vector<std::string> lines;
+    std::ifstream in(p);
+    for (std::string l; std::getline(in, l);)
+        lines.push_back(l);
+    return lines;
+}
+
+const char* kHeader = "speed_frac,omega_rad_s,fill_frac,load_mass_kg,ball_count,p_dem_ring_w,p_dem_covers_w,"
+                      "p_dem_mill_w,p_forces_w,diff_forces_dem_pct,t_ff_nm,t_al_nm,t_bf_nm,t_tf_nm,toe_deg,"
+                      "shoulder_deg,energy_balance_rel_err,wall_s";
+
+fs::file_time_type mtime(const fs::path& p) {
+    return fs::last_write_time(p);
+}
+
+/// Processes whose command line mentions text (orphans of a killed sweep).
+int processes_mentioning(const std::string& text) {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator("/proc")) {
+        const std::string name = e.path().filename();
+        if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+        std::string cmd = slurp(e.path() / "cmdline");
+        for (char& c : cmd)
+            if (c == '\0') c = ' ';
+        if (cmd.find(text) != std::string::npos && cmd.find("millsense") != std::string::npos) ++n;
+    }
+    return n;
+}
+
+} // namespace
+
+// Kill -9 the sweep after its first case finished: the finished case keeps
+// its DONE and results untouched by the rerun, the interrupted one (folder
+// without DONE) is re-run and completed, no child outlives the sweep.
+TEST(SweepRuns, ResumesAfterKill) {
+    TempDir t;
+    // c95 simulates 6.2 s, c70 8.3 s (revolution times): c70 is unfinished when c95 is done
+    const std::string file = write_sweep_file(t.path, "[0.95, 0.70]", "[0.25]");
+    const fs::path out = t.path / "out";
+    const fs::path fast = out / "cases/c95-j25", slow = out / "cases/c70-j25";
+    const pid_t sweep = start(sweep_args(file, out, {"--jobs", "2"}), t.path / "first.log");
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!fs::exists(fast / "DONE") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(240))
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ::kill(sweep, SIGKILL);
+    wait_exit(sweep);
+    ASSERT_TRUE(fs::exists(fast / "DONE")) << slurp(t.path / "first.log");
+    ASSERT_FALSE(fs::exists(slow / "DONE")) << "both cases finished before the kill: nothing to resume";
+    ASSERT_TRUE(fs::exists(slow / "log.txt")) << "the second case had not started";
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    EXPECT_EQ(processes_mentioning(out.string()), 0) << "a child survived the killed sweep";
+
+    const auto done_time = mtime(fast / "DONE"), summary_time = mtime(fast / "summary.json"),
+               analysis_time = mtime(fast / "analysis/analysis.json");
+    ASSERT_EQ(run(sweep_args(file, out, {"--jobs", "2"}), t.path / "second.log"), 0)
+        << slurp(t.path / "second.log");
+    const std::string second = slurp(t.path / "second.log");
+    EXPECT_NE(second.find("1 already done, 1 to run"), std::string::npos) << second;
+    EXPECT_EQ(mtime(fast / "DONE"), done_time);
+    EXPECT_EQ(mtime(fast / "summary.json"), summary_time);
+    EXPECT_EQ(mtime(fast / "analysis/analysis.json"), analysis_time);
+    EXPECT_TRUE(fs::exists(slow / "DONE"));
+    const auto lines = csv_lines(out / "summary.csv");
+    ASSERT_EQ(lines.size(), 3u);
+    EXPECT_EQ(lines[0], kHeader);
+    EXPECT_EQ(lines[1].substr(0, 5), "0.95,");
+    EXPECT_EQ(lines[2].substr(0, 4), "0.7,");
+
+    // a third run has nothing to do
+    const auto slow_done_time = mtime(slow / "DONE");
+    ASSERT_EQ(run(sweep_args(file, out, {}), t.path / "third.log"), 0);
+    EXPECT_NE(slurp(t.path / "third.log").find("2 already done, 0 to run"), std::string::npos);
+    EXPECT_EQ(mtime(slow / "DONE"), slow_done_time);
+}
+
+// A case whose simulate fails is recorded (FAILED with the log tail), listed
+// in summary.json, and makes the sweep exit non-zero; it is retried on rerun.
+TEST(SweepRuns, RecordsFailures) {
+    TempDir t;
+    const std::string file = write_sweep_file(t.path, "[0.95]", "[0.25]");
+    const fs::path out = t.path / "out";
+    fs::create_directories(out / "cases/c95-j25/log.txt/blocker"); // simulate cannot open its log
+    EXPECT_EQ(run(sweep_args(file, out, {}), t.path / "first.log"), 1);
+    ASSERT_TRUE(fs::exists(out / "cases/c95-j25/FAILED")) << slurp(t.path / "first.log");
+    const auto failed = nlohmann::json::parse(slurp(out / "cases/c95-j25/FAILED"));
+    EXPECT_EQ(failed["step"], "simulate");
+    EXPECT_EQ(failed["status"], "exit code 1");
+    EXPECT_NE(failed["log_tail"].get<std::string>().find("log.txt"), std::string::npos) << failed.dump();
+    EXPECT_NE(slurp(t.path / "first.log").find("c95-j25 FAILED in simulate"), std::string::npos);
+    const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+    EXPECT_EQ(summary["failed"][0]["name"], "c95-j25");
+    EXPECT_EQ(csv_lines(out / "summary.csv").size(), 1u); // header only
+
+    // bad input is refused before anything runs, naming the condition
+    const std::string bad = write_sweep_file(t.path, "[0.95]", "[0.60]");
+    EXPECT_EQ(run(sweep_args(bad, t.path / "bad", {}), t.path / "bad.log"), 1);
+    EXPECT_NE(slurp(t.path / "bad.log").find("condition c95-j60"), std::string::npos)
+        << slurp(t.path / "bad.log");
+    EXPECT_FALSE(fs::exists(t.path / "bad/cases"));
+}
+
+// Two shards run as two independent processes (a job array), then one merge:
+// the summary holds every condition once; a full sweep over the same folder
+// then has nothing left to run and writes the same table.
+TEST(SweepRuns, ShardsThenMergeEqualsFull) {
+    TempDir t;
+    const std::string file = write_sweep_file(t.path, "[0.90, 0.95]", "[0.25]");
+    const fs::path out = t.path / "out";
+    const pid_t s0 = start(sweep_args(file, out, {"--shard", "0/2"}), t.path / "shard0.log");
+    const pid_t s1 = start(sweep_args(file, out, {"--shard", "1/2"}), t.path / "shard1.log");
+    ASSERT_EQ(wait_exit(s0), 0) << slurp(t.path / "shard0.log");
+    ASSERT_EQ(wait_exit(s1), 0) << slurp(t.path / "shard1.log");
+    EXPECT_NE(slurp(t.path / "shard0.log").find("1 here: 0 already done, 1 to run"), std::string::npos);
+    EXPECT_FALSE(fs::exists(out / "summary.csv")) << "a shard must not write a partial summary";
+
+    ASSERT_EQ(run({kBinary, "sweep-merge", out.string()}, t.path / "merge.log"), 0)
+        << slurp(t.path / "merge.log");
+    const std::string merged = slurp(out / "summary.csv");
+    const auto lines = csv_lines(out / "summary.csv");
+    ASSERT_EQ(lines.size(), 3u);
+    EXPECT_EQ(lines[0], kHeader);
+    EXPECT_EQ(lines[1].substr(0, 4), "0.9,");
+    EXPECT_EQ(lines[2].substr(0, 5), "0.95,");
+
+    ASSERT_EQ(run({kBinary, "sweep", "--merge-only", "--out", out.string()}, t.path / "merge2.log"), 0);
+    EXPECT_EQ(slurp(out / "summary.csv"), merged);
+    const auto done_time = mtime(out / "cases/c90-j25/DONE");
+    ASSERT_EQ(run(sweep_args(file, out, {}), t.path / "full.log"), 0);
+    EXPECT_NE(slurp(t.path / "full.log").find("2 already done, 0 to run"), std::string::npos);
+    EXPECT_EQ(slurp(out / "summary.csv"), merged);
+    EXPECT_EQ(mtime(out / "cases/c90-j25/DONE"), done_time);
+}
+
+// mpirun -n 2: each rank runs one of the two conditions (round-robin), rank 0
+// writes the summary after the barrier.
+TEST(SweepRuns, MpirunTwoRanks) {
+#ifndef MILLSENSE_MPIEXEC
+    GTEST_SKIP() << "built without MPI (install libopenmpi-dev: scripts/setup.sh does)";
+#else
+    const std::string mpiexec = MILLSENSE_MPIEXEC;
+    if (::access(mpiexec.c_str(), X_OK) != 0) GTEST_SKIP() << mpiexec << " not installed";
+    TempDir t;
+    const std::string file = write_sweep_file(t.path, "[0.90, 0.95]", "[0.25]");
+    const fs::path out = t.path / "out";
+    std::vector<std::string> args{mpiexec, "-n", "2", "--oversubscribe"};
+    if (::geteuid() == 0) args.emplace_back("--allow-run-as-root");
+    for (const auto& a : sweep_args(file, out, {}))
+        args.push_back(a);
+    ASSERT_EQ(run(args, t.path / "mpi.log"), 0) << slurp(t.path / "mpi.log");
+    const std::string log = slurp(out / "sweep.log");
+    EXPECT_NE(log.find("rank 0/2 2 conditions"), std::string::npos) << log;
+    EXPECT_NE(log.find("rank 1/2 2 conditions"), std::string::npos) << log;
+    EXPECT_NE(log.find("rank 0/2 c90-j25 done"), std::string::npos) << log; // index 0 -> rank 0
+    EXPECT_NE(log.find("rank 1/2 c95-j25 done"), std::string::npos) << log; // index 1 -> rank 1
+    const auto lines = csv_lines(out / "summary.csv");
+    ASSERT_EQ(lines.size(), 3u);
+    EXPECT_EQ(lines[0], kHeader);
+    const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+    EXPECT_TRUE(summary["complete"].get<bool>());
+#endif
+}

@@ -1,0 +1,206 @@
+// Sweep files, case names, shards, manifest and the summary table: no
+// simulation, only files.
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+#include "io/file_util.hpp"
+#include "sweep/child_process.hpp"
+#include "sweep/sweep_spec.hpp"
+#include "sweep/sweep_state.hpp"
+#include "sweep/sweep_summary.hpp"
+
+namespace fs = std::filesystem;
+using namespace ms::sweep;
+
+namespace {
+
+const std::string kSrc = MILLSENSE_SOURCE_DIR;
+
+struct TempDir {
+    fs::path path;
+    TempDir() {
+        path = fs::temp_directory_path() / ("millsense-sweep-unit-" + std::to_string(::getpid()) + "-" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~TempDir() { fs::remove_all(path); }
+};
+
+SweepSpec parse(const std::string& body) {
+    return parse_sweep("[sweep]\nbase_case = \"" + kSrc + "/cases/tiny.toml\"\n" + body,
+                       kSrc + "/cases/x.toml");
+}
+
+std::string error_of(const std::string& body) {
+    try {
+        parse(body);
+    } catch (const ms::Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+} // namespace
+
+TEST(SweepSpec, DefaultGridIsTable1) {
+    const SweepSpec s = parse("");
+    ASSERT_EQ(s.speeds_frac.size(), 9u);
+    ASSERT_EQ(s.fills_frac.size(), 9u);
+    EXPECT_DOUBLE_EQ(s.speeds_frac.front(), 0.55);
+    EXPECT_DOUBLE_EQ(s.speeds_frac[2], 0.65); // rounded, not 0.55 + 2 * 0.05 in binary
+    EXPECT_DOUBLE_EQ(s.speeds_frac.back(), 0.95);
+    EXPECT_DOUBLE_EQ(s.fills_frac[1], 0.275);
+    EXPECT_DOUBLE_EQ(s.fills_frac.back(), 0.45);
+    const auto cases = sweep_cases(s);
+    ASSERT_EQ(cases.size(), 81u);
+    EXPECT_EQ(cases[0].name, "c55-j25");
+    EXPECT_EQ(cases[1].name, "c55-j27.5");
+    EXPECT_EQ(cases[80].name, "c95-j45");
+    for (int i = 0; i < 81; ++i)
+        EXPECT_EQ(cases[i].index, i);
+}
+
+TEST(SweepSpec, ListsRangesAndOverrides) {
+    const SweepSpec s =
+        parse("speed_frac = [0.65, 0.725]\nfill_frac = { from = 0.30, to = 0.40, step = 0.05 }\n"
+              "set = [\"schedule.revolutions=4\"]\nanalyze_args = [\"--bin\", \"1.0\"]\n");
+    EXPECT_EQ(s.speeds_frac, (std::vector<double>{0.65, 0.725}));
+    EXPECT_EQ(s.fills_frac, (std::vector<double>{0.3, 0.35, 0.4}));
+    EXPECT_EQ(s.sets, std::vector<std::string>{"schedule.revolutions=4"});
+    EXPECT_EQ(s.analyze_args.size(), 2u);
+    EXPECT_EQ(sweep_cases(s)[3].name, "c72.5-j30");
+    EXPECT_EQ(s.base_case, fs::weakly_canonical(kSrc + "/cases/tiny.toml").string());
+}
+
+TEST(SweepSpec, BadInputNamesTheKey) {
+    EXPECT_NE(error_of("speed_fac = [0.7]\n").find("did you mean 'speed_frac'"), std::string::npos);
+    EXPECT_NE(error_of("fill_frac = [1.2]\n").find("fill_frac"), std::string::npos);
+    EXPECT_NE(error_of("speed_frac = []\n").find("at least one"), std::string::npos);
+    EXPECT_NE(error_of("set = [\"operating.fill_frac=0.3\"]\n").find("the grid sets"), std::string::npos);
+    EXPECT_NE(error_of("set = [\"novalue\"]\n").find("KEY=VALUE"), std::string::npos);
+    EXPECT_NE(error_of("speed_frac = [0.7, 0.7]\n").find("share the case name"), std::string::npos);
+    EXPECT_NE(error_of("fill_frac = { from = 0.3, to = 0.2, step = 0.05 }\n").find("'sweep.fill_frac.to'"),
+              std::string::npos);
+    try {
+        parse_sweep("[sweep]\nbase_case = \"nowhere.toml\"\n", kSrc + "/cases/x.toml");
+        FAIL() << "missing base case accepted";
+    } catch (const ms::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("relative to the sweep file"), std::string::npos) << e.what();
+    }
+}
+
+TEST(SweepSpec, PresetsParse) {
+    const SweepSpec full = load_sweep(kSrc + "/cases/setupd100-sweep.toml");
+    EXPECT_EQ(sweep_cases(full).size(), 81u);
+    EXPECT_EQ(fs::path(full.base_case).filename(), "setupd100.toml");
+    const SweepSpec quick = load_sweep(kSrc + "/cases/quick-sweep.toml");
+    EXPECT_EQ(sweep_cases(quick).size(), 6u);
+    EXPECT_EQ(fs::path(quick.base_case).filename(), "quick.toml");
+}
+
+TEST(SweepSpec, ShardsCoverEveryCaseOnce) {
+    EXPECT_EQ(parse_shard("2/5").index, 2);
+    EXPECT_EQ(parse_shard("2/5").count, 5);
+    for (const char* bad : {"5/5", "-1/3", "1", "a/b", "1/0", "1/2x"})
+        EXPECT_THROW(parse_shard(bad), ms::Error) << bad;
+    for (int n = 1; n <= 4; ++n)
+        for (int c = 0; c < 81; ++c) {
+            int owners = 0;
+            for (int i = 0; i < n; ++i)
+                owners += in_shard(c, {i, n});
+            EXPECT_EQ(owners, 1);
+        }
+}
+
+TEST(SweepState, ManifestRefusesADifferentGrid) {
+    TempDir t;
+    const SweepSpec a = parse("speed_frac = [0.7]\nfill_frac = [0.3]\n");
+    const SweepSpec b = parse("speed_frac = [0.8]\nfill_frac = [0.3]\n");
+    write_or_check_manifest(t.path.string(), manifest_json(a, sweep_cases(a)));
+    EXPECT_NO_THROW(write_or_check_manifest(t.path.string(), manifest_json(a, sweep_cases(a))));
+    EXPECT_THROW(write_or_check_manifest(t.path.string(), manifest_json(b, sweep_cases(b))), ms::Error);
+    const auto cases = manifest_cases(read_manifest(t.path.string()));
+    ASSERT_EQ(cases.size(), 1u);
+    EXPECT_EQ(cases[0].name, "c70-j30");
+}
+
+TEST(SweepState, FileTail) {
+    TempDir t;
+    const std::string p = (t.path / "log").string();
+    ms::io::write_file_atomic(p, "a\nb\nc\n");
+    EXPECT_EQ(file_tail(p, 2), "b\nc");
+    EXPECT_EQ(file_tail(p, 5), "a\nb\nc");
+    EXPECT_EQ(file_tail((t.path / "none").string(), 3), "");
+    EXPECT_EQ(command_text({"millsense", "--set", "a=\"x y\""}), "millsense --set 'a=\"x y\"'");
+}
+
+// The summary table from hand-written case files: the exact column list of
+// issue 5, values taken from the right file, NaN for values a run lacks, and
+// failed / unfinished cases listed instead of silently dropped.
+TEST(SweepSummary, ColumnsAndSources) {
+    TempDir t;
+    const std::string dir = t.path.string();
+    const SweepSpec s = parse("speed_frac = [0.7, 0.8]\nfill_frac = [0.3, 0.4]\n");
+    const auto cases = sweep_cases(s);
+    auto write_case = [&](const SweepCase& c, bool with_toe) {
+        fs::create_directories(case_dir(dir, c.name) + "/analysis");
+        nlohmann::json run{{"speed_frac", c.speed_frac},
+                           {"omega_rad_s", 3.2},
+                           {"fill_frac", c.fill_frac},
+                           {"load_mass_kg", 55.5},
+                           {"ball_count", 1268},
+                           {"p_dem_ring_w", 190.5},
+                           {"p_dem_covers_w", 140.25},
+                           {"p_dem_mill_w", 330.75},
+                           {"energy_balance_rel_err", -0.002},
+                           {"wall_s", 61.5},
+                           {"p_forces_w", -1.0}}; // p_forces_w must come from analysis
+        nlohmann::json ana{{"p_forces_w", 180.0}, {"diff_forces_dem_pct", 5.5}, {"t_ff_nm", 91.0},
+                           {"t_al_nm", -1.0},     {"t_bf_nm", -47.0},           {"t_tf_nm", 9.0},
+                           {"shoulder_deg", 60.5}};
+        if (with_toe) ana["toe_deg"] = 238.5;
+        ms::io::write_file_atomic(case_dir(dir, c.name) + "/summary.json", run.dump());
+        ms::io::write_file_atomic(case_dir(dir, c.name) + "/analysis/analysis.json", ana.dump());
+        record_done(dir, c, 60, 1);
+    };
+    write_case(cases[0], true);
+    write_case(cases[3], false);
+    fs::create_directories(case_dir(dir, cases[1].name));
+    record_failure(dir, {cases[1].name, "simulate", "exit code 1", "error: boom"});
+    fs::create_directories(case_dir(dir, cases[2].name)); // started, never finished: no DONE
+
+    const SweepSummary sum = collect_summary(dir, cases);
+    ASSERT_EQ(sum.rows.size(), 2u);
+    ASSERT_EQ(sum.failed.size(), 1u);
+    EXPECT_EQ(sum.failed[0].log_tail, "error: boom");
+    EXPECT_EQ(sum.missing, std::vector<std::string>{cases[2].name});
+    EXPECT_FALSE(sum.complete());
+    write_summary(dir, sum, s.base_case);
+
+    std::ifstream csv(t.path / "summary.csv");
+    std::string header, row0, row1, extra;
+    std::getline(csv, header);
+    std::getline(csv, row0);
+    std::getline(csv, row1);
+    EXPECT_FALSE(std::getline(csv, extra));
+    EXPECT_EQ(header, "speed_frac,omega_rad_s,fill_frac,load_mass_kg,ball_count,p_dem_ring_w,p_dem_covers_w,"
+                      "p_dem_mill_w,p_forces_w,diff_forces_dem_pct,t_ff_nm,t_al_nm,t_bf_nm,t_tf_nm,toe_deg,"
+                      "shoulder_deg,energy_balance_rel_err,wall_s");
+    EXPECT_EQ(row0, "0.7,3.2,0.3,55.5,1268,190.5,140.25,330.75,180,5.5,91,-1,-47,9,238.5,60.5,-0.002,61.5");
+    EXPECT_EQ(row1, "0.8,3.2,0.4,55.5,1268,190.5,140.25,330.75,180,5.5,91,-1,-47,9,nan,60.5,-0.002,61.5");
+
+    const auto j = nlohmann::json::parse(ms::io::read_file((t.path / "summary.json").string()));
+    EXPECT_EQ(j["rows"].size(), 2u);
+    EXPECT_EQ(j["rows"][0]["name"], "c70-j30");
+    EXPECT_DOUBLE_EQ(j["rows"][0]["t_bf_nm"].get<double>(), -47.0);
+    EXPECT_TRUE(j["rows"][1]["toe_deg"].is_null());
+    EXPECT_EQ(j["failed"][0]["name"], cases[1].name);
+    EXPECT_EQ(j["missing"][0], cases[2].name);
+    EXPECT_FALSE(j["complete"].get<bool>());
+}
