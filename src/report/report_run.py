@@ -119,7 +119,7 @@ def fig12_pulses(ctx, out_dir):
         st.angle_axis(ax, "front-face position $\\theta_{FF}$ (deg)")
         ax.set_ylabel(f"$F_{{{comp[1]},FF}}$ (N)")
         st.panel_label(ax, letter)
-        ax.legend(loc="upper center")
+        ax.legend(loc="upper center", bbox_to_anchor=(0.36, 1.0))  # over 60-190 deg, free of load
     return st.save_figure(fig, out_dir, "fig12_pulses")
 
 
@@ -179,7 +179,7 @@ def fig21_average_forces(ctx, out_dir):
         ax.set_ylabel("average force (N)")
         st.angle_axis(ax, "face position $\\theta$ (deg)")
         st.panel_label(ax, letter)
-        ax.legend(loc="best")
+        ax.legend(loc="upper center", bbox_to_anchor=(0.36, 1.0))  # over 60-190 deg, free of load
     for ax in axes[0]:
         ax.set_xlabel("")
     return st.save_figure(fig, out_dir, "fig21_average_forces")
