@@ -80,13 +80,16 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
         p.permute(perm);
         std::vector<WallSlot> s2(slots.size());
         std::vector<int> c2(n);
+        std::vector<std::uint8_t> m2(n);
         for (std::size_t k = 0; k < n; ++k) {
+            m2[k] = im.slot_mask[perm[k]];
             for (int q = 0; q < kWallSlots; ++q)
                 s2[k * kWallSlots + q] = slots[perm[k] * kWallSlots + q];
             c2[k] = cell_of[perm[k]];
         }
         slots.swap(s2);
         cell_of.swap(c2);
+        im.slot_mask.swap(m2);
     }
 
     // counting sort of particles into cells
@@ -136,6 +139,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
     im.partner.resize(npairs);
     im.pair_hist.assign(npairs, ContactHistory{});
     im.pair_result.assign(npairs, PairResult{});
+    im.pair_active.assign(npairs, 0);
 
     auto find_old = [&](std::uint32_t id_a, std::uint32_t id_b, ContactHistory& out) {
         if (old_start.empty()) return;

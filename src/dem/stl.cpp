@@ -90,10 +90,21 @@ struct Collector {
     GroupId group;
     double scale;
     StlReadInfo info;
+    std::string path;
 
-    void add(const Vec3& a, const Vec3& b, const Vec3& c, const std::string& where) {
+    // line: ASCII facet line (0 for binary, where `where` names the triangle).
+    void add(const Vec3& a, const Vec3& b, const Vec3& c, const std::string& where, long line) {
         ++info.triangles_in_file;
         const Vec3 sa = a * scale, sb = b * scale, sc = c * scale;
+        // Finite coordinates times a finite scale can overflow; without this
+        // check the triangle would be dropped as degenerate, hiding the cause.
+        for (const Vec3* v : {&a, &b, &c}) {
+            const Vec3 sv = *v * scale;
+            if (!std::isfinite(sv.x) || !std::isfinite(sv.y) || !std::isfinite(sv.z))
+                throw input_error(path, line, "",
+                                  fmt::format("STL {}vertex ({}, {}, {}) times scale {} is not finite",
+                                              line > 0 ? "" : where + ": ", v->x, v->y, v->z, scale));
+        }
         if (degenerate(sa, sb, sc)) {
             if (info.degenerate_dropped++ == 0) info.first_degenerate = where;
             return;
@@ -123,7 +134,7 @@ void read_binary(const std::string& path, const std::string& data, Collector& co
                                 n, k + 1, c[0], c[1], c[2]));
             v[k] = Vec3{c[0], c[1], c[2]};
         }
-        col.add(v[0], v[1], v[2], fmt::format("triangle {}", t + 1));
+        col.add(v[0], v[1], v[2], fmt::format("triangle {}", t + 1), 0);
     }
 }
 
@@ -193,7 +204,7 @@ class AsciiParser {
             }
             expect("endloop");
             expect("endfacet");
-            col_.add(v[0], v[1], v[2], fmt::format("line {}", facet_line));
+            col_.add(v[0], v[1], v[2], fmt::format("line {}", facet_line), facet_line);
         }
     }
 
@@ -253,7 +264,7 @@ TriangleMesh read_stl(const std::string& path, GroupId group, double scale, StlR
     const std::string data = read_file(path);
     if (data.empty()) throw input_error(path, 0, "", "STL file is empty");
 
-    Collector col{TriangleMesh{}, group, scale, StlReadInfo{}};
+    Collector col{TriangleMesh{}, group, scale, StlReadInfo{}, path};
     std::uint64_t declared = 0;
     if (data.size() >= kBinaryPrefix) {
         std::uint32_t n = 0;

@@ -107,6 +107,7 @@ void World::setup(const EngineSettings& s) {
         if (!walls[w].mesh.triangles.empty()) im.grids[w].build(walls[w].mesh, 2 * (rmax + im.skin));
     im.ref_body.assign(walls.size(), {});
     wall_slots_.assign(n * kWallSlots, WallSlot{});
+    im.slot_mask.assign(n, 0);
     group_loads_.assign(groups.size(), GroupLoad{});
     tri_force_sum_.assign(walls.size(), {});
     if (s.accumulate_triangle_forces)

@@ -66,7 +66,6 @@ struct WallSlot {
     std::uint16_t wall = 0;
     GroupId group = 0;
     std::uint8_t active = 0;
-    std::uint8_t touched = 0;
     double power_w = 0;      // F_particle . v_wall at the contact
     double dissipated_j = 0; // this step
     double overlap = 0;      // m
@@ -127,6 +126,17 @@ class World {
     std::uint64_t slot_overflows() const { return slot_overflows_; }
     double max_overlap_ratio() const; // max overlap / radius over current contacts
     double mean_overlap_ratio() const;
+
+    /// The deepest current contact, for diagnostics (defined in dem/health.cpp).
+    struct DeepestContact {
+        double overlap_ratio = 0;  // overlap / min radius (pair) or / radius (wall)
+        std::size_t particle = 0;  // slot
+        std::int64_t partner = -1; // partner slot; -1: a wall contact
+        std::uint16_t wall = 0;    // the wall, when partner == -1
+    };
+    DeepestContact deepest_contact() const;
+    /// Constants of a material pair, valid after setup() (defined in dem/health.cpp).
+    const PairConstants& pair_constants(MaterialId a, MaterialId b) const;
 
     /// Exact, binary state for checkpoint/resume: particles, histories, time,
     /// energy counters, list reference positions. Same build + same state =>

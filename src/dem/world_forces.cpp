@@ -50,13 +50,16 @@ constexpr int kMaxLocal = 16;
 
 // Find the slot that continues this contact: same primitive first, else the
 // closest normal on the same wall (a sphere rolling across facets of a
-// triangulated cylinder keeps its tangential spring), else a free slot.
-int match_slot(WallSlot* slots, std::uint16_t wall, std::uint32_t prim, bool plane, const Vec3& nb) {
+// triangulated cylinder keeps its tangential spring), else a free slot. Only
+// the slots in `mask` hold contacts; those in `touched` are taken this step.
+int match_slot(const WallSlot* slots, unsigned mask, unsigned touched, std::uint16_t wall, std::uint32_t prim,
+               bool plane, const Vec3& nb) {
     int best = -1;
     double best_dot = 0.866; // 30 degrees
-    for (int q = 0; q < kWallSlots; ++q) {
-        WallSlot& s = slots[q];
-        if (!s.active || s.touched || s.wall != wall || s.is_plane != plane) continue;
+    for (unsigned m = mask & ~touched; m; m &= m - 1) {
+        const int q = __builtin_ctz(m);
+        const WallSlot& s = slots[q];
+        if (s.wall != wall || s.is_plane != plane) continue;
         if (s.primitive == prim) return q;
         const double d = dot(s.normal_body, nb);
         if (d > best_dot) {
@@ -65,9 +68,8 @@ int match_slot(WallSlot* slots, std::uint16_t wall, std::uint32_t prim, bool pla
         }
     }
     if (best >= 0) return best;
-    for (int q = 0; q < kWallSlots; ++q)
-        if (!slots[q].active) return q;
-    return -1;
+    const unsigned free = ~mask & ((1u << kWallSlots) - 1);
+    return free ? __builtin_ctz(free) : -1;
 }
 
 } // namespace
@@ -92,10 +94,14 @@ template <class N, class R> void World::force_pass() {
             const double dist2 = norm2(d);
             PairResult& out = im.pair_result[k];
             if (dist2 >= rsum * rsum) {
-                im.pair_hist[k] = ContactHistory{};
-                out = PairResult{};
+                if (im.pair_active[k]) { // contact just ended: forget its history
+                    im.pair_hist[k] = ContactHistory{};
+                    out = PairResult{};
+                    im.pair_active[k] = 0;
+                }
                 continue;
             }
+            im.pair_active[k] = 1;
             const double dist = std::sqrt(dist2);
             const Vec3 n = d / dist;
             const double overlap = rsum - dist;
@@ -139,18 +145,20 @@ template <class N, class R> void World::force_pass() {
             const auto i = static_cast<std::size_t>(ii);
             Vec3 f = settings_.gravity * p.mass[i], t{};
             for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
+                if (!im.pair_active[k]) continue;
                 f += im.pair_result[k].force;
                 t += im.pair_result[k].torque_i;
             }
             for (std::uint32_t q = im.rev_start[i]; q < im.rev_start[i + 1]; ++q) {
-                const PairResult& r = im.pair_result[im.rev_pair[q]];
+                const std::uint32_t k = im.rev_pair[q];
+                if (!im.pair_active[k]) continue;
+                const PairResult& r = im.pair_result[k];
                 f -= r.force;
                 t += r.torque_j;
             }
 
             WallSlot* slots = &wall_slots_[i * kWallSlots];
-            for (int q = 0; q < kWallSlots; ++q)
-                slots[q].touched = 0;
+            unsigned mask = im.slot_mask[i], touched = 0;
             const Vec3 xi = p.pos[i], vi = predicted_velocity(p, i, h), wi = predicted_omega(p, i, h);
             const double ri = p.radius[i], mi = p.mass[i], Ii = 1.0 / p.inv_inertia[i];
             std::uint32_t cand_k = im.wall_start[i];
@@ -184,11 +192,11 @@ template <class N, class R> void World::force_pass() {
                 const PairConstants& pc = im.constants(p.material[i], wall.material);
                 for (int q = 0; q < nl; ++q) {
                     const WallContact& wc = local[q].c;
-                    const int s = match_slot(slots, static_cast<std::uint16_t>(w), wc.primitive,
-                                             local[q].plane, wc.normal);
+                    const int s = match_slot(slots, mask, touched, static_cast<std::uint16_t>(w),
+                                             wc.primitive, local[q].plane, wc.normal);
                     ContactHistory scratch{};
                     ContactHistory& hist = s >= 0 ? slots[s].hist : scratch;
-                    if (s >= 0 && !slots[s].active) hist = ContactHistory{};
+                    if (s >= 0 && !(mask & (1u << s))) hist = ContactHistory{};
                     const Vec3 n = pose.dir_to_world(wc.normal);
                     const Vec3 arm = n * -(ri - 0.5 * wc.overlap);
                     const Vec3 cpt = xi + arm;
@@ -214,8 +222,9 @@ template <class N, class R> void World::force_pass() {
                         continue;
                     }
                     WallSlot& sl = slots[s];
+                    mask |= 1u << s;
+                    touched |= 1u << s;
                     sl.active = 1;
-                    sl.touched = 1;
                     sl.wall = static_cast<std::uint16_t>(w);
                     sl.primitive = wc.primitive;
                     sl.is_plane = local[q].plane;
@@ -228,8 +237,9 @@ template <class N, class R> void World::force_pass() {
                     sl.overlap = wc.overlap;
                 }
             }
-            for (int q = 0; q < kWallSlots; ++q)
-                if (slots[q].active && !slots[q].touched) slots[q] = WallSlot{};
+            for (unsigned m = mask & ~touched; m; m &= m - 1)
+                slots[__builtin_ctz(m)] = WallSlot{};
+            im.slot_mask[i] = static_cast<std::uint8_t>(touched);
             p.force[i] = f;
             p.torque[i] = t;
         }
@@ -256,10 +266,10 @@ void World::account_step() {
         double d = 0, pw = 0;
         for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
             for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k)
-                d += im.pair_result[k].dissipated_j;
+                if (im.pair_active[k]) d += im.pair_result[k].dissipated_j;
             const WallSlot* s = &wall_slots_[i * kWallSlots];
-            for (int q = 0; q < kWallSlots; ++q) {
-                if (!s[q].touched) continue;
+            for (unsigned m = im.slot_mask[i]; m; m &= m - 1) {
+                const int q = __builtin_ctz(m);
                 GroupLoad& L = g[s[q].group];
                 const Vec3 fw = -s[q].force; // on the wall
                 L.force += fw;
@@ -299,8 +309,10 @@ void World::account_step() {
     if (settings_.accumulate_triangle_forces) {
         for (std::size_t i = 0; i < n; ++i) {
             const WallSlot* s = &wall_slots_[i * kWallSlots];
-            for (int q = 0; q < kWallSlots; ++q)
-                if (s[q].touched && !s[q].is_plane) tri_force_sum_[s[q].wall][s[q].primitive] -= s[q].force;
+            for (unsigned m = im.slot_mask[i]; m; m &= m - 1) {
+                const int q = __builtin_ctz(m);
+                if (!s[q].is_plane) tri_force_sum_[s[q].wall][s[q].primitive] -= s[q].force;
+            }
         }
         ++tri_force_steps_;
     }

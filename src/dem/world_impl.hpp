@@ -38,6 +38,12 @@ struct World::Impl {
     std::vector<std::uint32_t> row_start, partner;
     std::vector<ContactHistory> pair_hist;
     std::vector<PairResult> pair_result;
+    // 1 while the pair touches: lets the passes skip the (large) result and
+    // history records of listed pairs that are not in contact
+    std::vector<std::uint8_t> pair_active;
+    // per particle, bit q set while wall slot q holds a contact: most particles
+    // touch no wall, and their 6 slots are then never read
+    std::vector<std::uint8_t> slot_mask;
     // reverse list: for particle j, the pairs where it is the partner
     std::vector<std::uint32_t> rev_start, rev_pair;
 

@@ -63,6 +63,8 @@ void World::save_state(std::ostream& o) const {
     put_vec(o, im.partner);
     put_vec(o, im.pair_hist);
     put_vec(o, im.pair_result);
+    put_vec(o, im.pair_active);
+    put_vec(o, im.slot_mask);
     put_vec(o, im.rev_start);
     put_vec(o, im.rev_pair);
     put_vec(o, im.wall_start);
@@ -118,6 +120,8 @@ void World::load_state(std::istream& in) {
     get_vec(in, im.partner);
     get_vec(in, im.pair_hist);
     get_vec(in, im.pair_result);
+    get_vec(in, im.pair_active);
+    get_vec(in, im.slot_mask);
     get_vec(in, im.rev_start);
     get_vec(in, im.rev_pair);
     get_vec(in, im.wall_start);
