@@ -105,11 +105,16 @@ HealthReport make_report(const World& w, HealthProblem problem, std::size_t slot
 
 const char* health_problem_name(HealthProblem p) {
     switch (p) {
-    case HealthProblem::None: return "none";
-    case HealthProblem::NonFinite: return "non_finite";
-    case HealthProblem::TooFast: return "too_fast";
-    case HealthProblem::Escaped: return "escaped";
-    case HealthProblem::DeepOverlap: return "deep_overlap";
+    case HealthProblem::None:
+        return "none";
+    case HealthProblem::NonFinite:
+        return "non_finite";
+    case HealthProblem::TooFast:
+        return "too_fast";
+    case HealthProblem::Escaped:
+        return "escaped";
+    case HealthProblem::DeepOverlap:
+        return "deep_overlap";
     }
     return "unknown";
 }
@@ -138,8 +143,9 @@ HealthReport check_health(const World& w, const HealthLimits& lim) {
     const Particles& p = w.particles;
     for (std::size_t i = 0; i < p.size(); ++i)
         if (!finite(p.pos[i]) || !finite(p.vel[i]) || !finite(p.omega[i]) || !finite(p.force[i]))
-            return make_report(w, HealthProblem::NonFinite, i, 0, 0,
-                               fmt::format("particle {} has a non-finite position, velocity or force", p.id[i]));
+            return make_report(
+                w, HealthProblem::NonFinite, i, 0, 0,
+                fmt::format("particle {} has a non-finite position, velocity or force", p.id[i]));
     if (lim.max_speed_m_s > 0) {
         const double lim2 = lim.max_speed_m_s * lim.max_speed_m_s;
         for (std::size_t i = 0; i < p.size(); ++i)

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "common/error.hpp"
+
 namespace ms::sensors {
 
 FrontViewGrid::FrontViewGrid(double half_width_m, double cell_m, double length_m)
@@ -31,6 +33,24 @@ void FrontViewGrid::add(const dem::Particles& p) {
         cnt_[k] += 1;
     }
     ++samples_;
+}
+
+std::vector<double> FrontViewGrid::state() const {
+    std::vector<double> s{static_cast<double>(samples_)};
+    for (const auto* v : {&vol_, &vx_, &vy_, &sp_, &cnt_})
+        s.insert(s.end(), v->begin(), v->end());
+    return s;
+}
+
+void FrontViewGrid::set_state(const std::vector<double>& s) {
+    const std::size_t nn = vol_.size();
+    if (s.size() != 1 + 5 * nn) throw Error("checkpoint front-view grid does not match the mill size");
+    samples_ = static_cast<std::size_t>(s[0]);
+    auto it = s.begin() + 1;
+    for (auto* v : {&vol_, &vx_, &vy_, &sp_, &cnt_}) {
+        std::copy(it, it + static_cast<std::ptrdiff_t>(nn), v->begin());
+        it += static_cast<std::ptrdiff_t>(nn);
+    }
 }
 
 std::string FrontViewGrid::to_csv() const {

@@ -16,6 +16,9 @@ class FrontViewGrid {
     /// CSV: x_m,y_m,occupancy,vx_m_s,vy_m_s,speed_m_s (cell centres, every cell).
     std::string to_csv() const;
     std::size_t samples() const { return samples_; }
+    /// The sums, exactly (checkpoints): samples, then the five per-cell arrays.
+    std::vector<double> state() const;
+    void set_state(const std::vector<double>& s);
 
   private:
     double lo_, cell_, length_;

@@ -1,7 +1,9 @@
 #include "sensors/mill_output.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -58,13 +60,42 @@ WindowResult WindowSums::result(const dem::World& w, double omega) const {
     return r;
 }
 
-MillRunFolder::MillRunFolder(const std::string& dir, bool force) : dir_(dir) {
-    for (const char* f : {"summary.json", "signals.csv", "case.resolved.toml", "checkpoint.bin"})
-        if (fs::exists(fs::path(dir) / f) && !force)
-            throw Error(fmt::format(
-                "{} already holds a run ({} exists): choose another --out or pass --force", dir, f));
+std::vector<double> WindowSums::state() const {
+    return {t0_,
+            time_,
+            ring_,
+            c1_,
+            c2_,
+            drive0_,
+            diss0_,
+            mech0_,
+            overlap_sum_,
+            overlap_max_,
+            static_cast<double>(overlap_n_),
+            static_cast<double>(steps_)};
+}
+
+void WindowSums::set_state(const std::vector<double>& s) {
+    if (s.size() != 12) throw Error("checkpoint window sums have the wrong size");
+    t0_ = s[0], time_ = s[1], ring_ = s[2], c1_ = s[3], c2_ = s[4];
+    drive0_ = s[5], diss0_ = s[6], mech0_ = s[7], overlap_sum_ = s[8], overlap_max_ = s[9];
+    overlap_n_ = static_cast<std::size_t>(s[10]);
+    steps_ = static_cast<std::size_t>(s[11]);
+}
+
+MillRunFolder::MillRunFolder(const std::string& dir, bool force, bool resume) : dir_(dir) {
+    if (!resume) {
+        for (const char* f : {"summary.json", "signals.csv", "case.resolved.toml", "checkpoint.bin"})
+            if (fs::exists(fs::path(dir) / f) && !force)
+                throw Error(fmt::format(
+                    "{} already holds a run ({} exists): choose another --out or pass --force", dir, f));
+        // a forced new run must not leave the old run's checkpoint behind to be resumed
+        for (const char* f : {"checkpoint.bin", "summary.json"})
+            fs::remove(fs::path(dir) / f);
+    }
     fs::create_directories(fs::path(dir) / "vtk");
-    log_.open(fs::path(dir) / "log.txt", std::ios::out | std::ios::trunc);
+    log_.open(fs::path(dir) / "log.txt",
+              resume ? std::ios::out | std::ios::app : std::ios::out | std::ios::trunc);
     if (!log_) throw Error(fmt::format("cannot write {}/log.txt", dir));
 }
 
@@ -94,21 +125,63 @@ void MillRunFolder::open_signals(const std::vector<std::string>& columns) {
                                                  io::CsvAppender::Mode::Create);
 }
 
-void MillRunFolder::append_signal(const SensorSample& s) {
-    row_.clear();
-    row_.insert(row_.end(), {s.t_mid_s, s.mill_angle_rad, s.omega_rad_s});
-    row_.insert(row_.end(), s.sheet.begin(), s.sheet.end());
-    row_.insert(row_.end(), {s.ring_tz_nm, s.cover1_tz_nm, s.cover2_tz_nm});
-    signals_->row(row_);
-    // whole rows reach the disk in batches: a kill leaves complete lines
-    if (++rows_since_flush_ >= 50) {
-        signals_->flush();
-        rows_since_flush_ = 0;
+void MillRunFolder::reopen_signals(const std::vector<std::string>& columns, std::uint64_t rows) {
+    const std::string path = (fs::path(dir_) / "signals.csv").string();
+    truncate_csv_rows(path, rows);
+    signals_ = std::make_unique<io::CsvAppender>(path, std::vector<std::string>{}, columns,
+                                                 io::CsvAppender::Mode::Append);
+    signal_rows_ = rows;
+}
+
+void MillRunFolder::commit_signals() {
+    if (!signals_ || held_rows_ == 0) return;
+    const std::size_t n = signals_->columns();
+    for (std::size_t r = 0; r < held_rows_; ++r)
+        signals_->row(std::span<const double>(held_.data() + r * n, n));
+    signals_->flush();
+    signal_rows_ += held_rows_;
+    held_.clear();
+    held_rows_ = 0;
+}
+
+std::size_t MillRunFolder::discard_signals() {
+    const std::size_t n = held_rows_;
+    held_.clear();
+    held_rows_ = 0;
+    return n;
+}
+
+void truncate_csv_rows(const std::string& path, std::uint64_t rows) {
+    const std::string text = io::read_file(path);
+    std::size_t pos = 0, keep_end = 0;
+    std::uint64_t kept = 0;
+    bool have_header = false;
+    while (kept < rows || !have_header) {
+        const std::size_t nl = text.find('\n', pos);
+        if (nl == std::string::npos) break;
+        const bool comment = nl > pos && text[pos] == '#';
+        if (!comment && have_header) ++kept;
+        have_header = have_header || !comment;
+        keep_end = pos = nl + 1;
     }
+    if (kept < rows)
+        throw Error(
+            fmt::format("{}: {} complete rows, the checkpoint was taken after {}: the file was changed "
+                        "or cut; start the run again with --force",
+                        path, kept, rows));
+    if (::truncate(path.c_str(), static_cast<off_t>(keep_end)) != 0)
+        throw Error(fmt::format("{}: cannot truncate: {}", path, std::strerror(errno)));
+}
+
+void MillRunFolder::append_signal(const SensorSample& s) {
+    held_.insert(held_.end(), {s.t_mid_s, s.mill_angle_rad, s.omega_rad_s});
+    held_.insert(held_.end(), s.sheet.begin(), s.sheet.end());
+    held_.insert(held_.end(), {s.ring_tz_nm, s.cover1_tz_nm, s.cover2_tz_nm});
+    ++held_rows_;
 }
 
 void MillRunFolder::close_signals() {
-    if (signals_) signals_->flush();
+    commit_signals();
     signals_.reset();
 }
 

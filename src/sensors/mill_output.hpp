@@ -28,6 +28,9 @@ class WindowSums {
     void begin(const dem::World& w);
     void add_step(const dem::World& w, const SensorLayout& layout, double dt);
     WindowResult result(const dem::World& w, double omega_rad_s) const;
+    /// Every sum, exactly (checkpoints); counts are stored as doubles (exact below 2^53).
+    std::vector<double> state() const;
+    void set_state(const std::vector<double>& s);
 
   private:
     double t0_ = 0, time_ = 0, ring_ = 0, c1_ = 0, c2_ = 0;
@@ -41,13 +44,27 @@ class WindowSums {
 /// is written to a temporary name and renamed.
 class MillRunFolder {
   public:
-    MillRunFolder(const std::string& dir, bool force);
+    /// resume: continue the run in dir (no marker check, the log is appended to).
+    MillRunFolder(const std::string& dir, bool force, bool resume = false);
     const std::string& dir() const { return dir_; }
     void log(const std::string& line);
     void write_case(const std::string& toml);
     void write_geometry(const mill::MillMesh& mesh);
     void open_signals(const std::vector<std::string>& columns);
+    /// Resume: cut signals.csv back to its first `rows` data rows (rows written
+    /// after the checkpoint, and a partial last line, go) and append from there.
+    void reopen_signals(const std::vector<std::string>& columns, std::uint64_t rows);
+    /// Rows are held back until commit_signals(): the run commits after each
+    /// passed health check, so signals.csv only ever holds rows of a state
+    /// known to be sound, and a failed run drops the rest (discard_signals).
     void append_signal(const SensorSample& s);
+    /// Write the held rows with one write() (whole lines: a kill -9 leaves complete rows).
+    void commit_signals();
+    /// Drop the held rows; returns how many.
+    std::size_t discard_signals();
+    /// Rows in signals.csv (committed).
+    std::uint64_t signal_rows() const { return signal_rows_; }
+    /// Commit and close.
     void close_signals();
     void write_front_view(const std::string& csv);
     /// Time-averaged force per triangle over the window (Fig. 4b "nodal forces").
@@ -59,9 +76,15 @@ class MillRunFolder {
     std::string dir_;
     std::ofstream log_;
     std::unique_ptr<io::CsvAppender> signals_;
-    std::vector<double> row_;
-    std::size_t rows_since_flush_ = 0;
+    std::vector<double> held_; // rows not yet committed, flattened
+    std::size_t held_rows_ = 0;
+    std::uint64_t signal_rows_ = 0;
 };
+
+/// Cut a CSV written by io::CsvAppender after its first `rows` data rows
+/// (comment lines and the column header are kept). Throws ms::Error when it
+/// has fewer complete rows.
+void truncate_csv_rows(const std::string& path, std::uint64_t rows);
 
 /// One updating line on a terminal, periodic log lines otherwise.
 class Progress {

@@ -4,9 +4,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <memory>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -14,8 +15,13 @@
 
 #include "common/error.hpp"
 #include "dem/contact_models.hpp"
+#include "dem/health.hpp"
+#include "io/file_util.hpp"
+#include "io/generic_run.hpp"
 #include "mill/mill_measure.hpp"
 #include "sensors/front_view.hpp"
+#include "sensors/mill_checkpoint.hpp"
+#include "sensors/mill_loop.hpp"
 #include "sensors/mill_output.hpp"
 #include "sensors/mill_scene.hpp"
 #include "sensors/steady_state.hpp"
@@ -86,102 +92,240 @@ int dry_run(const io::CaseSpec& spec, const SimulateOptions& opt) {
     return 0;
 }
 
+constexpr int kExitUnstable = 2;    // the run stopped on an instability (summary.json says why)
+constexpr int kHealthEvery = 100;   // steps between health checks (a pass over particles and contacts)
+constexpr double kSpeedFactor = 10; // speed bound: 10 x (drum tip speed + free-fall speed over D)
+constexpr double kOverlapFloor = 0.05;
+constexpr double kOverlapFactor = 2; // overlap bound: 2 x the Hertz overlap of a head-on impact at the
+                                     // fastest healthy speed (soft reduced moduli reach ~0.15 normally)
+
+volatile std::sig_atomic_t g_mill_stop_signal = 0;
+extern "C" void on_mill_stop_signal(int sig) {
+    g_mill_stop_signal = sig;
+}
+
+/// SIGINT/SIGTERM set a flag the loop reads after each step (checkpoint, exit
+/// 128 + signal); the previous handlers come back when the run ends.
+class StopSignals {
+  public:
+    StopSignals() {
+        g_mill_stop_signal = 0;
+        old_int_ = std::signal(SIGINT, on_mill_stop_signal);
+        old_term_ = std::signal(SIGTERM, on_mill_stop_signal);
+    }
+    ~StopSignals() {
+        std::signal(SIGINT, old_int_);
+        std::signal(SIGTERM, old_term_);
+    }
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+    static int received() { return g_mill_stop_signal; }
+
+  private:
+    void (*old_int_)(int) = SIG_DFL;
+    void (*old_term_)(int) = SIG_DFL;
+};
+
+dem::HealthLimits mill_health_limits(const dem::World& w, const MillScene& sc, const io::MillCaseSpec& m) {
+    const double d = m.geometry.diameter_m;
+    const double tip = sc.op.omega_rad_s * 0.5 * d;
+    const double fall = std::sqrt(2 * norm(w.settings().gravity) * d);
+    dem::HealthLimits lim;
+    lim.max_speed_m_s = kSpeedFactor * (tip + fall);
+    const double v_impact = std::max(w.settings().expected_impact_speed_m_s, tip + fall);
+    lim.max_overlap_ratio = std::max(kOverlapFloor, kOverlapFactor * dem::impact_overlap_ratio(w, v_impact));
+    lim.check_container = true;
+    lim.axis_point = sc.motion.axis_point;
+    lim.axis_dir = sc.motion.axis_dir;
+    lim.container_radius_m = 0.5 * d;
+    lim.axial_min_m = 0;
+    lim.axial_max_m = m.geometry.length_m;
+    return lim;
+}
+
+bool finite_sample(const SensorSample& s) {
+    bool ok = std::isfinite(s.ring_tz_nm) && std::isfinite(s.cover1_tz_nm) && std::isfinite(s.cover2_tz_nm);
+    for (double v : s.sheet)
+        ok = ok && std::isfinite(v);
+    return ok;
+}
+
+dem::HealthReport non_finite_signal_report(const dem::World& w) {
+    dem::HealthReport r;
+    r.problem = dem::HealthProblem::NonFinite;
+    r.step = w.step_count();
+    r.time_s = w.time();
+    r.what = "a virtual-sensor sample is not finite although every particle state is";
+    r.likely_cause = dem::time_step_context(w);
+    return r;
+}
+
+/// --resume on a finished run would append a second window: refuse.
+void refuse_completed_run(const std::string& dir) {
+    const fs::path p = fs::path(dir) / "summary.json";
+    if (!fs::exists(p)) return;
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(io::read_file(p.string()));
+    } catch (const nlohmann::json::exception&) {
+        return; // unreadable: the checkpoint decides
+    }
+    if (j.value("status", std::string("completed")) == "completed")
+        throw Error(fmt::format(
+            "--resume {}: the run is complete (summary.json); there is nothing to continue", dir));
+}
+
 } // namespace
 
 int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     if (opt.dry_run) return dry_run(spec, opt);
-    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    const int threads = opt.threads > 0 ? opt.threads : spec.simulation.threads;
+    if (threads > 0) omp_set_num_threads(threads);
+    const bool resume = !opt.resume_dir.empty();
+    const std::string dir = resume ? opt.resume_dir : opt.out_dir;
+    if (dir.empty()) throw Error("simulate: --out DIR is required (or --dry-run)");
+    if (resume) refuse_completed_run(dir);
 
-    if (!opt.resume_dir.empty())
-        throw Error("--resume: checkpoint/resume of mill runs is not available in this build (issue 6)");
-    MillRunFolder out(opt.out_dir, opt.force);
+    // A new run claims its folder before the (slower) scene build; a resumed
+    // one touches nothing until its checkpoint has been read and accepted.
+    std::unique_ptr<MillRunFolder> folder;
+    if (!resume) folder = std::make_unique<MillRunFolder>(dir, opt.force);
     dem::World w;
     MillScene sc = build_mill_scene(spec, w);
     w.setup(sc.settings);
     const auto& m = *spec.mill;
-    out.log(fmt::format("millsense mill run: {} balls of {:.1f} mm, {} triangles, speed {:.0f} % of critical "
-                        "({:.4f} rad/s), fill {:.1f} %, dt = {:.3g} s, {} threads",
-                        sc.op.ball_count, 2e3 * sc.op.ball_radius_m, sc.mesh.n_triangles(),
-                        100 * m.operating.speed_frac, sc.op.omega_rad_s, 100 * m.operating.fill_frac, w.dt(),
-                        omp_get_max_threads()));
-    for (const auto& wmsg : spec.warnings)
-        out.log("warning: " + wmsg);
-    for (const auto& wmsg : w.warnings())
-        out.log("warning: " + wmsg);
+    const std::uint64_t fingerprint = io::case_fingerprint(spec);
+    MillLoop loop(sc, m, w);
+    if (resume) {
+        loop.restore(read_mill_checkpoint(dir, fingerprint, w));
+        folder = std::make_unique<MillRunFolder>(dir, false, true);
+    }
+    MillRunFolder& out = *folder;
+    out.log(
+        fmt::format("millsense mill run{}: {} balls of {:.1f} mm, {} triangles, speed {:.0f} % of critical "
+                    "({:.4f} rad/s), fill {:.1f} %, dt = {:.3g} s, {} threads",
+                    resume ? " (resumed)" : "", sc.op.ball_count, 2e3 * sc.op.ball_radius_m,
+                    sc.mesh.n_triangles(), 100 * m.operating.speed_frac, sc.op.omega_rad_s,
+                    100 * m.operating.fill_frac, w.dt(), omp_get_max_threads()));
+    if (resume) {
+        out.reopen_signals(loop.rec.columns(), loop.st.signal_rows);
+        out.log(fmt::format("resumed from the checkpoint at t = {:.6g} s, step {}, {} signal rows", w.time(),
+                            w.step_count(), loop.st.signal_rows));
+    } else {
+        for (const auto& wmsg : spec.warnings)
+            out.log("warning: " + wmsg);
+        for (const auto& wmsg : w.warnings())
+            out.log("warning: " + wmsg);
+        out.write_case(io::resolved_toml(spec));
+        out.write_geometry(sc.mesh);
+        out.open_signals(loop.rec.columns());
+    }
 
-    SignalRecorder rec(sc.layout, 1.0 / m.sensors.sample_rate_hz, sc.motion);
-    SteadyStateDetector detector;
-    FrontViewGrid front(0.5 * m.geometry.diameter_m, 2 * sc.op.ball_radius_m, m.geometry.length_m);
-    out.write_case(io::resolved_toml(spec));
-    out.write_geometry(sc.mesh);
-    out.open_signals(rec.columns());
-
-    const double T = sc.revolution_s;
-    const int revs = std::max(m.schedule.revolutions, 1);
-    double next_boundary = sc.ramp_end_s + T;
-    double rev_torque = 0, rev_time = 0;
-    bool in_window = false, done = false;
-    double window_start = 0, window_end = 0;
-    WindowSums win;
+    const dem::HealthLimits limits = mill_health_limits(w, sc, m);
+    const double ckpt_s = spec.output.checkpoint_interval_s,
+                 ckpt_wall_s = spec.output.checkpoint_interval_wall_s;
+    // checkpoint k falls on the first step at or after k * interval: a function of the step count
+    auto ckpt_index = [&](std::uint64_t s) {
+        return static_cast<std::uint64_t>(std::floor(static_cast<double>(s) * w.dt() / ckpt_s + 1e-9));
+    };
     const auto wall0 = std::chrono::steady_clock::now();
+    auto last_ckpt_wall = wall0;
+    double last_ckpt_t = resume ? w.time() : -1;
     const std::uint64_t step0 = w.step_count();
     Progress progress(opt.quiet);
-
-    auto ring_torque = [&]() {
-        double t = 0;
-        for (dem::GroupId g : sc.layout.ring_groups)
-            t += w.group_loads()[g].torque_axis;
-        return t;
+    auto checkpoint = [&] {
+        out.commit_signals();
+        write_mill_checkpoint(dir, fingerprint, loop.snapshot(out.signal_rows()), w);
+        last_ckpt_t = w.time();
+    };
+    std::uint64_t last_good_step = w.step_count();
+    auto fail = [&](const dem::HealthReport& r) {
+        progress.finish();
+        const std::size_t dropped = out.discard_signals();
+        out.close_signals();
+        out.log("error: " + r.message());
+        const std::string kept = fmt::format(
+            "{} signal rows, up to the last passed health check (step {}), are kept ({} later rows dropped)",
+            out.signal_rows(), last_good_step, dropped);
+        out.log(last_ckpt_t >= 0
+                    ? fmt::format("the last good checkpoint (t = {:.6g} s) and {}; fix the case and "
+                                  "start again with --force",
+                                  last_ckpt_t, kept)
+                    : fmt::format("no checkpoint was written; {}", kept));
+        nlohmann::json s = condition_json(spec, sc, w.dt());
+        s["status"] = "failed";
+        s["diagnostic"] = {{"problem", dem::health_problem_name(r.problem)},
+                           {"particle_id", r.particle_id},
+                           {"step", r.step},
+                           {"time_s", r.time_s},
+                           {"value", std::isfinite(r.value) ? r.value : 0.0},
+                           {"limit", r.limit},
+                           {"what", r.what},
+                           {"likely_cause", r.likely_cause},
+                           {"message", r.message()}};
+        s["signal_rows"] = out.signal_rows();
+        s["last_healthy_step"] = last_good_step;
+        s["last_checkpoint_s"] = last_ckpt_t >= 0 ? nlohmann::json(last_ckpt_t) : nlohmann::json(nullptr);
+        out.write_summary(s.dump(2));
+        return kExitUnstable;
     };
 
-    while (!done) {
-        w.step();
-        if (rec.accumulate(w)) out.append_signal(rec.take());
-        const double t = w.time(), dt = w.dt();
-        if (t > sc.ramp_end_s) {
-            rev_torque += ring_torque() * dt;
-            rev_time += dt;
+    StopSignals stop;
+    while (!loop.done) {
+        try {
+            w.step();
+        } catch (const Error& e) {
+            return fail(dem::health_after_step_error(w, e.what()));
         }
-        if (in_window) {
-            win.add_step(w, sc.layout, dt);
-            if (w.step_count() % 20 == 0) front.add(w.particles);
-        }
-        if (t >= next_boundary) {
-            const double mean = rev_time > 0 ? rev_torque / rev_time : 0;
-            rev_torque = rev_time = 0;
-            if (in_window && t >= window_end - 0.5 * dt) {
-                window_end = t;
-                done = true;
-            } else if (!in_window) {
-                const bool start = m.schedule.steady_start_s > 0
-                                       ? t >= sc.ramp_end_s + m.schedule.steady_start_s
-                                       : detector.add_revolution(mean);
-                if (start) {
-                    in_window = true;
-                    window_start = t;
-                    window_end = t + revs * T;
-                    win.begin(w);
-                    w.reset_triangle_force_sums();
-                    out.log(fmt::format(
-                        "steady state at t = {:.3f} s{}: window of {} revolutions to {:.3f} s", t,
-                        detector.forced() ? " (not detected: started after the transient limit)" : "", revs,
-                        window_end));
-                }
+        if (loop.rec.accumulate(w)) {
+            const SensorSample sample = loop.rec.take();
+            if (!finite_sample(sample)) {
+                dem::HealthReport r = dem::check_health(w, limits);
+                if (r.ok()) r = non_finite_signal_report(w);
+                return fail(r);
             }
-            next_boundary += T;
+            out.append_signal(sample);
         }
-        const double t_end_est =
-            in_window ? window_end
-                      : sc.ramp_end_s + (static_cast<double>(detector.means().size()) + 2 + revs) * T;
-        progress.update(t, t_end_est, w.step_count() - step0, w.particles.size(), out);
+        if (const std::string msg = loop.after_step(); !msg.empty()) out.log(msg);
+        if (loop.done) break; // the window is complete: no checkpoint of a finished loop
+        const std::uint64_t s = w.step_count();
+        bool ckpt = ckpt_s > 0 && ckpt_index(s) > ckpt_index(s - 1);
+        if (ckpt_wall_s > 0 && s % kHealthEvery == 0) {
+            const auto now = std::chrono::steady_clock::now();
+            if (std::chrono::duration<double>(now - last_ckpt_wall).count() >= ckpt_wall_s)
+                ckpt = true, last_ckpt_wall = now;
+        }
+        const int stop_sig = StopSignals::received();
+        ckpt = ckpt || stop_sig != 0;
+        // a checkpoint is only ever taken of a state that passed the checks
+        if (ckpt || s % kHealthEvery == 0) {
+            const dem::HealthReport r = dem::check_health(w, limits);
+            if (!r.ok()) return fail(r);
+            out.commit_signals();
+            last_good_step = s;
+        }
+        if (ckpt) checkpoint();
+        if (stop_sig) {
+            progress.finish();
+            out.close_signals();
+            out.log(
+                fmt::format("stopped by signal {} at t = {:.6g} s (step {}); checkpoint written, continue "
+                            "with: millsense simulate --resume {}",
+                            stop_sig, w.time(), w.step_count(), dir));
+            return 128 + stop_sig;
+        }
+        progress.update(w.time(), loop.end_estimate_s(), w.step_count() - step0, w.particles.size(), out);
     }
     progress.finish();
+    if (const dem::HealthReport r = dem::check_health(w, limits); !r.ok()) return fail(r);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     out.close_signals();
 
     nlohmann::json s = condition_json(spec, sc, w.dt());
     const double omega = sc.op.omega_rad_s;
-    const WindowResult r = win.result(w, omega);
+    const WindowResult r = loop.win.result(w, omega);
+    s["status"] = "completed";
+    s["resumed"] = resume;
     s["steps"] = w.step_count();
     s["wall_s"] = wall_s;
     s["threads"] = omp_get_max_threads();
@@ -198,14 +342,15 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     s["energy_change_w"] = r.energy_change_w;
     s["energy_balance_rel_err"] =
         r.drive_power_w != 0 ? (r.drive_power_w - r.dissipation_w) / r.drive_power_w : 0.0;
-    s["window_start_s"] = window_start;
-    s["window_end_s"] = window_end;
-    s["window_revolutions"] = revs;
-    s["steady_state_detected"] = m.schedule.steady_start_s > 0 ? false : !detector.forced();
-    s["revolution_mean_ring_tz_nm"] = detector.means();
+    s["window_start_s"] = loop.st.window_start_s;
+    s["window_end_s"] = loop.st.window_end_s;
+    s["window_revolutions"] = loop.revs;
+    s["steady_state_detected"] = m.schedule.steady_start_s > 0 ? false : !loop.detector.forced();
+    s["revolution_mean_ring_tz_nm"] = loop.detector.means();
     s["mean_overlap_ratio"] = r.mean_overlap_ratio;
     s["max_overlap_ratio"] = r.max_overlap_ratio;
     s["wall_slot_overflows"] = w.slot_overflows();
+    s["signal_rows"] = out.signal_rows();
     s["sign_convention"] =
         "torques *_tz_nm: z-torque of the force exerted by the particles on the wall; powers: "
         "power the drive delivers, -tz * omega";
@@ -213,7 +358,7 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     for (const auto& x : w.warnings())
         warns.push_back(x);
     s["warnings"] = warns;
-    out.write_front_view(front.to_csv());
+    out.write_front_view(loop.front.to_csv());
     out.write_mesh_average(w, sc.mesh);
     out.write_particles_vtk(w);
     out.write_summary(s.dump(2));

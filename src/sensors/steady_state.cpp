@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/error.hpp"
+
 namespace ms::sensors {
 
 bool SteadyStateDetector::add_revolution(double mean_torque) {
@@ -15,6 +17,18 @@ bool SteadyStateDetector::add_revolution(double mean_torque) {
     const double a = means_[n - 2], b = means_[n - 1];
     const double scale = std::max(std::abs(a), std::abs(b));
     return scale == 0 || std::abs(a - b) <= tol_ * scale;
+}
+
+std::vector<double> SteadyStateDetector::state() const {
+    std::vector<double> s{forced_ ? 1.0 : 0.0};
+    s.insert(s.end(), means_.begin(), means_.end());
+    return s;
+}
+
+void SteadyStateDetector::set_state(const std::vector<double>& s) {
+    if (s.empty()) throw Error("checkpoint steady-state detector state is empty");
+    forced_ = s[0] != 0;
+    means_.assign(s.begin() + 1, s.end());
 }
 
 } // namespace ms::sensors

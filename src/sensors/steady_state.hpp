@@ -17,6 +17,9 @@ class SteadyStateDetector {
     bool add_revolution(double mean_torque);
     bool forced() const { return forced_; }
     const std::vector<double>& means() const { return means_; }
+    /// forced flag, then the means (checkpoints).
+    std::vector<double> state() const;
+    void set_state(const std::vector<double>& s);
 
   private:
     double tol_;
