@@ -334,7 +334,7 @@ int merge_sweep(const std::string& sweep_dir) {
     const nlohmann::json manifest = read_manifest(sweep_dir);
     const SweepSummary s = collect_summary(sweep_dir, manifest_cases(manifest));
     write_summary(sweep_dir, s, manifest.value("base_case", ""));
-    fmt::print("sweep-merge: {} of {} conditions finished, {} failed, {} not run or unfinished; wrote {}\n",
+    fmt::print("summary: {} of {} conditions finished, {} failed, {} not run or unfinished; wrote {}\n",
                s.rows.size(), s.total, s.failed.size(), s.missing.size(),
                (fs::path(sweep_dir) / "summary.csv").string());
     for (const auto& f : s.failed)

@@ -92,20 +92,14 @@ void record_failure(const std::string& sweep_dir, const CaseFailure& f) {
 }
 
 CaseFailure read_failure(const std::string& sweep_dir, const std::string& name) {
-    CaseFailure f;
-    f.name = name;
     const std::string path = failed_path(sweep_dir, name);
-    if (!fs::exists(path)) return f;
+    if (!fs::exists(path)) return {name, "", "", ""};
     try {
         const auto j = nlohmann::json::parse(io::read_file(path));
-        f.step = j.value("step", "?");
-        f.status = j.value("status", "");
-        f.log_tail = j.value("log_tail", "");
+        return {name, j.value("step", "?"), j.value("status", ""), j.value("log_tail", "")};
     } catch (const std::exception& e) {
-        f.step = "?";
-        f.status = fmt::format("unreadable FAILED file: {}", e.what());
+        return {name, "?", fmt::format("unreadable FAILED file: {}", e.what()), ""};
     }
-    return f;
 }
 
 void record_done(const std::string& sweep_dir, const SweepCase& c, double simulate_wall_s,
