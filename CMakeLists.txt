@@ -118,9 +118,10 @@ if(MILLSENSE_FUZZ)
   # fuzz executables link libFuzzer's main.
   set(fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                  -fno-omit-frame-pointer -g -O1)
-  foreach(lib ms_dem ms_mill ms_analysis ms_io)
+  foreach(lib ms_dem ms_mill ms_analysis ms_io ms_sensors)
     target_compile_options(${lib} PRIVATE ${fuzz_flags})
   endforeach()
+  target_link_options(millsense PRIVATE -fsanitize=address,undefined) # so `all` links too
   foreach(target case_parser stl_reader io_csv analysis_csv)
     add_executable(fuzz_${target} ${CMAKE_SOURCE_DIR}/fuzz/fuzz_${target}.cpp)
     target_compile_options(fuzz_${target} PRIVATE ${fuzz_flags})

@@ -76,7 +76,8 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
         g.user_stl = r.strings("user_stl", {});
         for (auto& p : g.user_stl) {
             p = resolve_path(p);
-            if (!std::filesystem::is_regular_file(p)) r.fail("user_stl", "STL file not found: " + p);
+            std::error_code ec; // a path the OS rejects (too long, ...) is "not found" too, not an exception
+            if (!std::filesystem::is_regular_file(p, ec)) r.fail("user_stl", "STL file not found: " + p);
         }
         m.ball_material = mill_material(c, r, "ball_material", m.ball_material);
         m.ring_material = mill_material(c, r, "ring_material", m.ring_material);

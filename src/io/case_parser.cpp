@@ -294,7 +294,8 @@ void Parser::walls() {
             w.group = w.name;
         } else {
             w.file = resolve_path(r.string("file"));
-            if (!fs::is_regular_file(w.file)) r.fail("file", "STL file not found: " + w.file);
+            std::error_code ec; // a path the OS rejects (too long, ...) is "not found" too, not an exception
+            if (!fs::is_regular_file(w.file, ec)) r.fail("file", "STL file not found: " + w.file);
             w.scale = r.number("scale", 1.0);
             positive(r, "scale", w.scale);
             w.group = r.string("group", w.name);
