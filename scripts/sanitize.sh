@@ -11,10 +11,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${SANITIZE_BUILD_DIR:-build-asan}
 JOBS=${JOBS:-$(nproc)}
-# The verification scenes run thousands of steps on hundreds of particles:
-# minutes under ASan at -O1 and they add no reader or parser coverage. The
-# engine stays covered by the mesh, STL, contact and determinism tests.
-EXCLUDE=${SANITIZE_EXCLUDE:-'Verification(Impact|Friction|Ensemble|Timestep|Mesh)'}
+# The impact, friction and ensemble verification scenes run 1e4-1e5 steps
+# each: minutes under ASan at -O1, with no reader or parser coverage. The
+# engine stays covered by the mesh, STL, contact, rolling, time-step,
+# drive-work and determinism tests (about 2 minutes of the test time).
+EXCLUDE=${SANITIZE_EXCLUDE:-'Verification(Impact|Friction|Ensemble)'}
 
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DMILLSENSE_SANITIZE=ON >/dev/null
 cmake --build "$BUILD_DIR" -j"$JOBS" --target test_dem test_io test_analysis
