@@ -22,7 +22,8 @@ std::string ChildExit::describe() const {
     return fmt::format("exit code {}", exit_code);
 }
 
-ChildProcess ChildProcess::spawn(const std::vector<std::string>& args, const std::string& log_path) {
+ChildProcess ChildProcess::spawn(const std::vector<std::string>& args, const std::string& log_path,
+                                 int keep_fd) {
     // Everything the child needs is prepared before fork: between fork and
     // exec only async-signal-safe calls are allowed (the parent may have
     // other threads, e.g. MPI's).
@@ -43,8 +44,9 @@ ChildProcess ChildProcess::spawn(const std::vector<std::string>& args, const std
         throw Error(fmt::format("cannot start a child process: {}", std::strerror(err)));
     }
     if (pid == 0) {
-        ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+        ::prctl(PR_SET_PDEATHSIG, SIGTERM);
         if (::getppid() != parent) ::_exit(125); // the sweep died before prctl took effect
+        if (keep_fd >= 0) ::fcntl(keep_fd, F_SETFD, 0);
         if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
         ::dup2(log_fd, STDOUT_FILENO);
         ::dup2(log_fd, STDERR_FILENO);
@@ -76,6 +78,10 @@ ChildProcess::~ChildProcess() {
     while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
     }
     pid_ = -1;
+}
+
+void ChildProcess::signal(int sig) const {
+    if (pid_ > 0) ::kill(pid_, sig);
 }
 
 std::optional<ChildExit> ChildProcess::poll() {

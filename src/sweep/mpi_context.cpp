@@ -93,6 +93,14 @@ long MpiContext::sum(long v) {
 #endif
 }
 
+void MpiContext::abort_others(int exit_code) {
+#ifdef MILLSENSE_HAVE_MPI
+    if (initialised_ && size_ > 1) MPI_Abort(MPI_COMM_WORLD, exit_code);
+#else
+    (void)exit_code;
+#endif
+}
+
 std::string MpiContext::prefix() const {
     return size_ > 1 ? fmt::format("rank {}/{} ", rank_, size_) : std::string();
 }

@@ -31,6 +31,9 @@ class MpiContext {
     void barrier();
     /// Sum of v over the ranks.
     long sum(long v);
+    /// A rank that stops early (signal): end the whole job, since the
+    /// others would wait for it at the barrier. No-op with one rank.
+    void abort_others(int exit_code);
     /// "rank 1/2 " or "" without MPI (message prefix).
     std::string prefix() const;
 

@@ -115,8 +115,9 @@ int processes_mentioning(const std::string& text) {
 } // namespace
 
 // Kill -9 the sweep after its first case finished: the finished case keeps
-// its DONE and results untouched by the rerun, the interrupted one (folder
-// without DONE) is re-run and completed, no child outlives the sweep.
+// its DONE and results untouched by the rerun; the interrupted one (folder
+// without DONE) got SIGTERM from the dying sweep, wrote a checkpoint and
+// exited (no child outlives the sweep), and the rerun continues it from there.
 TEST(SweepRuns, ResumesAfterKill) {
     TempDir t;
     // c95 simulates 6.2 s, c70 8.3 s (revolution times): c70 is unfinished when c95 is done
@@ -132,8 +133,13 @@ TEST(SweepRuns, ResumesAfterKill) {
     ASSERT_TRUE(fs::exists(fast / "DONE")) << slurp(t.path / "first.log");
     ASSERT_FALSE(fs::exists(slow / "DONE")) << "both cases finished before the kill: nothing to resume";
     ASSERT_TRUE(fs::exists(slow / "log.txt")) << "the second case had not started";
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    // the orphaned simulate got SIGTERM (death signal): it checkpoints and exits
+    const auto t1 = std::chrono::steady_clock::now();
+    while (processes_mentioning(out.string()) > 0 &&
+           std::chrono::steady_clock::now() - t1 < std::chrono::seconds(30))
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
     EXPECT_EQ(processes_mentioning(out.string()), 0) << "a child survived the killed sweep";
+    EXPECT_TRUE(fs::exists(slow / "checkpoint.bin")) << slurp(slow / "sweep.log");
 
     const auto done_time = mtime(fast / "DONE"), summary_time = mtime(fast / "summary.json"),
                analysis_time = mtime(fast / "analysis/analysis.json");
@@ -145,6 +151,9 @@ TEST(SweepRuns, ResumesAfterKill) {
     EXPECT_EQ(mtime(fast / "summary.json"), summary_time);
     EXPECT_EQ(mtime(fast / "analysis/analysis.json"), analysis_time);
     EXPECT_TRUE(fs::exists(slow / "DONE"));
+    const std::string slow_log = slurp(slow / "sweep.log");
+    EXPECT_NE(slow_log.find("simulate --resume"), std::string::npos) << slow_log;
+    EXPECT_NE(slow_log.find("resumed from the checkpoint"), std::string::npos) << slow_log;
     const auto lines = csv_lines(out / "summary.csv");
     ASSERT_EQ(lines.size(), 3u);
     EXPECT_EQ(lines[0], kHeader);

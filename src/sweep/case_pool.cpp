@@ -1,0 +1,369 @@
+#include "sweep/case_pool.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <list>
+#include <thread>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+#include "io/case_spec.hpp"
+#include "io/file_util.hpp"
+#include "io/progress.hpp"
+#include "sensors/mill_checkpoint.hpp"
+#include "sweep/child_process.hpp"
+#include "sweep/sweep_state.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ms::sweep {
+
+SweepLog::SweepLog(const std::string& dir, std::string prefix) : prefix_(std::move(prefix)) {
+    fd_ = ::open((fs::path(dir) / "sweep.log").c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+}
+
+SweepLog::~SweepLog() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
+void SweepLog::line(const std::string& msg) {
+    fmt::print(stderr, "{}sweep: {}\n", prefix_, msg);
+    if (fd_ < 0) return;
+    const std::time_t now = std::time(nullptr);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y-%m-%d %H:%M:%S", std::localtime(&now));
+    const std::string text = fmt::format("{} {}{}\n", stamp, prefix_, msg);
+    [[maybe_unused]] const ssize_t n = ::write(fd_, text.data(), text.size());
+}
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_sweep_stop_signal(int sig) {
+    g_stop_signal = sig;
+}
+void (*g_old_int)(int) = SIG_DFL;
+void (*g_old_term)(int) = SIG_DFL;
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// An exclusive lock on DIR/cases/<name>/.lock for as long as this process
+/// runs the case: a second sweep started on the same folder skips the case
+/// instead of writing into it at the same time.
+class CaseLock {
+  public:
+    explicit CaseLock(const std::string& case_folder) {
+        fd_ = ::open((case_folder + "/.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd_ >= 0 && ::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+            ::close(fd_);
+            fd_ = -1;
+            busy_ = true;
+        }
+    }
+    ~CaseLock() {
+        if (fd_ >= 0) ::close(fd_);
+    }
+    CaseLock(CaseLock&& o) noexcept : fd_(o.fd_), busy_(o.busy_) { o.fd_ = -1; }
+    CaseLock(const CaseLock&) = delete;
+    CaseLock& operator=(const CaseLock&) = delete;
+    CaseLock& operator=(CaseLock&&) = delete;
+    bool busy() const { return busy_; }
+    int fd() const { return fd_; }
+
+  private:
+    int fd_ = -1;
+    bool busy_ = false;
+};
+
+struct RunningCase {
+    SweepCase c;
+    CaseLock lock;
+    ChildProcess proc;
+    std::string step; // "simulate", "resume" (simulate --resume) or "analyze"
+    Clock::time_point case_start, step_start;
+    double simulate_wall_s = 0;
+};
+
+std::vector<std::string> simulate_args(const SweepSpec& s, const SweepCase& c, const std::string& dir,
+                                       int threads) {
+    std::vector<std::string> a{"millsense",
+                               "simulate",
+                               s.base_case,
+                               "--speed",
+                               io::format_double(c.speed_frac),
+                               "--fill",
+                               io::format_double(c.fill_frac),
+                               "--out",
+                               dir,
+                               "--threads",
+                               std::to_string(threads),
+                               "--quiet",
+                               "--force"};
+    for (const auto& kv : s.sets) {
+        a.emplace_back("--set");
+        a.push_back(kv);
+    }
+    return a;
+}
+
+std::vector<std::string> resume_args(const std::string& dir, int threads) {
+    return {"millsense", "simulate", "--resume", dir, "--threads", std::to_string(threads), "--quiet"};
+}
+
+std::vector<std::string> analyze_args(const SweepSpec& s, const std::string& dir) {
+    std::vector<std::string> a{"millsense", "analyze", dir};
+    a.insert(a.end(), s.analyze_args.begin(), s.analyze_args.end());
+    return a;
+}
+
+void append_to(const std::string& path, const std::string& text) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd < 0) throw Error(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
+    [[maybe_unused]] const ssize_t n = ::write(fd, text.data(), text.size());
+    ::close(fd);
+}
+
+} // namespace
+
+StopSignals::StopSignals() {
+    g_stop_signal = 0;
+    g_old_int = std::signal(SIGINT, on_sweep_stop_signal);
+    g_old_term = std::signal(SIGTERM, on_sweep_stop_signal);
+}
+StopSignals::~StopSignals() {
+    std::signal(SIGINT, g_old_int);
+    std::signal(SIGTERM, g_old_term);
+}
+int StopSignals::received() {
+    return g_stop_signal;
+}
+
+/// Every condition must be a valid case before anything starts: a fill
+/// outside the mass table fails here in a second, not after hours.
+void validate_cases(const SweepSpec& s, const std::vector<SweepCase>& cases) {
+    std::vector<io::Override> sets;
+    for (const auto& kv : s.sets) {
+        const auto eq = kv.find('=');
+        sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    for (const auto& c : cases) {
+        std::vector<io::Override> o{io::speed_override(c.speed_frac), io::fill_override(c.fill_frac)};
+        o.insert(o.end(), sets.begin(), sets.end());
+        try {
+            const io::CaseSpec spec = io::load_case(s.base_case, o);
+            if (!spec.mill)
+                throw Error("the base case has no [mill] table: a sweep varies mill speed and fill");
+        } catch (const Error& e) {
+            throw Error(fmt::format("{}: condition {} (speed {}, fill {}): {}", s.source_path, c.name,
+                                    c.speed_frac, c.fill_frac, e.what()));
+        }
+    }
+}
+
+namespace {
+
+/// The pool: up to `jobs` cases at a time, each one simulate (or resume) then analyze.
+class CasePool {
+  public:
+    CasePool(const SweepSpec& s, std::string dir, int jobs, int threads, SweepLog& log)
+        : spec_(s), dir_(std::move(dir)), jobs_(jobs), threads_(threads), log_(log) {}
+
+    PoolResult run(const std::vector<SweepCase>& todo) {
+        total_ = static_cast<int>(todo.size());
+        start_ = Clock::now();
+        auto last_report = start_;
+        std::size_t next = 0;
+        while ((next < todo.size() && !stop_) || !running_.empty()) {
+            if (!stop_ && StopSignals::received()) {
+                stop_ = StopSignals::received();
+                log_.line(
+                    fmt::format("signal {}: stopping; the running cases checkpoint and are continued by "
+                                "the next sweep on this folder",
+                                stop_));
+                for (const auto& r : running_)
+                    r.proc.signal(SIGTERM);
+            }
+            while (!stop_ && static_cast<int>(running_.size()) < jobs_ && next < todo.size())
+                start(todo[next++]);
+            bool changed = false;
+            for (auto it = running_.begin(); it != running_.end();) {
+                if (auto e = it->proc.poll()) {
+                    changed = true;
+                    if (finish_step(*it, *e)) {
+                        it = running_.erase(it);
+                        continue;
+                    }
+                }
+                ++it;
+            }
+            if (changed) {
+                last_report = Clock::now();
+            } else {
+                if (seconds_since(last_report) > 60) {
+                    log_.line(status());
+                    last_report = Clock::now();
+                }
+                std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            }
+        }
+        return {done_, failed_, busy_, stop_};
+    }
+
+  private:
+    const SweepSpec& spec_;
+    std::string dir_;
+    int jobs_, threads_;
+    SweepLog& log_;
+    std::list<RunningCase> running_; // list: erasing never moves a running case
+    int total_ = 0, done_ = 0, failed_ = 0, busy_ = 0;
+    int stop_ = 0;      // signal that stopped the pool
+    int finishing_ = 0; // 1 while the case being finished is still in running_
+    struct Finishing {
+        int& n;
+        explicit Finishing(int& count) : n(count) { ++n; }
+        ~Finishing() { --n; }
+    };
+    double done_wall_s_ = 0;
+    Clock::time_point start_;
+
+    void start(const SweepCase& c) {
+        const std::string cdir = case_dir(dir_, c.name);
+        try {
+            fs::create_directories(cdir);
+            CaseLock lock(cdir);
+            if (lock.busy()) {
+                ++busy_;
+                log_.line(fmt::format("{} skipped: another sweep is running it right now", c.name));
+                return;
+            }
+            if (case_done(dir_, c.name)) { // finished by another process since the list was made
+                ++done_;
+                return;
+            }
+            fs::remove(failed_path(dir_, c.name));
+            RunningCase r{c, std::move(lock), {}, "simulate", Clock::now(), Clock::now(), 0};
+            // an interrupted run with a checkpoint continues from it; anything else starts afresh
+            if (fs::exists(sensors::checkpoint_path(cdir))) {
+                launch(r, resume_args(cdir, threads_));
+            } else {
+                io::write_file_atomic(case_log_path(dir_, c.name), "");
+                launch(r, simulate_args(spec_, c, cdir, threads_));
+            }
+            running_.push_back(std::move(r));
+        } catch (const Error& e) {
+            fail({c.name, "start", "could not start", e.what()});
+        }
+    }
+
+    void launch(RunningCase& r, const std::vector<std::string>& args) {
+        const std::string log_path = case_log_path(dir_, r.c.name);
+        append_to(log_path, fmt::format("== millsense sweep: {}\n", command_text(args)));
+        r.step = args[1] == "simulate" && args[2] == "--resume" ? "resume" : args[1];
+        r.step_start = Clock::now();
+        r.proc = ChildProcess::spawn(args, log_path, r.lock.fd());
+    }
+
+    /// True when the case is over (finished or failed).
+    bool finish_step(RunningCase& r, const ChildExit& e) {
+        const Finishing guard(finishing_);
+        const std::string log_path = case_log_path(dir_, r.c.name);
+        if (!e.ok() && stop_) { // interrupted on purpose: not a failure, the next sweep continues it
+            log_.line(fmt::format("{} interrupted in {} ({})", r.c.name, r.step, e.describe()));
+            return true;
+        }
+        try {
+            if (!e.ok() && r.step == "resume") {
+                log_.line(fmt::format("{}: resume failed ({}), running the case again from the start; log {}",
+                                      r.c.name, e.describe(), log_path));
+                launch(r, simulate_args(spec_, r.c, case_dir(dir_, r.c.name), threads_));
+                return false;
+            }
+            if (!e.ok()) {
+                fail({r.c.name, r.step, e.describe(), file_tail(log_path, 30)});
+                return true;
+            }
+            if (r.step == "simulate" || r.step == "resume") {
+                r.simulate_wall_s = seconds_since(r.step_start);
+                launch(r, analyze_args(spec_, case_dir(dir_, r.c.name)));
+                return false;
+            }
+            record_done(dir_, r.c, r.simulate_wall_s, seconds_since(r.step_start));
+        } catch (const Error& ex) {
+            fail({r.c.name, r.step, "could not continue", ex.what()});
+            return true;
+        }
+        ++done_;
+        const double wall = seconds_since(r.case_start);
+        done_wall_s_ += wall;
+        log_.line(fmt::format("{} done in {}  {}", r.c.name, io::format_duration(wall), status()));
+        return true;
+    }
+
+    void fail(const CaseFailure& f) {
+        ++failed_;
+        try {
+            record_failure(dir_, f);
+        } catch (const Error& e) {
+            log_.line(fmt::format("cannot record the failure of {}: {}", f.name, e.what()));
+        }
+        std::string tail;
+        for (const auto& ln : split_last_lines(f.log_tail, 10))
+            tail += "\n    | " + ln;
+        log_.line(fmt::format("{} FAILED in {} ({})  {}; log {}:{}", f.name, f.step, f.status, status(),
+                              case_log_path(dir_, f.name), tail));
+    }
+
+    static std::vector<std::string> split_last_lines(const std::string& s, std::size_t n) {
+        std::vector<std::string> lines;
+        std::size_t pos = 0;
+        while (pos <= s.size() && !s.empty()) {
+            const auto nl = s.find('\n', pos);
+            lines.push_back(s.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos));
+            if (nl == std::string::npos) break;
+            pos = nl + 1;
+        }
+        if (lines.size() > n) lines.erase(lines.begin(), lines.end() - static_cast<long>(n));
+        return lines;
+    }
+
+    double eta_s() const {
+        const int left = total_ - done_ - failed_ - busy_;
+        if (left == 0) return 0;
+        if (done_ == 0) return -1; // unknown until a case has finished
+        double running_s = 0;
+        for (const auto& r : running_)
+            if (r.proc.pid() > 0) running_s += seconds_since(r.case_start); // not the one finishing
+        const double par = std::max(1, std::min(jobs_, left));
+        return std::max(0.0, (done_wall_s_ / done_ * left - running_s) / par);
+    }
+
+    std::string status() const {
+        return fmt::format("[{}/{} done, {} failed, {} running, elapsed {}, ETA {}]", done_, total_, failed_,
+                           running_.size() - static_cast<std::size_t>(finishing_),
+                           io::format_duration(seconds_since(start_)), io::format_duration(eta_s()));
+    }
+};
+
+} // namespace
+
+PoolResult run_cases(const SweepSpec& spec, const std::string& sweep_dir, const std::vector<SweepCase>& todo,
+                     int jobs, int threads, SweepLog& log) {
+    CasePool pool(spec, sweep_dir, jobs, threads, log);
+    return pool.run(todo);
+}
+
+} // namespace ms::sweep

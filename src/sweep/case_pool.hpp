@@ -1,0 +1,54 @@
+#pragma once
+// The local part of a sweep: up to `jobs` cases at a time, each a chain of
+// child processes (simulate or simulate --resume, then analyze), with the
+// completion and failure records of sweep_state.hpp and progress lines.
+#include <string>
+#include <vector>
+
+#include "sweep/sweep_spec.hpp"
+
+namespace ms::sweep {
+
+/// Progress and events: to stderr and appended to DIR/sweep.log (one write
+/// per line with O_APPEND, so ranks and shards sharing the folder interleave
+/// whole lines).
+class SweepLog {
+  public:
+    SweepLog(const std::string& dir, std::string prefix);
+    ~SweepLog();
+    SweepLog(const SweepLog&) = delete;
+    SweepLog& operator=(const SweepLog&) = delete;
+    void line(const std::string& msg);
+
+  private:
+    std::string prefix_;
+    int fd_ = -1;
+};
+
+/// SIGINT and SIGTERM while alive: the pool stops starting cases, passes
+/// SIGTERM on to the running ones (a mill run checkpoints and exits) and
+/// returns once they have ended. The previous handlers come back afterwards.
+class StopSignals {
+  public:
+    StopSignals();
+    ~StopSignals();
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+    static int received(); // the signal, 0 if none
+};
+
+struct PoolResult {
+    int done = 0, failed = 0, skipped = 0;
+    int stopped_by = 0; // signal that interrupted the pool, 0 if it ran to the end
+};
+
+/// Run the cases (none of them finished yet) with `jobs` at a time and
+/// `threads` OpenMP threads each. Must run on the main thread (child death
+/// signals follow the thread that forked).
+PoolResult run_cases(const SweepSpec& spec, const std::string& sweep_dir, const std::vector<SweepCase>& todo,
+                     int jobs, int threads, SweepLog& log);
+
+/// Every condition must be a valid case before anything starts. Throws ms::Error naming the condition.
+void validate_cases(const SweepSpec& s, const std::vector<SweepCase>& cases);
+
+} // namespace ms::sweep
