@@ -93,7 +93,7 @@ int dry_run(const io::CaseSpec& spec, const SimulateOptions& opt) {
 }
 
 constexpr int kExitUnstable = 2;    // the run stopped on an instability (summary.json says why)
-constexpr int kHealthEvery = 100;   // steps between health checks (a pass over particles and contacts)
+constexpr int kHealthEvery = 100;   // steps between full health checks (particles and contacts)
 constexpr double kSpeedFactor = 10; // speed bound: 10 x (drum tip speed + free-fall speed over D)
 constexpr double kOverlapFloor = 0.05;
 constexpr double kOverlapFactor = 2; // overlap bound: 2 x the Hertz overlap of a head-on impact at the
@@ -222,6 +222,8 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     }
 
     const dem::HealthLimits limits = mill_health_limits(w, sc, m);
+    dem::HealthLimits per_step = limits;
+    per_step.max_overlap_ratio = 0; // the contact pass is the expensive one
     const double ckpt_s = spec.output.checkpoint_interval_s,
                  ckpt_wall_s = spec.output.checkpoint_interval_wall_s;
     // checkpoint k falls on the first step at or after k * interval: a function of the step count
@@ -297,10 +299,14 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
         }
         const int stop_sig = StopSignals::received();
         ckpt = ckpt || stop_sig != 0;
-        // a checkpoint is only ever taken of a state that passed the checks
-        if (ckpt || s % kHealthEvery == 0) {
-            const dem::HealthReport r = dem::check_health(w, limits);
-            if (!r.ok()) return fail(r);
+        // Every step: the O(N) checks, so a runaway particle is stopped before
+        // the next drift takes it (and the neighbour grid) kilometres away.
+        // Every kHealthEvery steps and before a checkpoint: the contacts too;
+        // a checkpoint is only ever taken of a state that passed them.
+        const bool full = ckpt || s % kHealthEvery == 0;
+        if (const dem::HealthReport r = dem::check_health(w, full ? limits : per_step); !r.ok())
+            return fail(r);
+        if (full) {
             out.commit_signals();
             last_good_step = s;
         }
