@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -141,20 +142,22 @@ std::string time_step_context(const World& w) {
 
 HealthReport check_health(const World& w, const HealthLimits& lim) {
     const Particles& p = w.particles;
-    for (std::size_t i = 0; i < p.size(); ++i)
+    // One cheap pass (a run calls this every step): a NaN fails every
+    // comparison, so one test per particle catches both non-finite states and
+    // speeds above the bound; the offender is then looked at in detail.
+    const double lim2 =
+        lim.max_speed_m_s > 0 ? lim.max_speed_m_s * lim.max_speed_m_s : std::numeric_limits<double>::max();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const Vec3 sum = p.pos[i] + p.omega[i] + p.force[i];
+        if (norm2(p.vel[i]) <= lim2 && std::isfinite(sum.x + sum.y + sum.z)) continue;
         if (!finite(p.pos[i]) || !finite(p.vel[i]) || !finite(p.omega[i]) || !finite(p.force[i]))
             return make_report(
                 w, HealthProblem::NonFinite, i, 0, 0,
                 fmt::format("particle {} has a non-finite position, velocity or force", p.id[i]));
-    if (lim.max_speed_m_s > 0) {
-        const double lim2 = lim.max_speed_m_s * lim.max_speed_m_s;
-        for (std::size_t i = 0; i < p.size(); ++i)
-            if (norm2(p.vel[i]) > lim2) {
-                const double v = norm(p.vel[i]);
-                return make_report(w, HealthProblem::TooFast, i, v, lim.max_speed_m_s,
-                                   fmt::format("particle {} moves at {:.4g} m/s, above the bound {:.4g} m/s",
-                                               p.id[i], v, lim.max_speed_m_s));
-            }
+        const double v = norm(p.vel[i]);
+        return make_report(w, HealthProblem::TooFast, i, v, lim.max_speed_m_s,
+                           fmt::format("particle {} moves at {:.4g} m/s, above the bound {:.4g} m/s", p.id[i],
+                                       v, lim.max_speed_m_s));
     }
     if (lim.check_container) {
         const Vec3 a = lim.axis_dir / norm(lim.axis_dir);

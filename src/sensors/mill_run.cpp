@@ -223,7 +223,8 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
 
     const dem::HealthLimits limits = mill_health_limits(w, sc, m);
     dem::HealthLimits per_step = limits;
-    per_step.max_overlap_ratio = 0; // the contact pass is the expensive one
+    per_step.max_overlap_ratio = 0;   // every step only the one-comparison pass (speed, non-finite):
+    per_step.check_container = false; // ~0.6 % of a step for 1268 balls; the rest every kHealthEvery
     const double ckpt_s = spec.output.checkpoint_interval_s,
                  ckpt_wall_s = spec.output.checkpoint_interval_wall_s;
     // checkpoint k falls on the first step at or after k * interval: a function of the step count
@@ -299,10 +300,10 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
         }
         const int stop_sig = StopSignals::received();
         ckpt = ckpt || stop_sig != 0;
-        // Every step: the O(N) checks, so a runaway particle is stopped before
-        // the next drift takes it (and the neighbour grid) kilometres away.
-        // Every kHealthEvery steps and before a checkpoint: the contacts too;
-        // a checkpoint is only ever taken of a state that passed them.
+        // Every step: speed and finiteness, so a runaway particle is stopped
+        // before the next drift takes it (and the neighbour grid) far away.
+        // Every kHealthEvery steps and before a checkpoint: container and
+        // contacts too; a checkpoint is only taken of a state that passed them.
         const bool full = ckpt || s % kHealthEvery == 0;
         if (const dem::HealthReport r = dem::check_health(w, full ? limits : per_step); !r.ok())
             return fail(r);
