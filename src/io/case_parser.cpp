@@ -1,8 +1,10 @@
 // TOML case file -> CaseSpec. Order: syntax, schema (unknown keys), values
 // and ranges table by table, then cross-references (material names, groups,
 // interaction pairs). Every error names file, line and key.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -42,8 +44,13 @@ void non_negative(const TomlReader& r, std::string_view key, double v) {
     if (v < 0) r.fail(key, fmt::format("must be >= 0, got {}", v));
 }
 Vec3 unit(const TomlReader& r, std::string_view key, const Vec3& v) {
-    if (!(norm(v) > 0)) r.fail(key, "must be a non-zero direction");
-    return normalized(v);
+    const double n = norm(v);
+    if (!(n > 0)) r.fail(key, "must be a non-zero direction");
+    // A vector already unit to rounding is kept as it is: normalizing
+    // (1, 0, -1)/sqrt(2) again moves it by an ulp, so case.resolved.toml would
+    // not parse back to itself and --resume would refuse the checkpoint.
+    if (std::abs(n - 1) <= 4 * std::numeric_limits<double>::epsilon()) return v;
+    return v / n;
 }
 
 /// One of `names` (the text of the key), with "did you mean" and the valid list.

@@ -260,3 +260,16 @@ TEST(ValidationCase, OverlongStlPathIsAnInputError) {
     const std::string m2 = error_of(mill);
     EXPECT_NE(m2.find("key 'mill.user_stl': STL file not found: "), std::string::npos) << m2.substr(0, 200);
 }
+
+// Found by fuzz_case_parser: directions are normalized on reading, and
+// normalizing (1, 0, -1)/sqrt(2) once more moved it by an ulp, so
+// case.resolved.toml did not parse back to itself and `simulate --resume`
+// refused the run's own checkpoint ("written for another case").
+TEST(ValidationCase, ResolvedCaseIsAFixedPointForTiltedDirections) {
+    std::string text = edit(kGeneric, "normal = [0, 1, 0]", "normal = [1, 0, -1]");
+    text = edit(text, "omega_rad_s = 1", "omega_rad_s = 1\naxis_dir = [0, 1, 1]");
+    text = edit(text, "end_time_s = 0.1", "end_time_s = 0.1\ntorque_axis_dir = [0, 3, 3]");
+    const std::string once = resolved_toml(parse_case(text, "case.toml"));
+    const std::string twice = resolved_toml(parse_case(once, "case.toml"));
+    EXPECT_EQ(once, twice);
+}

@@ -4,6 +4,7 @@
 // is two triangles, each open facet loses its edges to the boundary).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -116,4 +117,22 @@ TEST(ValidationMesh, BadArguments) {
     TriangleMesh bad = closed_box();
     bad.vertices[3].x = std::nan("");
     EXPECT_THROW(mesh_boundary_edges(bad, 1e-9), Error);
+}
+
+// The shipped drum's lifters are separate boxes pushed 1 mm into the shell,
+// not welded to it: their base edges are boundary edges, but they lie behind
+// the liner (radius > R = 100 mm), where no particle is. A caller that makes
+// holes an error must therefore look only at edges the particles can reach
+// (this is why the check is a separate function and not part of read_stl).
+TEST(ValidationMesh, ShippedDrumHasOnlyBoundaryEdgesBehindTheShell) {
+    const TriangleMesh drum =
+        read_stl(std::string(MILLSENSE_SOURCE_DIR) + "/cases/rotating-drum-small.stl", 0, 1e-3);
+    const std::vector<Plane> covers = {{{0, 0, 0}, {0, 0, 1}, 0}, {{0, 0, 0.04}, {0, 0, -1}, 0}};
+    const MeshEdgeReport r = mesh_boundary_edges(drum, 1e-9);
+    const auto off = boundary_edges_off_planes(r.boundary, covers, 1e-9);
+    EXPECT_EQ(off.size(), 8u); // the two open vertical base edges of each of the 4 lifters
+    for (const MeshEdge& e : off) {
+        EXPECT_GT(std::hypot(e.a.x, e.a.y), 0.1);
+        EXPECT_GT(std::hypot(e.b.x, e.b.y), 0.1);
+    }
 }
