@@ -3,27 +3,17 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "io/scene_builder.hpp"
 #include "mill/filling.hpp"
 
 namespace ms::sensors {
 
 namespace {
 
-dem::EngineSettings engine_settings(const io::SimulationSpec& s) {
-    dem::EngineSettings e;
-    e.normal = s.normal_model;
-    e.rolling = s.rolling_model;
-    e.gravity = s.gravity_m_s2;
-    e.dt_s = s.dt_s;
-    e.rayleigh_fraction = s.rayleigh_fraction;
-    e.expected_impact_speed_m_s = s.expected_impact_speed_m_s;
-    e.skin_fraction = s.skin_fraction;
-    e.sort_every_rebuilds = s.sort_every_rebuilds;
-    e.linear_stiffness_scale = s.linear_stiffness_scale_pa;
-    e.tangential_ratio = s.tangential_stiffness_ratio;
-    e.rolling_damping_ratio = s.rolling_damping_ratio;
-    e.uniform_hertz_damping_formula = s.hertz_damping_formula;
-    // the drum axis: torques of wall groups are about z through the origin
+dem::EngineSettings engine_settings(const io::CaseSpec& spec) {
+    dem::EngineSettings e = io::settings_from(spec);
+    // the drum axis: torques of wall groups are about z through the origin,
+    // and the ring's time-averaged force per triangle is always written
     e.torque_axis_point = {0, 0, 0};
     e.torque_axis_dir = {0, 0, 1};
     e.accumulate_triangle_forces = true;
@@ -46,7 +36,7 @@ MillScene describe(const io::CaseSpec& spec) {
     sc.ramp_end_s = sc.motion.ramp_end_s;
     sc.revolution_s = 2 * kPi / sc.op.omega_rad_s;
     sc.layout = make_layout(sc.mesh, m.geometry, m.sensors);
-    sc.settings = engine_settings(spec.simulation);
+    sc.settings = engine_settings(spec);
     return sc;
 }
 
