@@ -225,6 +225,11 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     dem::HealthLimits per_step = limits;
     per_step.max_overlap_ratio = 0;   // every step only the one-comparison pass (speed, non-finite):
     per_step.check_container = false; // ~0.6 % of a step for 1268 balls; the rest every kHealthEvery
+    if (!resume)
+        out.log(fmt::format(
+            "health bounds: speed {:.3g} m/s, contact overlap {:.3g} of the radius, inside the "
+            "drum (r <= {:.4g} m + ball radius, 0 <= z <= {:.4g} m)",
+            limits.max_speed_m_s, limits.max_overlap_ratio, limits.container_radius_m, limits.axial_max_m));
     const double ckpt_s = spec.output.checkpoint_interval_s,
                  ckpt_wall_s = spec.output.checkpoint_interval_wall_s;
     // checkpoint k falls on the first step at or after k * interval: a function of the step count
