@@ -155,8 +155,10 @@ std::size_t truncate_csv_after(const std::string& path, double t_max) {
     while (pos < text.size()) {
         const std::size_t nl = text.find('\n', pos);
         if (nl == std::string::npos) break;
-        const std::string line = text.substr(pos, nl - pos);
+        std::string line = text.substr(pos, nl - pos);
         const std::size_t next = nl + 1;
+        if (!line.empty() && line.back() == '\r')
+            line.pop_back(); // as read_csv: a blank CRLF line is no header
         if (line.empty() || line[0] == '#' || !have_header) {
             have_header = have_header || (!line.empty() && line[0] != '#');
             keep_end = next;

@@ -143,3 +143,16 @@ TEST(ValidationSignals, SimulationCsvReader) {
     EXPECT_EQ(io_error("", (fs::temp_directory_path() / "no/such/dir/x.csv").string()),
               (fs::temp_directory_path() / "no/such/dir/x.csv").string() + ": cannot open");
 }
+
+// Found by fuzz_io_csv: truncate_csv_after (resume) took a blank CRLF line
+// for the header, so it kept rows read_csv does not see as rows.
+TEST(ValidationSignals, TruncateAgreesWithReadCsvOnCrlf) {
+    const std::string p =
+        (fs::temp_directory_path() / ("ms_vtrunc_" + std::to_string(::getpid()) + ".csv")).string();
+    std::ofstream(p, std::ios::binary) << "\r\n# c\r\nt_s,a\r\n0.1,1\r\n0.9,2\r\n";
+    EXPECT_EQ(io::truncate_csv_after(p, 0.5), 1u);
+    const io::CsvTable t = io::read_csv(p);
+    ASSERT_EQ(t.rows.size(), 1u);
+    EXPECT_EQ(t.rows[0][0], 0.1);
+    fs::remove(p);
+}
