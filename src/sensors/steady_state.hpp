@@ -10,7 +10,10 @@ class SteadyStateDetector {
   public:
     /// tolerance: relative difference of consecutive revolution means;
     /// max_transient: revolutions after which the window starts anyway.
-    SteadyStateDetector(double tolerance = 0.03, int min_transient = 1, int max_transient = 6)
+    /// Defaults: at least 2 revolutions of transient after the ramp, then two
+    /// consecutive revolution means within 3 % (with 1 revolution, the
+    /// reduced case started its window while its power still drifted by ~4 %).
+    SteadyStateDetector(double tolerance = 0.03, int min_transient = 2, int max_transient = 6)
         : tol_(tolerance), min_(min_transient), max_(max_transient) {}
     /// Add the mean ring torque of one completed revolution. Returns true when
     /// the next revolution may start the analysis window.
