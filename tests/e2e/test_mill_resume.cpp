@@ -37,6 +37,8 @@ const std::vector<std::string> kShortCase{"--set",     "schedule.settle_s=0.1",
                                           "--set",     "schedule.steady_start_s=0.2",
                                           "--set",     "schedule.revolutions=1",
                                           "--set",     "operating.mass_scale=0.1",
+                                          "--set",     "sensors.sample_rate_hz=2000",
+                                          "--set",     "sensors.all_lifters=false",
                                           "--set",     "output.checkpoint_interval_s=0.5",
                                           "--threads", "2",
                                           "--quiet"};

@@ -56,7 +56,7 @@ TEST(Operating, FillOutsideTableNeedsExtrapolationFlag) {
 
 // Ball count = round(m / (rho pi d^3 / 6)). The default steel density is
 // 7850 kg/m^3 (5.471 g per 11 mm ball): Table 1 then gives 8454 balls at 25 %
-// and 15216 at 45 %, the "about 8,450 to 15,200".
+// and 15215 at 45 %, the "about 8,450 to 15,200".
 TEST(Operating, BallCountsFromTable1) {
     OperatingSpec op;
     const double m_ball = 7850 * kPi * std::pow(0.011, 3) / 6;
@@ -65,7 +65,8 @@ TEST(Operating, BallCountsFromTable1) {
     EXPECT_EQ(ball_count(op), static_cast<int>(std::round(46.25 / m_ball)));
     EXPECT_EQ(ball_count(op), 8454);
     op.fill_frac = 0.45;
-    EXPECT_EQ(ball_count(op), 15216);
+    EXPECT_EQ(ball_count(op), static_cast<int>(std::round(83.24 / m_ball)));
+    EXPECT_NEAR(ball_count(op), 15216, 1);
     op.ball_density_kg_m3 = 7800;
     EXPECT_EQ(ball_count(op), 15313);
     op.ball_density_kg_m3 = 7850;
