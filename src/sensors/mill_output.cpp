@@ -214,6 +214,16 @@ void MillRunFolder::write_particles_vtk(const dem::World& w) {
     io::write_particles_vtp((fs::path(dir_) / "vtk" / "particles_final.vtp").string(), w.particles);
 }
 
+void MillRunFolder::write_particles_frame(const dem::World& w, std::uint64_t index, bool resumed) {
+    if (!pvd_particles_) {
+        pvd_particles_ = std::make_unique<io::PvdSeries>((fs::path(dir_) / "vtk" / "particles.pvd").string());
+        if (resumed) pvd_particles_->load_existing(w.time());
+    }
+    const std::string name = fmt::format("particles_{:06d}.vtp", index);
+    io::write_particles_vtp((fs::path(dir_) / "vtk" / name).string(), w.particles);
+    pvd_particles_->add(w.time(), name);
+}
+
 void MillRunFolder::write_summary(const std::string& json) {
     io::write_file_atomic((fs::path(dir_) / "summary.json").string(), json + "\n");
 }

@@ -8,6 +8,7 @@
 
 #include "dem/world.hpp"
 #include "io/csv_writer.hpp"
+#include "io/vtk_writer.hpp"
 #include "mill/mill_mesh.hpp"
 #include "sensors/virtual_sensors.hpp"
 
@@ -70,12 +71,17 @@ class MillRunFolder {
     /// Time-averaged force per triangle over the window (Fig. 4b "nodal forces").
     void write_mesh_average(const dem::World& w, const mill::MillMesh& mesh);
     void write_particles_vtk(const dem::World& w);
+    /// One frame of the particle series vtk/particles_NNNNNN.vtp, listed in
+    /// vtk/particles.pvd (rewritten atomically; on resume frames after the
+    /// checkpoint time are dropped from the index first).
+    void write_particles_frame(const dem::World& w, std::uint64_t index, bool resumed);
     void write_summary(const std::string& json);
 
   private:
     std::string dir_;
     std::ofstream log_;
     std::unique_ptr<io::CsvAppender> signals_;
+    std::unique_ptr<io::PvdSeries> pvd_particles_;
     std::vector<double> held_; // rows not yet committed, flattened
     std::size_t held_rows_ = 0;
     std::uint64_t signal_rows_ = 0;

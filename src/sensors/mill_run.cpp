@@ -278,6 +278,7 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
         return kExitUnstable;
     };
 
+    const double vtk_every_s = spec.output.vtk_particles ? spec.output.vtk_interval_s : 0.0;
     StopSignals stop;
     while (!loop.done) {
         try {
@@ -295,6 +296,12 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
             out.append_signal(sample);
         }
         if (const std::string msg = loop.after_step(); !msg.empty()) out.log(msg);
+        if (vtk_every_s > 0) {
+            // a frame each time t crosses a multiple of output.vtk_interval_s
+            const auto frame = static_cast<std::uint64_t>(std::floor(w.time() / vtk_every_s));
+            if (frame > static_cast<std::uint64_t>(std::floor((w.time() - w.dt()) / vtk_every_s)))
+                out.write_particles_frame(w, frame, !opt.resume_dir.empty());
+        }
         if (loop.done) break; // the window is complete: no checkpoint of a finished loop
         const std::uint64_t s = w.step_count();
         bool ckpt = ckpt_s > 0 && ckpt_index(s) > ckpt_index(s - 1);
