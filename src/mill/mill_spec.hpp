@@ -13,25 +13,25 @@ struct LifterProfile {
 };
 
 struct MillGeometrySpec {
-    double diameter_m = 0.945;          // D_M, inner diameter of the ring (liner surface)
-    double length_m = 0.060;            // L, inner length between covers
-    int n_lifters = 30;                 // N_lf
+    double diameter_m = 0.945; // D_M, inner diameter of the ring (liner surface)
+    double length_m = 0.060;   // L, inner length between covers
+    int n_lifters = 30;        // N_lf
     LifterProfile lifter;
-    int liner_segments = 8;             // facets per liner span between lifters (0: automatic, <= 1.5 deg)
+    int liner_segments = 8; // facets per liner span between lifters (0: automatic, <= 1.5 deg)
     double first_lifter_back_face_deg = 90.0; // angle of lifter 0's back face at t = 0
-    std::vector<std::string> user_stl;  // optional user geometry, one STL per group (group = file stem)
+    std::vector<std::string> user_stl;        // optional user geometry, one STL per group (group = file stem)
 };
 
 struct OperatingSpec {
-    double speed_frac = 0.75;   // fraction of critical speed (eq. 1)
-    double fill_frac = 0.30;    // J_c, fraction of the internal volume
+    double speed_frac = 0.75;           // fraction of critical speed (eq. 1)
+    double fill_frac = 0.30;            // J_c, fraction of the internal volume
     double internal_volume_m3 = 0.0396; // volume the fill fraction refers to (paper value)
     // Table 1 load mass (kg) vs fill; the ball count follows it
     std::vector<double> table_fill{0.25, 0.275, 0.30, 0.325, 0.35, 0.375, 0.40, 0.425, 0.45};
     std::vector<double> table_mass_kg{46.25, 50.87, 55.49, 60.12, 64.74, 69.37, 73.99, 78.61, 83.24};
     double ball_diameter_m = 0.011;
-    double ball_density_kg_m3 = 7850; // gives the issue's ~8,450-15,200 balls for Table 1
-    double mass_scale = 1.0;    // reduced cases: fraction of the Table 1 mass to load
+    double ball_density_kg_m3 = 7850;      // gives the issue's ~8,450-15,200 balls for Table 1
+    double mass_scale = 1.0;               // reduced cases: fraction of the Table 1 mass to load
     bool allow_fill_extrapolation = false; // fill outside the table: extrapolate linearly instead of an error
 };
 
@@ -42,11 +42,11 @@ struct SensorSpec {
 };
 
 struct ScheduleSpec {
-    double settle_s = 0.5;      // settling under gravity before the drive starts
-    double ramp_s = 0.5;        // linear ramp to full speed
-    double steady_start_s = 0;  // 0: detect; else start of the analysis window (time after ramp end)
-    int revolutions = 5;        // whole revolutions in the analysis window
-    int seed = 12345;           // filling RNG
+    double settle_s = 0.5;     // settling under gravity before the drive starts
+    double ramp_s = 0.5;       // linear ramp to full speed
+    double steady_start_s = 0; // 0: detect; else start of the analysis window (time after ramp end)
+    int revolutions = 5;       // whole revolutions in the analysis window
+    int seed = 12345;          // filling RNG
 };
 
 /// Critical speed, eq. 1: N_c = 42.3 / sqrt(D_M) rpm, in rad/s.
