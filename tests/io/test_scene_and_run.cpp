@@ -1,5 +1,6 @@
 // Scene builder (blocks without overlaps, initial-state checks), the run
 // folder's no-overwrite rule, and a short generic run with checkpoint/resume.
+#include "io_test_util.hpp"
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -26,12 +27,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("ms_io_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+using ms::io::test::temp_dir;
 
 void expect_no_overlap(const std::vector<Sphere>& s) {
     for (std::size_t i = 0; i < s.size(); ++i)

@@ -1,5 +1,6 @@
 // Writers: VTK XML PolyData parsed back (header, counts, appended block sizes,
 // values), PVD index, CSV appender robustness (partial lines, kill -9), atomic files.
+#include "io_test_util.hpp"
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -22,12 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("ms_io_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+using ms::io::test::temp_dir;
 
 /// Minimal reader of what VtpBuilder writes: enough of the VTK XML format to
 /// check that every declared array has exactly its bytes in the appended block.
