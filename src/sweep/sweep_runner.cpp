@@ -64,9 +64,10 @@ int run_sweep(const SweepOptions& opt) {
     std::vector<SweepCase> todo;
     for (const auto& c : mine)
         if (!case_done(opt.out_dir, c.name)) todo.push_back(c);
+    todo = run_order(spec, std::move(todo));
 
     if (opt.dry_run) {
-        for (const auto& c : mine)
+        for (const auto& c : run_order(spec, mine))
             fmt::print("{}{:>3}  {:<12} speed {:<6} fill {:<6} {}\n", mpi.prefix(), c.index, c.name,
                        c.speed_frac, c.fill_frac,
                        case_done(opt.out_dir, c.name)                 ? "done"

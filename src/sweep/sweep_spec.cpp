@@ -85,7 +85,8 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& path) {
     const auto* table = root["sweep"].as_table();
     if (!table) throw input_error(path, 0, "sweep", "missing [sweep] table");
     const io::TomlReader r(*table, path, "sweep");
-    const std::vector<std::string> known{"base_case", "speed_frac", "fill_frac", "set", "analyze_args"};
+    const std::vector<std::string> known{"base_case", "speed_frac",   "fill_frac",
+                                         "set",       "analyze_args", "order"};
     for (const auto& [k, v] : *table)
         if (std::find(known.begin(), known.end(), k.str()) == known.end()) {
             const std::string near = io::closest_match(k.str(), known);
@@ -117,6 +118,9 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& path) {
             r.fail("set", fmt::format("'{}': the grid sets {}; use speed_frac / fill_frac", kv, key));
     }
     s.analyze_args = r.strings("analyze_args", {});
+    s.order = r.string("order", "grid");
+    if (s.order != "grid" && s.order != "coarse_first")
+        r.fail("order", fmt::format("'{}': expected \"grid\" or \"coarse_first\"", s.order));
     std::set<std::string> names;
     for (const auto& c : sweep_cases(s))
         if (!names.insert(c.name).second)
@@ -135,6 +139,44 @@ std::vector<SweepCase> sweep_cases(const SweepSpec& s) {
         for (double j : s.fills_frac)
             out.push_back({static_cast<int>(out.size()), case_name(v, j), v, j});
     return out;
+}
+
+std::vector<int> bisection_levels(int n) {
+    std::vector<int> level(static_cast<std::size_t>(std::max(n, 0)), 0);
+    // breadth-first bisection of [0, n-1]: each interval's midpoint gets the
+    // interval's depth + 1
+    struct Span {
+        int a, b, depth;
+    };
+    std::vector<Span> spans{{0, n - 1, 0}}, next;
+    while (!spans.empty()) {
+        next.clear();
+        for (const Span& sp : spans) {
+            if (sp.b - sp.a < 2) continue;
+            const int mid = (sp.a + sp.b) / 2;
+            level[static_cast<std::size_t>(mid)] = sp.depth + 1;
+            next.push_back({sp.a, mid, sp.depth + 1});
+            next.push_back({mid, sp.b, sp.depth + 1});
+        }
+        spans.swap(next);
+    }
+    return level;
+}
+
+std::vector<SweepCase> run_order(const SweepSpec& s, std::vector<SweepCase> cases) {
+    if (s.order != "coarse_first") return cases;
+    const int n_fills = static_cast<int>(s.fills_frac.size());
+    const std::vector<int> ls = bisection_levels(static_cast<int>(s.speeds_frac.size())),
+                           lf = bisection_levels(n_fills);
+    const auto priority = [&](const SweepCase& c) {
+        return std::max(ls[static_cast<std::size_t>(c.index / n_fills)],
+                        lf[static_cast<std::size_t>(c.index % n_fills)]);
+    };
+    std::stable_sort(cases.begin(), cases.end(), [&](const SweepCase& x, const SweepCase& y) {
+        const int px = priority(x), py = priority(y);
+        return px != py ? px < py : x.index < y.index;
+    });
+    return cases;
 }
 
 Shard parse_shard(const std::string& text) {

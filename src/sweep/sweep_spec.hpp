@@ -23,6 +23,11 @@ struct SweepSpec {
     std::vector<double> fills_frac;        // fractions of the internal volume
     std::vector<std::string> sets;         // "KEY=VALUE" passed as --set to every simulate
     std::vector<std::string> analyze_args; // extra arguments of every `analyze`
+    /// Order in which the cases run (not their index, names or shards):
+    /// "grid" (speed-major) or "coarse_first" (corners, then the centre lines,
+    /// then ever finer bisections of each axis), so that a sweep spanning
+    /// several sittings covers the whole grid coarsely before it refines it.
+    std::string order = "grid";
 };
 
 /// Table 1 of the paper: 55..95 % of critical speed in steps of 5 %, and
@@ -42,6 +47,16 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& path);
 /// "c<speed %>-j<fill %>", trailing zeros dropped: c75-j30, c72.5-j27.5.
 std::string case_name(double speed_frac, double fill_frac);
 std::vector<SweepCase> sweep_cases(const SweepSpec& s);
+
+/// Bisection level of each of n axis positions: the ends are level 0, the
+/// middle level 1, the quarter points level 2, ... (n = 9: 0 3 2 3 1 3 2 3 0).
+std::vector<int> bisection_levels(int n);
+
+/// `cases` (a subset of sweep_cases(s)) in the order they should run, as
+/// set by s.order. "coarse_first" sorts by the larger of the two axis levels,
+/// then by index, so every prefix of the list is the most even coverage of
+/// the grid available at its length.
+std::vector<SweepCase> run_order(const SweepSpec& s, std::vector<SweepCase> cases);
 
 /// --shard i/n: this process runs the cases with index % n == i.
 struct Shard {

@@ -104,6 +104,38 @@ TEST(SweepSpec, PresetsParse) {
     EXPECT_EQ(fs::path(quick.base_case).filename(), "quick.toml");
 }
 
+TEST(SweepSpec, CoarseFirstOrderRefinesTheGrid) {
+    EXPECT_EQ(bisection_levels(9), (std::vector<int>{0, 3, 2, 3, 1, 3, 2, 3, 0}));
+    EXPECT_EQ(bisection_levels(2), (std::vector<int>{0, 0}));
+    EXPECT_EQ(bisection_levels(1), (std::vector<int>{0}));
+    EXPECT_EQ(parse("").order, "grid");
+    EXPECT_NE(error_of("order = \"random\"\n").find("sweep.order"), std::string::npos);
+
+    const SweepSpec s = parse("order = \"coarse_first\"\n"); // Table 1: 9 x 9
+    const std::vector<SweepCase> all = sweep_cases(s), ordered = run_order(s, all);
+    ASSERT_EQ(ordered.size(), 81u);
+    std::set<int> seen;
+    for (const auto& c : ordered)
+        seen.insert(c.index);
+    EXPECT_EQ(seen.size(), 81u); // a permutation
+    // the first 4 are the corners, the first 9 the 3 x 3 grid of 55/75/95 % x 25/35/45 %,
+    // the first 25 the 5 x 5 grid (every other Table 1 value)
+    const auto on = [](double v, std::initializer_list<double> vals) {
+        for (double x : vals)
+            if (std::abs(v - x) < 1e-9) return true;
+        return false;
+    };
+    for (std::size_t k = 0; k < 25; ++k) {
+        const SweepCase& c = ordered[k];
+        if (k < 4) EXPECT_TRUE(on(c.speed_frac, {0.55, 0.95}) && on(c.fill_frac, {0.25, 0.45})) << c.name;
+        if (k < 9) EXPECT_TRUE(on(c.speed_frac, {0.55, 0.75, 0.95}) && on(c.fill_frac, {0.25, 0.35, 0.45}));
+        EXPECT_TRUE(on(c.speed_frac, {0.55, 0.65, 0.75, 0.85, 0.95}) &&
+                    on(c.fill_frac, {0.25, 0.30, 0.35, 0.40, 0.45}))
+            << c.name;
+    }
+    EXPECT_EQ(run_order(parse(""), all)[10].index, 10); // "grid" keeps the index order
+}
+
 TEST(SweepSpec, ShardsCoverEveryCaseOnce) {
     EXPECT_EQ(parse_shard("2/5").index, 2);
     EXPECT_EQ(parse_shard("2/5").count, 5);
