@@ -50,6 +50,47 @@ SensorSeries local_series(const CsvTable& sig, const SensorInfo& s, const std::v
     return out;
 }
 
+// P_Forces of each pooled pulse on its own: eq. 32 with that pulse in place
+// of the average. Over whole revolutions the time-delay sum of eq. 31 has the
+// mean N_lft x (grid mean of the profile), so no time series is needed.
+void per_pulse_power(RunAnalysis& res, double alpha, int n_lifters) {
+    const PulseAverage& ff = res.faces[face_index(Face::FF)].normal;
+    for (std::size_t k = 0; k < ff.labels.size(); ++k) {
+        double torque = 0;
+        bool complete = true;
+        for (Face f : kFaces) {
+            const FaceResult& fr = res.faces[face_index(f)];
+            const auto find = [&](const PulseAverage& pa) -> const std::vector<double>* {
+                const auto it = std::find(pa.labels.begin(), pa.labels.end(), ff.labels[k]);
+                return it == pa.labels.end() ? nullptr
+                                             : &pa.pulses[static_cast<std::size_t>(it - pa.labels.begin())];
+            };
+            const auto *fn = find(fr.normal), *fp = find(fr.parallel);
+            if (!fn || !fp) {
+                complete = false; // rejected on another face
+                break;
+            }
+            double sum = 0;
+            for (std::size_t j = 0; j < res.grid.n; ++j)
+                sum += paper_face_torque_nm(f, {(*fn)[j], (*fp)[j]}, alpha, res.arms);
+            torque += sum / static_cast<double>(res.grid.n);
+        }
+        if (!complete) continue;
+        res.pulse_power_labels.push_back(ff.labels[k]);
+        res.pulse_power_w.push_back(torque * n_lifters * res.omega_rad_s);
+    }
+    const std::size_t n = res.pulse_power_w.size();
+    res.p_forces_pulse_sd_w = res.p_forces_stderr_w = kNaN;
+    if (n < 2) return;
+    double mean = 0, ss = 0;
+    for (double p : res.pulse_power_w)
+        mean += p / static_cast<double>(n);
+    for (double p : res.pulse_power_w)
+        ss += (p - mean) * (p - mean);
+    res.p_forces_pulse_sd_w = std::sqrt(ss / static_cast<double>(n - 1));
+    res.p_forces_stderr_w = res.p_forces_pulse_sd_w / std::sqrt(static_cast<double>(n));
+}
+
 } // namespace
 
 void check_time_axis(const CsvTable& tab, const std::vector<double>& t, std::vector<std::string>& warnings) {
@@ -136,18 +177,31 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
                         "carry a partial-revolution bias",
                         res.revolutions));
 
+    // The sensors analysed: all, or the --sensors subset.
+    std::vector<SensorInfo> sensors;
+    for (const auto& s : in.sensors)
+        if (opt.sensors.empty() ||
+            std::find(opt.sensors.begin(), opt.sensors.end(), s.name) != opt.sensors.end())
+            sensors.push_back(s);
+    for (const auto& name : opt.sensors)
+        if (std::none_of(in.sensors.begin(), in.sensors.end(),
+                         [&](const SensorInfo& s) { return s.name == name; })) {
+            std::string have;
+            for (const auto& s : in.sensors)
+                have += (have.empty() ? "" : ", ") + s.name;
+            throw Error(fmt::format("--sensors: {} has no sensor '{}' (it has {})", in.source, name, have));
+        }
     // Local forces of every sensor (eqs. 12-23).
     std::vector<SensorSeries> series;
-    for (const auto& s : in.sensors) {
+    for (const auto& s : sensors) {
         series.push_back(local_series(sig, s, mill, res.angles, alpha));
         res.sensor_names.push_back(s.name);
     }
     // Pulse separation: the front face passes theta_ref (eq. 14 angle).
     const double theta_ref = opt.theta_ref_deg / kDeg;
-    std::vector<std::vector<std::pair<double, int>>> starts(
-        in.sensors.size()); // FF start angle, pulse number
-    for (std::size_t k = 0; k < in.sensors.size(); ++k) {
-        const double off_ff = in.sensors[k].theta0_rad + res.angles.epsilon_rad;
+    std::vector<std::vector<std::pair<double, int>>> starts(sensors.size()); // FF start angle, pulse number
+    for (std::size_t k = 0; k < sensors.size(); ++k) {
+        const double off_ff = sensors[k].theta0_rad + res.angles.epsilon_rad;
         const double f0 = a_start + off_ff, f1 = a_end + off_ff;
         auto m = static_cast<long>(std::ceil((f0 - theta_ref) / kTwoPi - 1e-12));
         int number = 0;
@@ -159,8 +213,8 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
         res.pulses_per_sensor.push_back(static_cast<int>(starts[k].size()));
         if (starts[k].empty())
             res.warnings.push_back(
-                fmt::format("sensor {}: no complete pulse in the window after discarding {}",
-                            in.sensors[k].name, opt.discard));
+                fmt::format("sensor {}: no complete pulse in the window after discarding {}", sensors[k].name,
+                            opt.discard));
     }
     // Average pulses, pooled over sensors (§4.2).
     const std::span<const double> mill_span(mill);
@@ -169,12 +223,12 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
         const int fi = face_index(f);
         auto pool = [&](auto member) {
             std::vector<PulseSource> src;
-            for (std::size_t k = 0; k < in.sensors.size(); ++k) {
-                const double off = in.sensors[k].theta0_rad + res.angles.offset_rad(f);
+            for (std::size_t k = 0; k < sensors.size(); ++k) {
+                const double off = sensors[k].theta0_rad + res.angles.offset_rad(f);
                 const double shift = res.angles.offset_rad(f) - res.angles.epsilon_rad;
                 for (auto [s0, num] : starts[k])
                     src.push_back({Channel{mill_span, std::span<const double>((series[k].*member)[fi]), off},
-                                   s0 + shift, fmt::format("{}_p{}", in.sensors[k].name, num)});
+                                   s0 + shift, fmt::format("{}_p{}", sensors[k].name, num)});
             }
             return average_pulses(src, res.grid, max_gap);
         };
@@ -205,10 +259,10 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
     for (auto i : idx)
         res.t_s.push_back(t[i]), res.mill_angle_rad.push_back(mill[i]);
     std::vector<int> lifters;
-    for (const auto& s : in.sensors)
+    for (const auto& s : sensors)
         lifters.push_back(s.lifter);
     std::sort(lifters.begin(), lifters.end());
-    res.all_lifters = static_cast<int>(in.sensors.size()) == in.geometry.n_lifters &&
+    res.all_lifters = static_cast<int>(sensors.size()) == in.geometry.n_lifters &&
                       std::adjacent_find(lifters.begin(), lifters.end()) == lifters.end() &&
                       lifters.front() >= 0;
     const int nl = in.geometry.n_lifters;
@@ -217,7 +271,7 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
         FaceResult& fr = res.faces[face_index(f)];
         std::vector<double> ref(idx.size());
         for (std::size_t k = 0; k < idx.size(); ++k)
-            ref[k] = res.mill_angle_rad[k] + in.sensors[0].theta0_rad + res.angles.offset_rad(f);
+            ref[k] = res.mill_angle_rad[k] + sensors[0].theta0_rad + res.angles.offset_rad(f);
         fr.torque_nm = delayed_sum_series(fr.torque_profile_nm, res.grid, nl, ref);
         fr.exact_torque_nm = delayed_sum_series(fr.exact_torque.mean, res.grid, nl, ref);
         fr.mean_torque_nm = time_weighted_mean(res.t_s, fr.torque_nm);
@@ -245,6 +299,14 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
         }
     }
     res.p_forces_w = sum_t * res.omega_rad_s; // eq. 32
+    per_pulse_power(res, alpha, nl);
+    if (res.n_pulses < 10 && std::isfinite(res.p_forces_stderr_w))
+        res.warnings.push_back(fmt::format(
+            "only {} pulses pooled: P_Forces = {:.4g} W has a standard error of about {:.2g} W ({:.1f} %) "
+            "from the pulse-to-pulse scatter; record more revolutions or more lifters "
+            "(sensors.all_lifters) for a tighter average",
+            res.n_pulses, res.p_forces_w, res.p_forces_stderr_w,
+            100 * res.p_forces_stderr_w / std::abs(res.p_forces_w)));
     res.p_forces_exact_w = sum_exact * res.omega_rad_s;
     res.p_forces_paper_w = sum_paper * res.omega_rad_s;
     res.p_forces_centroid_w = sum_centroid * res.omega_rad_s;

@@ -21,6 +21,10 @@ struct AnalyzeOptions {
     int discard = 1;              // leading pulses dropped per sensor
     LeverArmChoice lever_arms = LeverArmChoice::Centroid; // eq. 27 corrected (docs/analysis.md)
     bool write_pulses = true;                             // pulses_<face>.csv
+    /// Only these sensors (names as in signals.csv, e.g. "vs1"); empty: all.
+    /// Lets one all-lifter run show how P_Forces converges with the number
+    /// of sensors (docs/analysis.md, "How many pulses").
+    std::vector<std::string> sensors;
 };
 
 struct FaceResult {
@@ -52,6 +56,12 @@ struct RunAnalysis {
     double p_dem_ring_w = 0, p_ring_from_signals_w = 0;
     double diff_forces_dem_pct = 0, diff_forces_exact_dem_pct = 0;
     double p_direct_w = 0, p_direct_exact_w = 0;
+    // P_Forces from each pooled pulse alone (eq. 32 with that pulse as the
+    // average), labels as in pulses_<face>.csv; their scatter gives the
+    // standard error of P_Forces, treating pulses as independent samples.
+    std::vector<std::string> pulse_power_labels;
+    std::vector<double> pulse_power_w;
+    double p_forces_pulse_sd_w = 0, p_forces_stderr_w = 0;
     LoadShape load_shape;
     std::vector<std::string> warnings;
 
@@ -63,9 +73,11 @@ inline RunAnalysis analyze_run_dir(const std::filesystem::path& run_dir, const A
     return analyze_run(load_run(run_dir), opt);
 }
 
-/// Writes RUN_DIR/analysis/{average_forces,random_rms,average_exact_torque,
-/// torques,pulses_<face>}.csv and analysis.json, each atomically.
-void write_run_analysis(const std::filesystem::path& run_dir, const RunAnalysis& res);
+/// Writes RUN_DIR/analysis/ (or out_dir) {average_forces,random_rms,
+/// average_torques,torques,pulse_powers,pulses_<face>}.csv and
+/// analysis.json, each atomically.
+void write_run_analysis(const std::filesystem::path& run_dir, const RunAnalysis& res,
+                        const std::filesystem::path& out_dir = {});
 
 /// Checks shared by every signal file: time finite and strictly increasing,
 /// sampling regularity (warnings), angle non-decreasing. Throws ms::Error.

@@ -44,6 +44,9 @@ json RunAnalysis::to_json() const {
     j["p_forces_exact_w"] = num(p_forces_exact_w);
     j["diff_forces_exact_dem_pct"] = num(diff_forces_exact_dem_pct);
     j["p_ring_from_signals_w"] = num(p_ring_from_signals_w);
+    j["p_forces_pulse_sd_w"] = num(p_forces_pulse_sd_w);
+    j["p_forces_stderr_w"] = num(p_forces_stderr_w);
+    j["sensors_analysed"] = sensor_names;
     double total = 0, total_exact = 0;
     for (Face f : kFaces) {
         const FaceResult& fr = faces[face_index(f)];
@@ -103,8 +106,9 @@ json RunAnalysis::to_json() const {
     return j;
 }
 
-void write_run_analysis(const std::filesystem::path& run_dir, const RunAnalysis& r) {
-    const auto out = run_dir / "analysis";
+void write_run_analysis(const std::filesystem::path& run_dir, const RunAnalysis& r,
+                        const std::filesystem::path& out_dir) {
+    const auto out = out_dir.empty() ? run_dir / "analysis" : out_dir;
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
     if (ec) throw Error(fmt::format("{}: cannot create folder: {}", out.string(), ec.message()));
@@ -164,6 +168,12 @@ void write_run_analysis(const std::filesystem::path& run_dir, const RunAnalysis&
                 head.push_back("FP_" + fr.parallel.labels[p]), cols.push_back(&fr.parallel.pulses[p]);
             write_text_atomic(out / (std::string("pulses_") + face_name(f) + ".csv"), format_csv(head, cols));
         }
+    }
+    {
+        std::string csv = "# P_Forces (eq. 32) of each pooled pulse on its own, W\npulse,p_forces_w\n";
+        for (std::size_t k = 0; k < r.pulse_power_w.size(); ++k)
+            csv += fmt::format("{},{:.17g}\n", r.pulse_power_labels[k], r.pulse_power_w[k]);
+        write_text_atomic(out / "pulse_powers.csv", csv);
     }
     write_text_atomic(out / "analysis.json", r.to_json().dump(2) + "\n");
 }

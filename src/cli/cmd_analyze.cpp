@@ -45,14 +45,20 @@ ms::cli::RegisterCommand reg_analyze("analyze", [](CLI::App& app) {
         ->check(CLI::IsMember({"paper", "centroid"}))
         ->capture_default_str();
     sub->add_flag("--no-pulses", *no_pulses, "do not write pulses_<face>.csv");
-    return std::function<int()>([run_dir, opt, arms, no_pulses] {
+    sub->add_option("--sensors", opt->sensors, "analyse only these sensors, e.g. --sensors vs1,vs11,vs21")
+        ->delimiter(',');
+    auto out = std::make_shared<std::string>();
+    sub->add_option("--out", *out, "output folder (default RUN_DIR/analysis)");
+    return std::function<int()>([run_dir, opt, arms, no_pulses, out] {
         opt->lever_arms = *arms == "paper" ? LeverArmChoice::Paper : LeverArmChoice::Centroid;
         opt->write_pulses = !*no_pulses;
         const RunAnalysis r = analyze_run_dir(*run_dir, *opt);
-        write_run_analysis(*run_dir, r);
+        const std::filesystem::path out_dir =
+            out->empty() ? std::filesystem::path(*run_dir) / "analysis" : std::filesystem::path(*out);
+        write_run_analysis(*run_dir, r, out_dir);
         print_warnings(r.warnings);
-        fmt::print("pulses: {} (theta_ref {} deg, bin {} deg, {} discarded per sensor)\n", r.n_pulses,
-                   opt->theta_ref_deg, opt->bin_deg, opt->discard);
+        fmt::print("pulses: {} from {} sensors (theta_ref {} deg, bin {} deg, {} discarded per sensor)\n",
+                   r.n_pulses, r.sensor_names.size(), opt->theta_ref_deg, opt->bin_deg, opt->discard);
         fmt::print("torques (N m): T_FF {:.4g}  T_AL {:.4g}  T_BF {:.4g}  T_TF {:.4g}\n",
                    r.faces[face_index(Face::FF)].mean_torque_nm, r.faces[face_index(Face::AL)].mean_torque_nm,
                    r.faces[face_index(Face::BF)].mean_torque_nm,
@@ -61,10 +67,13 @@ ms::cli::RegisterCommand reg_analyze("analyze", [](CLI::App& app) {
             "P_Forces {:.5g} W (exact sheet torques {:.5g} W), P_DEM,Ring {:.5g} W, diff {} (exact {})\n",
             r.p_forces_w, r.p_forces_exact_w, r.p_dem_ring_w, pct(r.diff_forces_dem_pct),
             pct(r.diff_forces_exact_dem_pct));
+        if (std::isfinite(r.p_forces_stderr_w))
+            fmt::print("pulse-to-pulse scatter: P_Forces standard error {:.3g} W ({} pulses, sd {:.3g} W)\n",
+                       r.p_forces_stderr_w, r.pulse_power_w.size(), r.p_forces_pulse_sd_w);
         if (r.load_shape.computed)
             fmt::print("toe {:.1f} deg, shoulder {:.1f} deg, impact {:.1f} deg\n", r.load_shape.toe_deg,
                        r.load_shape.shoulder_deg, r.load_shape.impact_deg);
-        fmt::print("wrote {}\n", (std::filesystem::path(*run_dir) / "analysis").string());
+        fmt::print("wrote {}\n", out_dir.string());
         return 0;
     });
 });

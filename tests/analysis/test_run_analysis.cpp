@@ -101,6 +101,44 @@ TEST(RunAnalysis, TimeDelaySumEqualsDirectSumOverLifters) {
     EXPECT_NEAR(r.p_forces_w, r.p_direct_w, 2e-3 * std::abs(r.p_direct_w));
 }
 
+// Each pulse's own P_Forces: with identical revolutions they all equal the
+// pooled P_Forces (their mean is eq. 32 over whole revolutions), so the
+// standard error only reflects the injected noise, far below 0.1 %.
+TEST(RunAnalysis, PerPulsePowerAndSensorSubset) {
+    FixtureSpec spec;
+    spec.noise_n = 0.3;
+    spec.revolutions_total = 8;
+    const RunInput in = make_run(spec, default_profiles());
+    const RunAnalysis r = analyze_run(in, AnalyzeOptions{});
+    ASSERT_EQ(r.pulse_power_w.size(), static_cast<std::size_t>(r.n_pulses));
+    double mean = 0;
+    for (double p : r.pulse_power_w)
+        mean += p / static_cast<double>(r.pulse_power_w.size());
+    EXPECT_NEAR(mean, r.p_forces_w, 1e-3 * std::abs(r.p_forces_w));
+    EXPECT_LT(r.p_forces_stderr_w, 1e-3 * std::abs(r.p_forces_w));
+    EXPECT_EQ(r.pulse_power_labels.front(), r.faces[face_index(Face::FF)].normal.labels.front());
+
+    AnalyzeOptions one;
+    one.sensors = {"vs2"};
+    const RunAnalysis r2 = analyze_run(in, one);
+    EXPECT_EQ(r2.sensor_names, std::vector<std::string>{"vs2"});
+    EXPECT_EQ(r2.n_pulses, 5);
+    EXPECT_NEAR(r2.p_forces_w, r.p_forces_w, 2e-3 * std::abs(r.p_forces_w));
+    bool warned = false; // 5 pulses: the small-sample warning names the standard error
+    for (const auto& w : r2.warnings)
+        warned = warned || w.find("standard error") != std::string::npos;
+    EXPECT_TRUE(warned);
+
+    AnalyzeOptions bad;
+    bad.sensors = {"vs9"};
+    try {
+        analyze_run(in, bad);
+        FAIL() << "unknown sensor accepted";
+    } catch (const ms::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("'vs9'"), std::string::npos) << e.what();
+    }
+}
+
 TEST(RunAnalysis, NoSteadyStateIsAnError) {
     FixtureSpec spec;
     RunInput in = make_run(spec, default_profiles());
