@@ -84,7 +84,8 @@ const RegisterCommand kRegister{
                       "Resolve the case and build the scene; run and write nothing");
         sub->add_flag("--json", args->json,
                       "With --dry-run: print the resolved condition as one JSON object");
-        sub->add_flag("--quiet", args->quiet, "No progress line (log lines still go to stderr)");
+        sub->add_flag("--quiet", args->quiet,
+                      "No live progress line: a progress line a minute goes to log.txt (and stderr) instead");
         sub->add_option("--resume", args->resume_dir,
                         "Continue the run in this folder from its last checkpoint");
         return [args] { return run_simulate(*args); };

@@ -234,10 +234,11 @@ Progress::Progress(bool quiet) : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0
 
 void Progress::update(double t, double t_end, std::uint64_t steps, std::size_t particles,
                       MillRunFolder& out) {
-    if (quiet_) return;
+    // quiet (sweep children): no live line, but a log line a minute, so
+    // `tail DIR/cases/NAME/log.txt` shows how far a case is
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
-    if (since < (tty_ ? 0.5 : 10.0)) return;
+    if (since < (quiet_ ? 60.0 : tty_ ? 0.5 : 10.0)) return;
     last_ = now;
     const double el = std::chrono::duration<double>(now - start_).count();
     const double frac = std::clamp(t / t_end, 1e-9, 1.0);
@@ -246,7 +247,7 @@ void Progress::update(double t, double t_end, std::uint64_t steps, std::size_t p
     const std::string line =
         fmt::format("t = {:.3f}/{:.3f} s  {:3.0f} %  ETA {}m{:02d}s  {:.2f} M particle-steps/s", t, t_end,
                     100 * frac, static_cast<int>(eta) / 60, static_cast<int>(eta) % 60, rate / 1e6);
-    if (tty_)
+    if (tty_ && !quiet_)
         fmt::print(stderr, "\r{}   ", line);
     else
         out.log(line);
