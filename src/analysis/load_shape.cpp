@@ -112,11 +112,22 @@ LoadShape load_shape_from_front_view(const CsvTable& fv, double radius_m, double
     const std::size_t toe_bin = dir > 0 ? best_start : (best_start + best_len - 1) % nb;
     const std::size_t shoulder_bin = dir > 0 ? (best_start + best_len - 1) % nb : best_start;
     const double bw = ls.bin_deg;
-    ls.toe_deg = dir > 0 ? static_cast<double>(toe_bin) * bw : static_cast<double>(toe_bin + 1) * bw;
-    ls.shoulder_deg =
-        dir > 0 ? static_cast<double>(shoulder_bin + 1) * bw : static_cast<double>(shoulder_bin) * bw;
-    ls.toe_deg = std::fmod(ls.toe_deg, 360.0);
-    ls.shoulder_deg = std::fmod(ls.shoulder_deg, 360.0);
+    // The edge between a carried bin and its free neighbour (step -1 or +1
+    // bins away): where the occupancy crosses the threshold, linearly
+    // between the two bin centres, when the neighbour is free for lack of
+    // occupancy; else the bin boundary. Without this the angles move in
+    // whole bins (2 deg) and look insensitive to the operating condition.
+    const auto edge_deg = [&](std::size_t carried_b, int step) {
+        const std::size_t free_b = (step > 0 ? carried_b + 1 : carried_b + nb - 1) % nb;
+        const double oc = max_occ[carried_b], of = max_occ[free_b];
+        double w = 0.5; // fraction of the way from the carried centre to the free centre
+        if (of < ls.dense_threshold && oc > of)
+            w = std::clamp((oc - ls.dense_threshold) / (oc - of), 0.0, 1.0);
+        const double a = (static_cast<double>(carried_b) + 0.5 + w * step) * bw;
+        return std::fmod(a + 360.0, 360.0);
+    };
+    ls.toe_deg = edge_deg(toe_bin, dir > 0 ? -1 : +1);
+    ls.shoulder_deg = edge_deg(shoulder_bin, dir > 0 ? +1 : -1);
     // Impact: first bin of the free shell, walking on from the shoulder in the
     // rotation direction, where the inward particle flux is significant.
     double peak = 0;

@@ -17,7 +17,9 @@ bool in_arc(double deg, double from, double to) { // CCW arc from -> to
 
 // Bed co-rotating on the arc [toe, shoulder] (CCW), a dilute cataract stream
 // hitting the free shell from `impact` to 200 deg, nothing elsewhere.
-CsvTable front_view(double toe, double shoulder, double impact, bool stream, double bed_occ = 0.55) {
+// taper_deg > 0: the bed thins out linearly over the last taper_deg before the shoulder.
+CsvTable front_view(double toe, double shoulder, double impact, bool stream, double bed_occ = 0.55,
+                    double taper_deg = 0) {
     CsvTable t;
     t.source = "front_view.csv";
     t.columns = {"x_m", "y_m", "occupancy", "vx_m_s", "vy_m_s"};
@@ -32,6 +34,7 @@ CsvTable front_view(double toe, double shoulder, double impact, bool stream, dou
             double occ = 0, vx = 0, vy = 0;
             if (r > 0.2 && in_arc(deg, toe, shoulder)) {
                 occ = bed_occ, vx = -kOmega * y, vy = kOmega * x; // rigid rotation with the drum
+                if (taper_deg > 0) occ *= std::min(1.0, std::fmod(shoulder - deg + 720.0, 360.0) / taper_deg);
             } else if (stream && r > 0.3 && in_arc(deg, impact, 200)) {
                 occ = 0.05, vx = -2.0, vy = -2.0; // falling down-left: outward on the left shell
             }
@@ -52,6 +55,27 @@ TEST(LoadShape, FindsToeShoulderAndImpact) {
     EXPECT_NEAR(ls.shoulder_deg, 40, 3);
     EXPECT_NEAR(ls.impact_deg, 150, 3);
     EXPECT_FALSE(ls.impact_is_toe);
+}
+
+// A bed thinning over 8 deg: the threshold (half the dense occupancy) is
+// crossed 4 deg before the construction shoulder. The edge is interpolated
+// between bin centres, so a 0.25 deg shift of the load moves the shoulder by
+// about as much instead of in whole 2 deg bins.
+TEST(LoadShape, AnglesMoveContinuouslyWithTheLoad) {
+    double prev = -1;
+    int distinct = 0;
+    for (double sh = 40.0; sh <= 42.01; sh += 0.25) {
+        const LoadShape ls =
+            load_shape_from_front_view(front_view(220, sh, 150, true, 0.55, 8.0), kR, kH, kOmega);
+        ASSERT_TRUE(ls.computed);
+        EXPECT_NEAR(ls.shoulder_deg, sh - 4.0, 1.0) << sh;
+        if (prev >= 0) {
+            EXPECT_GE(ls.shoulder_deg, prev - 0.3) << sh; // monotone up to the cell noise
+            distinct += std::abs(ls.shoulder_deg - prev) > 1e-6;
+        }
+        prev = ls.shoulder_deg;
+    }
+    EXPECT_GE(distinct, 6); // of 8 steps: not stuck on bin edges
 }
 
 TEST(LoadShape, NoCataractMeansImpactAtToe) {
