@@ -197,8 +197,12 @@ class CasePool {
                 for (const auto& r : running_)
                     r.proc.signal(SIGTERM);
             }
-            while (!stop_ && static_cast<int>(running_.size()) < jobs_ && next < todo.size())
+            while (!stop_ && !base_changed_ && static_cast<int>(running_.size()) < jobs_ &&
+                   next < todo.size()) {
+                if (base_case_edited()) break;
                 start(todo[next++]);
+            }
+            if (base_changed_ && running_.empty()) break;
             bool changed = false;
             for (auto it = running_.begin(); it != running_.end();) {
                 if (auto e = it->proc.poll()) {
@@ -220,7 +224,7 @@ class CasePool {
                 std::this_thread::sleep_for(std::chrono::milliseconds(100));
             }
         }
-        return {done_, failed_, busy_, stop_};
+        return {done_, failed_, busy_, stop_, base_changed_};
     }
 
   private:
@@ -239,6 +243,25 @@ class CasePool {
     };
     double done_wall_s_ = 0;
     Clock::time_point start_;
+    bool base_changed_ = false;
+
+    // Every case of a study must run on the same base case: an edit made
+    // while the sweep runs stops new cases (the running ones finish).
+    bool base_case_edited() {
+        std::string now;
+        try {
+            now = file_digest(spec_.base_case);
+        } catch (const std::exception&) {
+            now = "unreadable";
+        }
+        if (now == spec_.base_case_digest) return false;
+        base_changed_ = true;
+        log_.line(fmt::format("the base case {} has changed since this sweep started: no new case is started "
+                              "(the running ones finish). Restore the file and run the same command, or "
+                              "start another --out",
+                              spec_.base_case));
+        return true;
+    }
 
     void start(const SweepCase& c) {
         const std::string cdir = case_dir(dir_, c.name);

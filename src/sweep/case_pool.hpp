@@ -39,7 +39,8 @@ class StopSignals {
 
 struct PoolResult {
     int done = 0, failed = 0, skipped = 0;
-    int stopped_by = 0; // signal that interrupted the pool, 0 if it ran to the end
+    int stopped_by = 0;             // signal that interrupted the pool, 0 if it ran to the end
+    bool base_case_changed = false; // new cases were held back: the base case file was edited
 };
 
 /// Run the cases (none of them finished yet) with `jobs` at a time and

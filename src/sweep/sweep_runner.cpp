@@ -99,7 +99,7 @@ int run_sweep(const SweepOptions& opt) {
         mpi.abort_others(128 + result.stopped_by);
         return 128 + result.stopped_by;
     }
-    const int failed_here = result.failed + result.skipped;
+    const int failed_here = result.failed + result.skipped + (result.base_case_changed ? 1 : 0);
 
     mpi.barrier(); // first: the sum below would busy-wait for the slowest rank
     const long failed_all = mpi.sum(failed_here);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <set>
 
@@ -103,6 +104,7 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& path) {
         r.fail("base_case",
                fmt::format("no such file: {} (paths are relative to the sweep file)", s.base_case));
     s.speeds_frac = read_axis(r, "speed_frac", table1_speeds_frac());
+    s.base_case_digest = file_digest(s.base_case);
     s.fills_frac = read_axis(r, "fill_frac", table1_fills_frac());
     for (double v : s.speeds_frac)
         if (!(v > 0 && v < 2))
@@ -139,6 +141,15 @@ std::vector<SweepCase> sweep_cases(const SweepSpec& s) {
         for (double j : s.fills_frac)
             out.push_back({static_cast<int>(out.size()), case_name(v, j), v, j});
     return out;
+}
+
+std::string file_digest(const std::string& path) {
+    std::uint64_t h = 14695981039346656037ull;
+    for (const unsigned char ch : io::read_file(path)) {
+        h ^= ch;
+        h *= 1099511628211ull;
+    }
+    return fmt::format("{:016x}", h);
 }
 
 std::vector<int> bisection_levels(int n) {

@@ -28,7 +28,14 @@ struct SweepSpec {
     /// then ever finer bisections of each axis), so that a sweep spanning
     /// several sittings covers the whole grid coarsely before it refines it.
     std::string order = "grid";
+    /// FNV-1a 64 of the base case file's bytes when the sweep file was read:
+    /// the manifest keeps it, so a study is never resumed, nor continued by a
+    /// running sweep, on a base case edited in between.
+    std::string base_case_digest;
 };
+
+/// Hex FNV-1a 64 of a file's bytes (a change detector, not a security hash).
+std::string file_digest(const std::string& path);
 
 /// Table 1 of the paper: 55..95 % of critical speed in steps of 5 %, and
 /// 25..45 % fill in steps of 2.5 %.

@@ -37,6 +37,7 @@ nlohmann::json manifest_json(const SweepSpec& s, const std::vector<SweepCase>& c
     nlohmann::json m;
     m["format"] = "millsense sweep 1";
     m["base_case"] = s.base_case;
+    m["base_case_fnv1a64"] = s.base_case_digest;
     m["set"] = s.sets;
     m["analyze_args"] = s.analyze_args;
     m["speed_frac"] = s.speeds_frac;
@@ -57,6 +58,19 @@ void write_or_check_manifest(const std::string& sweep_dir, const nlohmann::json&
                 throw Error(fmt::format("{} describes a different sweep ({} differs): finished cases there "
                                         "belong to another study. Use another --out, or delete the folder",
                                         path, key));
+        const std::string was = old.value("base_case_fnv1a64", "");
+        if (!was.empty() && was != manifest.value("base_case_fnv1a64", ""))
+            throw Error(fmt::format(
+                "{}: the base case {} has changed since this sweep started (its digest was "
+                "{}, is {}): finished cases there were run on the old file. Restore it, "
+                "or use another --out",
+                path, manifest.value("base_case", ""), was, manifest.value("base_case_fnv1a64", "")));
+        if (was.empty()) // a manifest from before digests: record the file as it is now
+            io::write_file_atomic(path, [&] {
+                nlohmann::json m = old;
+                m["base_case_fnv1a64"] = manifest["base_case_fnv1a64"];
+                return m.dump(2) + "\n";
+            }());
         return;
     }
     fs::create_directories(sweep_dir);

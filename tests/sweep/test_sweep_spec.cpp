@@ -127,8 +127,12 @@ TEST(SweepSpec, CoarseFirstOrderRefinesTheGrid) {
     };
     for (std::size_t k = 0; k < 25; ++k) {
         const SweepCase& c = ordered[k];
-        if (k < 4) EXPECT_TRUE(on(c.speed_frac, {0.55, 0.95}) && on(c.fill_frac, {0.25, 0.45})) << c.name;
-        if (k < 9) EXPECT_TRUE(on(c.speed_frac, {0.55, 0.75, 0.95}) && on(c.fill_frac, {0.25, 0.35, 0.45}));
+        if (k < 4) {
+            EXPECT_TRUE(on(c.speed_frac, {0.55, 0.95}) && on(c.fill_frac, {0.25, 0.45})) << c.name;
+        }
+        if (k < 9) {
+            EXPECT_TRUE(on(c.speed_frac, {0.55, 0.75, 0.95}) && on(c.fill_frac, {0.25, 0.35, 0.45})) << c.name;
+        }
         EXPECT_TRUE(on(c.speed_frac, {0.55, 0.65, 0.75, 0.85, 0.95}) &&
                     on(c.fill_frac, {0.25, 0.30, 0.35, 0.40, 0.45}))
             << c.name;
@@ -160,6 +164,38 @@ TEST(SweepState, ManifestRefusesADifferentGrid) {
     const auto cases = manifest_cases(read_manifest(t.path.string()));
     ASSERT_EQ(cases.size(), 1u);
     EXPECT_EQ(cases[0].name, "c70-j30");
+}
+
+// A study runs on one base case: an edit between sittings is refused (the
+// digest in sweep.json), and a manifest written before digests adopts the
+// file as it is.
+TEST(SweepState, ManifestRefusesAnEditedBaseCase) {
+    TempDir t;
+    const fs::path base = t.path / "base.toml", sweep = t.path / "sweep.toml";
+    fs::copy_file(kSrc + "/cases/tiny.toml", base);
+    ms::io::write_file_atomic(sweep.string(), "[sweep]\nbase_case = \"base.toml\"\nspeed_frac = [0.7]\n"
+                                              "fill_frac = [0.3]\n");
+    const std::string dir = (t.path / "run").string();
+    const SweepSpec a = load_sweep(sweep.string());
+    EXPECT_EQ(a.base_case_digest.size(), 16u);
+    write_or_check_manifest(dir, manifest_json(a, sweep_cases(a)));
+    EXPECT_NO_THROW(write_or_check_manifest(dir, manifest_json(a, sweep_cases(a))));
+    { std::ofstream(base, std::ios::app) << "# edited\n"; }
+    const SweepSpec b = load_sweep(sweep.string());
+    EXPECT_NE(b.base_case_digest, a.base_case_digest);
+    try {
+        write_or_check_manifest(dir, manifest_json(b, sweep_cases(b)));
+        FAIL() << "edited base case accepted";
+    } catch (const ms::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("has changed since this sweep started"), std::string::npos)
+            << e.what();
+    }
+    // legacy manifest (no digest): accepted, and the digest is recorded
+    nlohmann::json legacy = read_manifest(dir);
+    legacy.erase("base_case_fnv1a64");
+    ms::io::write_file_atomic(manifest_path(dir), legacy.dump());
+    EXPECT_NO_THROW(write_or_check_manifest(dir, manifest_json(b, sweep_cases(b))));
+    EXPECT_EQ(read_manifest(dir).value("base_case_fnv1a64", ""), b.base_case_digest);
 }
 
 TEST(SweepState, FileTail) {
