@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Copies what a reader needs from a sweep folder into the repository:
+#   scripts/collect-study.sh [SWEEP_DIR] [DEST]   (defaults: runs/sweep docs/results/setupd100)
+# Runs sweep-merge (summary of the finished conditions) and the report, then
+# copies summary.csv/json, the report figures (PNG + SVG) and index.html, and
+# writes progress.json: conditions done, their simulate/analyze wall time and
+# the machine. Safe to run while the sweep is still running: it only reads the
+# finished cases (DONE markers). Large per-case files (signals, VTK) stay out.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SWEEP=${1:-runs/sweep}
+DEST=${2:-docs/results/setupd100}
+BIN=${MILLSENSE:-build/millsense}
+[ -x "$BIN" ] || { echo "collect-study: $BIN not built (scripts/setup.sh)" >&2; exit 2; }
+[ -f "$SWEEP/sweep.json" ] || { echo "collect-study: $SWEEP is not a sweep folder (no sweep.json)" >&2; exit 2; }
+
+"$BIN" sweep-merge "$SWEEP" || true # exit 1 while conditions are missing; the summary is written anyway
+"$BIN" report "$SWEEP" || echo "collect-study: report exited $? (see $SWEEP/report/index.html)" >&2
+
+mkdir -p "$DEST/report"
+cp "$SWEEP/summary.csv" "$SWEEP/summary.json" "$DEST/"
+find "$DEST/report" -maxdepth 1 -type f -delete
+for f in "$SWEEP"/report/*.png "$SWEEP"/report/*.svg "$SWEEP"/report/index.html; do
+  [ -f "$f" ] && cp "$f" "$DEST/report/"
+done
+
+/usr/bin/env python3 - "$SWEEP" "$DEST/progress.json" <<'EOF'
+import json, os, platform, sys
+sweep, out = sys.argv[1], sys.argv[2]
+manifest = json.load(open(os.path.join(sweep, "sweep.json")))
+done, sim, ana = [], 0.0, 0.0
+for c in manifest["cases"]:
+    p = os.path.join(sweep, "cases", c["name"], "DONE")
+    if os.path.isfile(p):
+        d = json.load(open(p))
+        done.append(c["name"])
+        sim += d.get("simulate_wall_s", 0.0)
+        ana += d.get("analyze_wall_s", 0.0)
+cpu = "unknown"
+try:
+    for line in open("/proc/cpuinfo"):
+        if line.startswith("model name"):
+            cpu = line.split(":", 1)[1].strip()
+            break
+except OSError:
+    pass
+json.dump({"conditions_total": len(manifest["cases"]), "conditions_done": len(done), "done": done,
+           "simulate_wall_s_sum": round(sim, 1), "analyze_wall_s_sum": round(ana, 1),
+           "note": "wall times are per case, summed; cases ran 2 at a time on 1 thread each",
+           "machine": {"cpu": cpu, "cores": os.cpu_count(), "system": platform.platform()}},
+          open(out, "w"), indent=2)
+print(f"collect-study: {len(done)} of {len(manifest['cases'])} conditions in {out}")
+EOF
