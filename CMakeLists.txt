@@ -39,8 +39,9 @@ function(millsense_module name)
   target_link_libraries(ms_${name} PUBLIC ${ARGN})
 endfunction()
 
+configure_file(${CMAKE_SOURCE_DIR}/src/common/version.hpp.in ${CMAKE_BINARY_DIR}/generated/common/version.hpp @ONLY)
 add_library(ms_common INTERFACE)
-target_include_directories(ms_common INTERFACE ${CMAKE_SOURCE_DIR}/src)
+target_include_directories(ms_common INTERFACE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(ms_common INTERFACE fmt::fmt)
 
 millsense_module(dem ms_common OpenMP::OpenMP_CXX)

@@ -11,13 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "common/version.hpp" // kMillsenseVersion, written into checkpoints
 #include "dem/world.hpp"
 
 namespace ms::sensors {
-
-/// The program version written into checkpoints (keep equal to the CMake
-/// project version; a checkpoint continues only with the build that wrote it).
-inline constexpr const char* kMillsenseVersion = "0.1.0";
 
 struct MillLoopState {
     double next_boundary_s = 0; // next whole-revolution boundary after the ramp
