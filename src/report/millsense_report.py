@@ -114,6 +114,19 @@ def report_sweep(sweep_dir, out_dir):
     outcome = Outcome()
     for name, title, caption, fn in rs.SWEEP_FIGURES:
         draw(page, outcome, name, title, caption, lambda fn=fn: fn(sw, out_dir))
+    if sw.rows:
+        import json
+        import report_findings as rf
+
+        f = rf.findings(sw)
+        with open(os.path.join(out_dir, "findings.json"), "w") as fh:
+            json.dump(f, fh, indent=2)
+        fh_header, fh_rows = rf.table(f)
+        page.table("Findings: power and torque vs speed (paper §6)", fh_header, fh_rows,
+                   "Peaks from the parabola through the largest value and its neighbours; '(edge)': the largest "
+                   "value is at the end of the speed range. Slopes: least squares over speeds of 70 % and above "
+                   "(torques positive when resisting the rotation). All numbers in findings.json, with the mean "
+                   "F_N,BF over 135-250° per speed at the fill nearest 35 %.")
     header, rows = sw.table_rows()
     if rows:
         page.table("Summary table", header, rows, sw.rows_note or "summary.csv, shown with fewer digits.")

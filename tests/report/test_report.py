@@ -154,6 +154,24 @@ class ReportTest(unittest.TestCase):
         self.assertIn("Summary table", index)
         self.assertIn("cases/s95_f35/", index)  # link to each case folder
         self.assertNotIn("nearest fill", index)  # 35 % is present
+        # findings: the fixture's power is 300 (fill/0.3) (1 - 2.5 (s - 0.8)^2), a parabola peaking at 80 %;
+        # its torque P/omega falls over the whole range, so its maximum is the 55 % edge
+        self.assertIn("Findings: power and torque vs speed", index)
+        with open(os.path.join(sweep, "report", "findings.json")) as f:
+            found = json.load(f)
+        by_fill = {r["fill_pct"]: r for r in found["per_fill"]}
+        f35 = by_fill[35]
+        self.assertAlmostEqual(f35["power_peak_speed_pct"], 80.0, places=6)
+        self.assertAlmostEqual(f35["power_peak_w"], 350.0, places=6)
+        self.assertTrue(f35["power_peak_interior"])
+        self.assertAlmostEqual(f35["power_fall_peak_to_top_speed_pct"], 100 * 2.5 * 0.15 ** 2, places=6)
+        self.assertAlmostEqual(f35["torque_peak_speed_pct"], 55.0, places=9)
+        self.assertFalse(f35["torque_peak_interior"])
+        # 30 %: the failed 65 % case is left out, the peak still comes from its finite neighbours
+        self.assertEqual(by_fill[30]["speeds_pct"], [55, 75, 85, 95])
+        self.assertAlmostEqual(by_fill[30]["power_peak_speed_pct"], 80.0, places=6)
+        self.assertEqual(found["back_face_arc"]["fill_pct"], 35)
+        self.assertEqual(len(found["back_face_arc"]["by_speed"]), 5)
 
     def test_missing_inputs(self):
         """Only summary.json and signals.csv: figures needing more are skipped with a note, no crash."""

@@ -1,0 +1,126 @@
+"""Numbers behind the paper's §6 claims, from a sweep's summary.csv and case
+analyses, so a study reports them instead of leaving them to the eye:
+
+* power rises with speed to a peak (about 80 % of critical in the paper) and
+  then falls, more steeply at higher fills;
+* the torque peaks at a lower speed (about 70 %);
+* above 70 %, T_BF grows faster than T_FF;
+* at high speed F_N,BF grows between 135 and 250 deg (balls landing above the toe).
+
+A peak is located by the parabola through the largest sample and its two
+neighbours; a largest sample at either end of the speed range is reported as
+an edge (the curve has no interior maximum in the range).
+"""
+
+import math
+import os
+
+import numpy as np
+
+import report_io as rio
+
+BF_ARC_DEG = (135.0, 250.0)
+ABOVE_SPEED_PCT = 70.0
+
+
+def peak(x, y):
+    """(x of the maximum, its value, interior?) of samples y(x), x increasing."""
+    if x.size == 0:
+        return float("nan"), float("nan"), False
+    i = int(np.argmax(y))
+    if i == 0 or i == x.size - 1 or x.size < 3:
+        return float(x[i]), float(y[i]), False
+    a, b, c = np.polyfit(x[i - 1:i + 2], y[i - 1:i + 2], 2)
+    if a >= 0:  # flat or convex triple: keep the sample
+        return float(x[i]), float(y[i]), True
+    xv = -b / (2 * a)
+    return float(xv), float(c - b * b / (4 * a)), True
+
+
+def slope(x, y, x_min):
+    """Least-squares slope of y over the samples with x >= x_min (nan with fewer than 2)."""
+    m = x >= x_min - 1e-9
+    if m.sum() < 2:
+        return float("nan")
+    return float(np.polyfit(x[m], y[m], 1)[0])
+
+
+def finite_or_none(v):
+    return v if isinstance(v, bool) or (isinstance(v, (int, float)) and math.isfinite(v)) else None
+
+
+def per_fill(sw):
+    out = []
+    for fill in sw.fills():
+        x, p = sw.curve(fill, "p_dem_ring_w")
+        xt, t = sw.curve(fill, None, lambda r: r["p_dem_ring_w"] / r["omega_rad_s"]
+                         if r["omega_rad_s"] > 0 else float("nan"))
+        xf, tff = sw.curve(fill, "t_ff_nm") if "t_ff_nm" in sw.columns else (np.array([]), np.array([]))
+        xb, tbf = sw.curve(fill, "t_bf_nm") if "t_bf_nm" in sw.columns else (np.array([]), np.array([]))
+        sp, pv, interior = peak(x, p)
+        st_, tv, t_interior = peak(xt, t)
+        fall = 100 * (pv - p[-1]) / pv if p.size and interior and pv > 0 else float("nan")
+        out.append({
+            "fill_pct": round(100 * fill, 3),
+            "speeds_pct": [round(v, 3) for v in x.tolist()],
+            "power_peak_speed_pct": sp, "power_peak_w": pv, "power_peak_interior": interior,
+            "power_fall_peak_to_top_speed_pct": fall,
+            "torque_peak_speed_pct": st_, "torque_peak_nm": tv, "torque_peak_interior": t_interior,
+            f"t_ff_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct": slope(xf, tff, ABOVE_SPEED_PCT),
+            f"t_bf_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct": slope(xb, tbf, ABOVE_SPEED_PCT),
+        })
+    return out
+
+
+def back_face_arc(sw):
+    """Mean and peak F_N,BF over 135-250 deg at the fill nearest 35 %, per speed."""
+    try:
+        fill, cases = sw.nearest_fill_cases()
+    except rio.MissingInput:
+        return None
+    rows = []
+    for c in cases:
+        try:
+            t = rio.Table(os.path.join(c.path, "analysis", "average_forces.csv"), ["theta_deg", "FN_BF"])
+        except rio.MissingInput:
+            continue
+        th, fn = np.asarray(t["theta_deg"]), np.asarray(t["FN_BF"])
+        m = (th >= BF_ARC_DEG[0]) & (th <= BF_ARC_DEG[1]) & np.isfinite(fn)
+        if not m.any():
+            continue
+        rows.append({"speed_pct": round(100 * c.speed, 3), "mean_fn_bf_n": float(fn[m].mean()),
+                     "max_fn_bf_n": float(fn[m].max()), "mean_fn_bf_elsewhere_n": float(fn[~m & np.isfinite(fn)].mean())
+                     if (~m & np.isfinite(fn)).any() else float("nan")})
+    return {"fill_pct": round(100 * fill, 3), "arc_deg": list(BF_ARC_DEG), "by_speed": rows} if rows else None
+
+
+def findings(sw):
+    def clean(o):
+        if isinstance(o, dict):
+            return {k: clean(v) for k, v in o.items()}
+        if isinstance(o, list):
+            return [clean(v) for v in o]
+        return finite_or_none(o) if isinstance(o, (int, float)) else o
+
+    return clean({"per_fill": per_fill(sw), "back_face_arc": back_face_arc(sw),
+                  "conditions": len(sw.rows)})
+
+
+def table(f):
+    """Header and rows of the findings table of the index page."""
+    key_ff = f"t_ff_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct"
+    key_bf = f"t_bf_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct"
+
+    def n(v, fmt="{:.1f}"):
+        return "–" if v is None else fmt.format(v)
+
+    def where(speed, interior):
+        return "–" if speed is None else (f"{speed:.1f}" if interior else f"{speed:.0f} (edge)")
+
+    header = ["fill (%)", "power peak at (% crit.)", "peak power (W)", "fall peak→top speed (%)",
+              "torque peak at (% crit.)", "dT_FF/dspeed > 70 % (N m/%)", "dT_BF/dspeed > 70 % (N m/%)"]
+    rows = [[n(r["fill_pct"], "{:g}"), where(r["power_peak_speed_pct"], r["power_peak_interior"]),
+             n(r["power_peak_w"]), n(r["power_fall_peak_to_top_speed_pct"]),
+             where(r["torque_peak_speed_pct"], r["torque_peak_interior"]), n(r[key_ff], "{:.3f}"),
+             n(r[key_bf], "{:.3f}")] for r in f["per_fill"]]
+    return header, rows
