@@ -381,6 +381,11 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     out.write_mesh_average(w, sc.mesh);
     out.write_particles_vtk(w);
     out.write_summary(s.dump(2));
+    // a completed run is never resumed: its checkpoint (tens of MB) would only
+    // fill the disk, 81 times over in a sweep
+    std::error_code ec;
+    if (std::filesystem::remove(checkpoint_path(dir), ec))
+        out.log("checkpoint.bin removed: the run is complete");
     out.log(fmt::format(
         "done: P_DEM,Ring = {:.2f} W, P_DEM,Mill = {:.2f} W, energy balance {:+.2f} %, {:.1f} s wall, "
         "{:.3g} particle-steps/s",
