@@ -138,7 +138,9 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
     const std::size_t npairs = im.row_start[n];
     im.partner.resize(npairs);
     im.pair_hist.assign(npairs, ContactHistory{});
-    im.pair_result.assign(npairs, PairResult{});
+    im.side_i.assign(npairs, PairSide{});
+    im.side_j.assign(npairs, PairSide{});
+    im.pair_dissipated_j.assign(npairs, 0.0);
     im.pair_active.assign(npairs, 0);
 
     auto find_old = [&](std::uint32_t id_a, std::uint32_t id_b, ContactHistory& out) {
@@ -182,6 +184,9 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
             for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k)
                 im.rev_pair[fill[im.partner[k]]++] = k;
     }
+    im.rev_slot.resize(npairs);
+    for (std::size_t q = 0; q < npairs; ++q)
+        im.rev_slot[im.rev_pair[q]] = static_cast<std::uint32_t>(q);
 
     // wall candidates: triangles within r + skin in each mesh wall's body frame
     const std::size_t nw = w.walls.size();

@@ -188,7 +188,7 @@ void World::reset_triangle_force_sums() {
 
 std::size_t World::pair_contact_count() const {
     std::size_t c = 0;
-    for (const auto& r : impl_->pair_result)
+    for (const auto& r : impl_->side_i)
         c += (norm2(r.force) > 0);
     return c;
 }

@@ -92,11 +92,12 @@ template <class N, class R> void World::force_pass() {
             const Vec3 d = xi - p.pos[j];
             const double rj = p.radius[j], rsum = ri + rj;
             const double dist2 = norm2(d);
-            PairResult& out = im.pair_result[k];
             if (dist2 >= rsum * rsum) {
-                if (im.pair_active[k]) { // contact just ended: forget its history
+                if (im.pair_active[k]) { // contact just ended: forget its history, zero its results
                     im.pair_hist[k] = ContactHistory{};
-                    out = PairResult{};
+                    im.side_i[k] = PairSide{};
+                    im.side_j[im.rev_slot[k]] = PairSide{};
+                    im.pair_dissipated_j[k] = 0;
                     im.pair_active[k] = 0;
                 }
                 continue;
@@ -125,10 +126,9 @@ template <class N, class R> void World::force_pass() {
             c.dt = dt;
             const ContactResult r =
                 resolve_contact<N, R>(im.constants(p.material[i], p.material[j]), c, im.pair_hist[k]);
-            out.force = r.force;
-            out.torque_i = cross(ci, r.force) + r.rolling;
-            out.torque_j = cross(cj, -r.force) - r.rolling;
-            out.dissipated_j = r.dissipated_j;
+            im.side_i[k] = {r.force, cross(ci, r.force) + r.rolling};
+            im.side_j[im.rev_slot[k]] = {-r.force, cross(cj, -r.force) - r.rolling};
+            im.pair_dissipated_j[k] = r.dissipated_j;
         }
     }
 
@@ -144,17 +144,15 @@ template <class N, class R> void World::force_pass() {
         for (long ii = 0; ii < ni; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
             Vec3 f = settings_.gravity * p.mass[i], t{};
+            // pairs not in contact hold zeros: both ranges are summed whole,
+            // in a fixed order
             for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
-                if (!im.pair_active[k]) continue;
-                f += im.pair_result[k].force;
-                t += im.pair_result[k].torque_i;
+                f += im.side_i[k].force;
+                t += im.side_i[k].torque;
             }
             for (std::uint32_t q = im.rev_start[i]; q < im.rev_start[i + 1]; ++q) {
-                const std::uint32_t k = im.rev_pair[q];
-                if (!im.pair_active[k]) continue;
-                const PairResult& r = im.pair_result[k];
-                f -= r.force;
-                t += r.torque_j;
+                f += im.side_j[q].force;
+                t += im.side_j[q].torque;
             }
 
             WallSlot* slots = &wall_slots_[i * kWallSlots];
@@ -266,7 +264,7 @@ void World::account_step() {
         double d = 0, pw = 0;
         for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
             for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k)
-                if (im.pair_active[k]) d += im.pair_result[k].dissipated_j;
+                d += im.pair_dissipated_j[k];
             const WallSlot* s = &wall_slots_[i * kWallSlots];
             for (unsigned m = im.slot_mask[i]; m; m &= m - 1) {
                 const int q = __builtin_ctz(m);

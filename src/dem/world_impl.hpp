@@ -13,6 +13,14 @@ namespace ms::dem {
 /// region costs more than the work (measured: 9x CPU time on a 200-sphere gas).
 inline constexpr long kParallelMin = 2000;
 
+/// What one pair contributes to one of its two particles.
+struct PairSide {
+    Vec3 force{};
+    Vec3 torque{};
+};
+
+/// One pair's results as the checkpoint stores them (the format predates the
+/// split into PairSide arrays and is kept so older checkpoints still load).
 struct PairResult {
     Vec3 force{};    // on i
     Vec3 torque_i{}; // total torque on i
@@ -37,7 +45,15 @@ struct World::Impl {
     // half pair list (CSR over particle slots, partner slot > own slot)
     std::vector<std::uint32_t> row_start, partner;
     std::vector<ContactHistory> pair_hist;
-    std::vector<PairResult> pair_result;
+    // Pair results, zero while a pair is not in contact, so the gather sums
+    // whole ranges without testing pair_active. side_i is indexed by pair k
+    // (row order: particle i reads its own row); side_j by reverse slot q
+    // (particle j reads rev_start[j]..rev_start[j+1] contiguously). The pair
+    // pass scatters side_j writes instead of the gather scattering reads:
+    // those reads were a third of the gather's time.
+    std::vector<PairSide> side_i, side_j;
+    std::vector<double> pair_dissipated_j; // by pair k
+    std::vector<std::uint32_t> rev_slot;   // pair k -> its reverse slot q
     // 1 while the pair touches: lets the passes skip the (large) result and
     // history records of listed pairs that are not in contact
     std::vector<std::uint8_t> pair_active;

@@ -62,7 +62,13 @@ void World::save_state(std::ostream& o) const {
     put_vec(o, im.row_start);
     put_vec(o, im.partner);
     put_vec(o, im.pair_hist);
-    put_vec(o, im.pair_result);
+    {
+        std::vector<PairResult> results(im.side_i.size());
+        for (std::size_t k = 0; k < results.size(); ++k)
+            results[k] = {im.side_i[k].force, im.side_i[k].torque, im.side_j[im.rev_slot[k]].torque,
+                          im.pair_dissipated_j[k]};
+        put_vec(o, results);
+    }
     put_vec(o, im.pair_active);
     put_vec(o, im.slot_mask);
     put_vec(o, im.rev_start);
@@ -119,11 +125,27 @@ void World::load_state(std::istream& in) {
     get_vec(in, im.row_start);
     get_vec(in, im.partner);
     get_vec(in, im.pair_hist);
-    get_vec(in, im.pair_result);
+    std::vector<PairResult> results;
+    get_vec(in, results);
     get_vec(in, im.pair_active);
     get_vec(in, im.slot_mask);
     get_vec(in, im.rev_start);
     get_vec(in, im.rev_pair);
+    if (results.size() != im.partner.size() || im.rev_pair.size() != results.size())
+        throw Error("checkpoint pair lists are inconsistent");
+    im.rev_slot.resize(results.size());
+    for (std::size_t q = 0; q < im.rev_pair.size(); ++q) {
+        if (im.rev_pair[q] >= results.size()) throw Error("checkpoint pair lists are inconsistent");
+        im.rev_slot[im.rev_pair[q]] = static_cast<std::uint32_t>(q);
+    }
+    im.side_i.resize(results.size());
+    im.side_j.resize(results.size());
+    im.pair_dissipated_j.resize(results.size());
+    for (std::size_t k = 0; k < results.size(); ++k) {
+        im.side_i[k] = {results[k].force, results[k].torque_i};
+        im.side_j[im.rev_slot[k]] = {-results[k].force, results[k].torque_j};
+        im.pair_dissipated_j[k] = results[k].dissipated_j;
+    }
     get_vec(in, im.wall_start);
     get_vec(in, im.wall_cand);
     get_vec(in, im.ref_pos);
