@@ -88,9 +88,13 @@ if(MILLSENSE_TESTS)
         add_test(NAME e2e_quick_run
                  COMMAND sh -c "$<TARGET_FILE:millsense> simulate ${CMAKE_SOURCE_DIR}/cases/quick.toml --out ${e2e_dir} --force --quiet && $<TARGET_FILE:millsense> analyze ${e2e_dir}")
         set_tests_properties(e2e_quick_run PROPERTIES FIXTURES_SETUP quick_run LABELS e2e TIMEOUT 900)
-        gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${mod} FIXTURES_REQUIRED quick_run)
+        gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${mod} FIXTURES_REQUIRED quick_run
+                             ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
       else()
-        gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${mod})
+        # ctest runs tests side by side: OpenMP threads spinning at barriers
+        # would take the cores of the other tests (a 2-thread test ran 30x slower)
+        gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${mod}
+                             ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
       endif()
     endif()
   endforeach()

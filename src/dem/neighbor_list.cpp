@@ -25,17 +25,33 @@ struct CellGrid {
     }
 };
 
+/// At most this many cells per particle (and at least kMinCells in all): a
+/// particle flung far away stretches the bounding box, and cells of the
+/// contact size would then need memory without bound (1024^3 cells were 4 GB).
+/// Larger cells stay correct (a cell only has to be at least the cutoff);
+/// they cost time, not memory, until the stray particle is caught.
+constexpr double kCellsPerParticle = 8;
+constexpr double kMinCells = 4096;
+
 CellGrid make_grid(const Particles& p, double cell) {
     Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
     for (const Vec3& x : p.pos) {
         lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
         hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
     }
+    const double cap = std::max(kMinCells, kCellsPerParticle * static_cast<double>(p.size()));
+    auto count = [&](double a, double b, double c) { return std::min(std::floor((b - a) / c) + 1, 1e15); };
+    for (int k = 0; k < 200; ++k) { // grows the cell by 2^(1/3) until the grid fits the cap
+        const double total = count(lo.x, hi.x, cell) * count(lo.y, hi.y, cell) * count(lo.z, hi.z, cell);
+        if (total <= cap) break;
+        cell *= std::max(1.2599210498948732, std::cbrt(total / cap));
+    }
     CellGrid g;
     g.lo = lo;
     g.inv = 1.0 / cell;
-    // bounded so a stray particle cannot make the grid explode; it then only costs time
-    auto n = [&](double a, double b) { return std::clamp(static_cast<int>((b - a) / cell) + 1, 1, 1024); };
+    auto n = [&](double a, double b) {
+        return std::max(1, static_cast<int>(std::min(count(a, b, cell), static_cast<double>(1 << 20))));
+    };
     g.nx = n(lo.x, hi.x);
     g.ny = n(lo.y, hi.y);
     g.nz = n(lo.z, hi.z);

@@ -5,6 +5,7 @@
 
 #include <cstring>
 
+#include "dem/world_impl.hpp" // kParallelMin
 #include "verification_util.hpp"
 
 namespace ms::dem::verify {
@@ -14,7 +15,9 @@ constexpr double kG = 9.81;
 
 /// Dense granular scene: ~400 polydisperse spheres in a box of planes turning
 /// about z, friction, EPSD rolling; optionally a fixed triangulated floor.
-void build_dense_scene(World& w, bool with_mesh) {
+/// large: a box 2 x wider and taller with 2400 spheres, no floor mesh, above kParallelMin, so
+/// the passes really run on 2 threads (below it they run serially).
+void build_dense_scene(World& w, bool with_mesh, bool large = false) {
     const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
     w.materials.set_interaction(ball, ball, interaction(0.5, 0.5, 0.4, 0.05));
     w.materials.set_interaction(ball, liner, interaction(0.5, 0.5, 0.4, 0.05));
@@ -23,15 +26,21 @@ void build_dense_scene(World& w, bool with_mesh) {
     spin.axis_dir = {0, 0, 1};
     spin.omega_rad_s = 4;
     spin.ramp_end_s = 0.02;
-    add_box(w, "drum", liner, {-0.05, -0.05, -0.02}, {0.05, 0.05, 0.02}, true, spin);
+    const double half_xy = large ? 0.1 : 0.05, half_z = large ? 0.03 : 0.02;
+    add_box(w, "drum", liner, {-half_xy, -half_xy, -half_z}, {half_xy, half_xy, half_z}, true, spin);
     if (with_mesh) {
         // a raised inner floor that the turning box never reaches (corner distance < 0.05)
         TriangleMesh floor = triangulated_square(0.03, 6, -0.035, 0);
         add_mesh_wall(w, "floor", liner, std::move(floor));
     }
     Rng rng{2024};
-    fill_lattice(w, ball, kBall.rho, {-0.05, -0.034, -0.02}, {0.05, 0.045, 0.02}, 0.0095, 0.0042, 0.08, 0.3,
-                 400, rng);
+    if (large) {
+        fill_lattice(w, ball, kBall.rho, {-0.1, -0.095, -0.03}, {0.1, 0.095, 0.03}, 0.0095, 0.0042, 0.08, 0.3,
+                     2400, rng);
+    } else {
+        fill_lattice(w, ball, kBall.rho, {-0.05, -0.034, -0.02}, {0.05, 0.045, 0.02}, 0.0095, 0.0042, 0.08,
+                     0.3, 400, rng);
+    }
 }
 
 struct RunFingerprint {
@@ -40,11 +49,14 @@ struct RunFingerprint {
     std::vector<GroupLoad> loads;
 };
 
-RunFingerprint run_with_threads(int threads, bool with_mesh, int steps) {
+RunFingerprint run_with_threads(int threads, bool with_mesh, int steps, bool large = false) {
     const int old = omp_get_max_threads();
     omp_set_num_threads(threads);
     World w;
-    build_dense_scene(w, with_mesh);
+    build_dense_scene(w, with_mesh, large);
+    if (large) {
+        EXPECT_GE(static_cast<long>(w.particles.size()), kParallelMin);
+    }
     EngineSettings es;
     es.gravity = {0, -kG, 0};
     es.rolling = RollingModel::EPSD;
@@ -61,9 +73,9 @@ bool same_bits(double a, double b) {
 
 // Bitwise identity (not a tolerance): every contact writes its own slot and
 // every sum runs in a fixed order, so the thread count must not change a bit.
-void expect_bitwise_identical(bool with_mesh) {
-    const RunFingerprint one = run_with_threads(1, with_mesh, 2000);
-    const RunFingerprint two = run_with_threads(2, with_mesh, 2000);
+void expect_bitwise_identical(bool with_mesh, bool large = false, int steps = 2000) {
+    const RunFingerprint one = run_with_threads(1, with_mesh, steps, large);
+    const RunFingerprint two = run_with_threads(2, with_mesh, steps, large);
     EXPECT_EQ(one.state_hash, two.state_hash) << "particle states differ between 1 and 2 threads";
     EXPECT_TRUE(same_bits(one.dissipated_j, two.dissipated_j));
     EXPECT_TRUE(same_bits(one.drive_work_j, two.drive_work_j));
@@ -81,6 +93,12 @@ TEST(VerificationDeterminism, OneAndTwoThreadsBitwiseIdenticalPlanes) {
 }
 TEST(VerificationDeterminism, OneAndTwoThreadsBitwiseIdenticalMesh) {
     expect_bitwise_identical(true);
+}
+// The scenes above are below kParallelMin and so run serially whatever the
+// thread count; this one runs the parallel passes (pair kernel, gather with
+// its scattered reverse-side writes, chunked accounting) on 2 threads.
+TEST(VerificationDeterminism, OneAndTwoThreadsBitwiseIdenticalParallelPasses) {
+    expect_bitwise_identical(false, true, 1000);
 }
 
 // Energy balance with a driven wall: the work the turning wall does on the
