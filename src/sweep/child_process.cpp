@@ -32,6 +32,19 @@ ChildProcess ChildProcess::spawn(const std::vector<std::string>& args, const std
     for (const auto& a : args)
         argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    // Children share the machine with each other (and with whatever else
+    // runs): OpenMP threads that spin at barriers while another process holds
+    // the core slow a case down by an order of magnitude, so unless the user
+    // chose a policy, children wait passively.
+    std::vector<char*> envp;
+    static char passive[] = "OMP_WAIT_POLICY=PASSIVE";
+    bool has_policy = false;
+    for (char** e = environ; *e; ++e) {
+        envp.push_back(*e);
+        has_policy = has_policy || std::strncmp(*e, "OMP_WAIT_POLICY=", 16) == 0;
+    }
+    if (!has_policy) envp.push_back(passive);
+    envp.push_back(nullptr);
     const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (log_fd < 0) throw Error(fmt::format("{}: cannot open: {}", log_path, std::strerror(errno)));
     const int devnull = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
@@ -50,7 +63,7 @@ ChildProcess ChildProcess::spawn(const std::vector<std::string>& args, const std
         if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
         ::dup2(log_fd, STDOUT_FILENO);
         ::dup2(log_fd, STDERR_FILENO);
-        ::execv("/proc/self/exe", argv.data());
+        ::execve("/proc/self/exe", argv.data(), envp.data());
         const char msg[] = "millsense sweep: exec of /proc/self/exe failed\n";
         [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
         ::_exit(127);
