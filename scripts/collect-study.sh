@@ -34,7 +34,12 @@ for c in manifest["cases"]:
     if os.path.isfile(p):
         d = json.load(open(p))
         done.append(c["name"])
-        sim += d.get("simulate_wall_s", 0.0)
+        # summary.json's wall_s counts every sitting of a resumed case; DONE only the last one
+        try:
+            summ = json.load(open(os.path.join(sweep, "cases", c["name"], "summary.json")))
+            sim += summ.get("wall_s", d.get("simulate_wall_s", 0.0))
+        except (OSError, ValueError):
+            sim += d.get("simulate_wall_s", 0.0)
         ana += d.get("analyze_wall_s", 0.0)
 cpu = "unknown"
 try:
@@ -46,7 +51,7 @@ except OSError:
     pass
 json.dump({"conditions_total": len(manifest["cases"]), "conditions_done": len(done), "done": done,
            "simulate_wall_s_sum": round(sim, 1), "analyze_wall_s_sum": round(ana, 1),
-           "note": "wall times are per case, summed; cases ran 2 at a time on 1 thread each",
+           "note": "simulate wall times of every sitting of each case (summary.json wall_s), summed",
            "machine": {"cpu": cpu, "cores": os.cpu_count(), "system": platform.platform()}},
           open(out, "w"), indent=2)
 print(f"collect-study: {len(done)} of {len(manifest['cases'])} conditions in {out}")

@@ -21,14 +21,15 @@ struct BenchOptions {
     std::vector<int> threads{1, 2};
     bool json = false;
     double ball_diameter_m = 0.011;
+    double skin_fraction = 0.4; // Verlet skin / largest radius (the engine default)
 };
 
 int run_bench(const BenchOptions& o) {
     const std::string text =
         fmt::format("[mill]\n[operating]\nspeed_frac = {}\nfill_frac = {}\nball_diameter_m = {}\n"
                     "[schedule]\nsettle_s = 0.3\nramp_s = 0.2\n[simulation]\nrolling_model = "
-                    "\"epsd\"\n",
-                    o.speed, o.fill, o.ball_diameter_m);
+                    "\"epsd\"\nskin_fraction = {}\n",
+                    o.speed, o.fill, o.ball_diameter_m, o.skin_fraction);
     const ms::io::CaseSpec spec = ms::io::parse_case(text, "<built-in SetupD100 bench case>");
     ms::dem::World w;
     ms::sensors::MillScene sc = ms::sensors::build_mill_scene(spec, w);
@@ -93,6 +94,9 @@ ms::cli::RegisterCommand reg("bench", [](CLI::App& app) {
     sub->add_option("--fill", o->fill, "fill fraction")->check(CLI::Range(0.25, 0.45));
     sub->add_option("--spin-up", o->spin_up_s, "simulated seconds before timing")->check(CLI::PositiveNumber);
     sub->add_option("--ball-diameter", o->ball_diameter_m, "ball diameter, m (0.011 for SetupD100)");
+    sub->add_option("--skin", o->skin_fraction, "Verlet skin, fraction of the ball radius")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
     sub->add_flag("--json", o->json, "print one JSON object");
     return std::function<int()>{[o] { return run_bench(*o); }};
 });

@@ -1,5 +1,6 @@
 #include "sensors/mill_checkpoint.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -54,7 +55,7 @@ void write_mill_checkpoint(const std::string& run_dir, std::uint64_t case_fp, co
     // Text header first: `head checkpoint.bin` tells a user what the file is.
     o << kFormat << "\nmillsense_version " << kMillsenseVersion << "\ncase " << hex(case_fp) << "\ntime_s "
       << fmt::format("{}", w.time()) << "\nstep " << w.step_count() << "\nsignal_rows " << s.signal_rows
-      << "\nend_header\n";
+      << "\nwall_s " << fmt::format("{}", s.wall_s) << "\nend_header\n";
     put(o, s.next_boundary_s);
     put(o, s.rev_torque_nms);
     put(o, s.rev_time_s);
@@ -85,6 +86,7 @@ MillLoopState read_mill_checkpoint(const std::string& run_dir, std::uint64_t cas
                                 "'{}'): it was written by another millsense version or for a generic scene",
                                 path, line.substr(0, 60), kFormat));
     std::string version, fp;
+    double wall_s = 0;
     while (std::getline(in, line) && line != "end_header") {
         std::istringstream ls(line);
         std::string key;
@@ -93,6 +95,8 @@ MillLoopState read_mill_checkpoint(const std::string& run_dir, std::uint64_t cas
             ls >> version;
         else if (key == "case")
             ls >> fp;
+        else if (key == "wall_s")
+            ls >> wall_s;
     }
     if (!in) throw Error(fmt::format("{}: the checkpoint is truncated (no end of header)", path));
     if (version != kMillsenseVersion)
@@ -109,6 +113,7 @@ MillLoopState read_mill_checkpoint(const std::string& run_dir, std::uint64_t cas
             "--force",
             path, fp, hex(case_fp)));
     MillLoopState s;
+    s.wall_s = std::isfinite(wall_s) && wall_s > 0 ? wall_s : 0;
     get(in, s.next_boundary_s, path);
     get(in, s.rev_torque_nms, path);
     get(in, s.rev_time_s, path);

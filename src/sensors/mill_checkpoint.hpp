@@ -25,6 +25,9 @@ struct MillLoopState {
     std::uint64_t signal_rows = 0; // rows of signals.csv written when the state was taken
     // state() of SignalRecorder, SteadyStateDetector, WindowSums, FrontViewGrid
     std::vector<double> recorder, detector, window, front;
+    // wall-clock seconds the run has taken up to this state, over all sittings
+    // (a header line: checkpoints without it read as 0)
+    double wall_s = 0;
 };
 
 std::string checkpoint_path(const std::string& run_dir);

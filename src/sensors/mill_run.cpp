@@ -196,8 +196,11 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     const auto& m = *spec.mill;
     const std::uint64_t fingerprint = io::case_fingerprint(spec);
     MillLoop loop(sc, m, w);
+    double wall_before = 0; // wall time of the earlier sittings of a resumed run
     if (resume) {
-        loop.restore(read_mill_checkpoint(dir, fingerprint, w));
+        MillLoopState st = read_mill_checkpoint(dir, fingerprint, w);
+        wall_before = st.wall_s;
+        loop.restore(std::move(st));
         folder = std::make_unique<MillRunFolder>(dir, false, true);
     }
     MillRunFolder& out = *folder;
@@ -243,7 +246,10 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     Progress progress(opt.quiet);
     auto checkpoint = [&] {
         out.commit_signals();
-        write_mill_checkpoint(dir, fingerprint, loop.snapshot(out.signal_rows()), w);
+        MillLoopState snap = loop.snapshot(out.signal_rows());
+        snap.wall_s =
+            wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+        write_mill_checkpoint(dir, fingerprint, snap, w);
         last_ckpt_t = w.time();
     };
     std::uint64_t last_good_step = w.step_count();
@@ -346,7 +352,8 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     s["status"] = "completed";
     s["resumed"] = resume;
     s["steps"] = w.step_count();
-    s["wall_s"] = wall_s;
+    s["wall_s"] = wall_before + wall_s; // every sitting of the run
+    s["wall_s_this_sitting"] = wall_s;
     s["threads"] = omp_get_max_threads();
     s["particle_steps_per_s"] =
         static_cast<double>(w.step_count() - step0) * static_cast<double>(w.particles.size()) / wall_s;

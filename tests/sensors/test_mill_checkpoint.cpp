@@ -130,6 +130,28 @@ TEST(MillCheckpoint, RefusesAbsentOtherCaseOtherVersionOtherFormatAndCutFiles) {
     EXPECT_NO_THROW((void)read_mill_checkpoint(dir.str(), 1, b.w));
 }
 
+// The wall time of earlier sittings rides in the text header, so a resumed
+// run reports its whole cost; a header without the line (older checkpoints)
+// reads as 0.
+TEST(MillCheckpoint, CarriesTheWallTimeOfEarlierSittings) {
+    TempDir dir;
+    TinyRun a;
+    a.steps(20);
+    MillLoopState snap = a.loop->snapshot(0);
+    snap.wall_s = 123.25;
+    write_mill_checkpoint(dir.str(), 5, snap, a.w);
+    TinyRun b;
+    EXPECT_EQ(read_mill_checkpoint(dir.str(), 5, b.w).wall_s, 123.25);
+
+    std::string text = io::read_file(checkpoint_path(dir.str()));
+    const auto at = text.find("wall_s 123.25\n");
+    ASSERT_NE(at, std::string::npos);
+    text.erase(at, std::string("wall_s 123.25\n").size());
+    io::write_file_atomic(checkpoint_path(dir.str()), text);
+    TinyRun c;
+    EXPECT_EQ(read_mill_checkpoint(dir.str(), 5, c.w).wall_s, 0.0);
+}
+
 TEST(MillCheckpoint, LoopObjectStatesRoundTrip) {
     SteadyStateDetector d;
     d.add_revolution(1.0);
