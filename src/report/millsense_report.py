@@ -124,8 +124,8 @@ def report_sweep(sweep_dir, out_dir):
         fh_header, fh_rows = rf.table(f)
         page.table("Findings: power and torque vs speed (paper §6)", fh_header, fh_rows,
                    "Peaks from the parabola through the largest value and its neighbours; '(edge)': the largest "
-                   "value is at the end of the speed range. Slopes: least squares over speeds of 70 % and above "
-                   "(torques positive when resisting the rotation). All numbers in findings.json, with the mean "
+                   "value is at the end of the speed range. Slopes of the torque magnitudes: least squares over "
+                   "55-70 % and over 70 % and above. All numbers in findings.json, with the mean "
                    "F_N,BF over 135-250° per speed at the fill nearest 35 %.")
     header, rows = sw.table_rows()
     if rows:

@@ -4,7 +4,9 @@ analyses, so a study reports them instead of leaving them to the eye:
 * power rises with speed to a peak (about 80 % of critical in the paper) and
   then falls, more steeply at higher fills;
 * the torque peaks at a lower speed (about 70 %);
-* above 70 %, T_BF grows faster than T_FF;
+* between 55 and 70 % the magnitude of T_FF grows slightly faster than that of
+  T_BF; above 70 % the magnitude of T_BF grows faster (T_BF acts in the sense
+  of rotation, so the ring torque falls);
 * at high speed F_N,BF grows between 135 and 250 deg (balls landing above the toe).
 
 A peak is located by the parabola through the largest sample and its two
@@ -37,9 +39,9 @@ def peak(x, y):
     return float(xv), float(c - b * b / (4 * a)), True
 
 
-def slope(x, y, x_min):
-    """Least-squares slope of y over the samples with x >= x_min (nan with fewer than 2)."""
-    m = x >= x_min - 1e-9
+def slope(x, y, x_min, x_max=math.inf):
+    """Least-squares slope of y over the samples with x_min <= x <= x_max (nan with fewer than 2)."""
+    m = (x >= x_min - 1e-9) & (x <= x_max + 1e-9)
     if m.sum() < 2:
         return float("nan")
     return float(np.polyfit(x[m], y[m], 1)[0])
@@ -66,8 +68,11 @@ def per_fill(sw):
             "power_peak_speed_pct": sp, "power_peak_w": pv, "power_peak_interior": interior,
             "power_fall_peak_to_top_speed_pct": fall,
             "torque_peak_speed_pct": st_, "torque_peak_nm": tv, "torque_peak_interior": t_interior,
-            f"t_ff_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct": slope(xf, tff, ABOVE_SPEED_PCT),
-            f"t_bf_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct": slope(xb, tbf, ABOVE_SPEED_PCT),
+            # magnitudes, as the paper compares them (T_BF is negative: it drives the mill)
+            "abs_t_ff_slope_55_70_nm_per_pct": slope(xf, np.abs(tff), 55.0, ABOVE_SPEED_PCT),
+            "abs_t_bf_slope_55_70_nm_per_pct": slope(xb, np.abs(tbf), 55.0, ABOVE_SPEED_PCT),
+            f"abs_t_ff_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct": slope(xf, np.abs(tff), ABOVE_SPEED_PCT),
+            f"abs_t_bf_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct": slope(xb, np.abs(tbf), ABOVE_SPEED_PCT),
         })
     return out
 
@@ -108,8 +113,8 @@ def findings(sw):
 
 def table(f):
     """Header and rows of the findings table of the index page."""
-    key_ff = f"t_ff_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct"
-    key_bf = f"t_bf_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct"
+    key_ff = f"abs_t_ff_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct"
+    key_bf = f"abs_t_bf_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct"
 
     def n(v, fmt="{:.1f}"):
         return "–" if v is None else fmt.format(v)
@@ -118,9 +123,11 @@ def table(f):
         return "–" if speed is None else (f"{speed:.1f}" if interior else f"{speed:.0f} (edge)")
 
     header = ["fill (%)", "power peak at (% crit.)", "peak power (W)", "fall peak→top speed (%)",
-              "torque peak at (% crit.)", "dT_FF/dspeed > 70 % (N m/%)", "dT_BF/dspeed > 70 % (N m/%)"]
+              "torque peak at (% crit.)", "d|T_FF|/dspeed 55-70 %", "d|T_BF|/dspeed 55-70 %",
+              "d|T_FF|/dspeed ≥ 70 %", "d|T_BF|/dspeed ≥ 70 % (N m per %)"]
     rows = [[n(r["fill_pct"], "{:g}"), where(r["power_peak_speed_pct"], r["power_peak_interior"]),
              n(r["power_peak_w"]), n(r["power_fall_peak_to_top_speed_pct"]),
-             where(r["torque_peak_speed_pct"], r["torque_peak_interior"]), n(r[key_ff], "{:.3f}"),
-             n(r[key_bf], "{:.3f}")] for r in f["per_fill"]]
+             where(r["torque_peak_speed_pct"], r["torque_peak_interior"]),
+             n(r["abs_t_ff_slope_55_70_nm_per_pct"], "{:.3f}"), n(r["abs_t_bf_slope_55_70_nm_per_pct"], "{:.3f}"),
+             n(r[key_ff], "{:.3f}"), n(r[key_bf], "{:.3f}")] for r in f["per_fill"]]
     return header, rows

@@ -170,6 +170,9 @@ class ReportTest(unittest.TestCase):
         # 30 %: the failed 65 % case is left out, the peak still comes from its finite neighbours
         self.assertEqual(by_fill[30]["speeds_pct"], [55, 75, 85, 95])
         self.assertAlmostEqual(by_fill[30]["power_peak_speed_pct"], 80.0, places=6)
+        # |T_BF| = 0.45 P/omega: its slopes are those of the fixture's torque magnitude, finite on both ranges
+        self.assertLess(f35["abs_t_bf_slope_above_70_nm_per_pct"], 0)  # falls with the torque here
+        self.assertIsNotNone(f35["abs_t_ff_slope_55_70_nm_per_pct"])
         self.assertEqual(found["back_face_arc"]["fill_pct"], 35)
         self.assertEqual(len(found["back_face_arc"]["by_speed"]), 5)
 
