@@ -31,12 +31,12 @@ def peak(x, y):
         return float("nan"), float("nan"), False
     i = int(np.argmax(y))
     if i == 0 or i == x.size - 1 or x.size < 3:
-        return float(x[i]), float(y[i]), False
+        return round(float(x[i]), 6), float(y[i]), False
     a, b, c = np.polyfit(x[i - 1:i + 2], y[i - 1:i + 2], 2)
     if a >= 0:  # flat or convex triple: keep the sample
-        return float(x[i]), float(y[i]), True
+        return round(float(x[i]), 6), float(y[i]), True
     xv = -b / (2 * a)
-    return float(xv), float(c - b * b / (4 * a)), True
+    return round(float(xv), 6), float(c - b * b / (4 * a)), True
 
 
 def slope(x, y, x_min, x_max=math.inf):
