@@ -33,8 +33,9 @@ double number_or_nan(const nlohmann::json& j, const char* key) {
 
 // Which file each column comes from: simulate's summary.json, or analyze's analysis.json.
 bool from_analysis(std::string_view col) {
-    for (const char* k : {"p_forces_w", "diff_forces_dem_pct", "t_ff_nm", "t_al_nm", "t_bf_nm", "t_tf_nm",
-                          "toe_deg", "shoulder_deg"})
+    for (const char* k :
+         {"p_forces_w", "diff_forces_dem_pct", "t_ff_nm", "t_al_nm", "t_bf_nm", "t_tf_nm", "toe_deg",
+          "shoulder_deg", "diff_forces_exact_dem_pct", "p_forces_stderr_w", "impact_deg"})
         if (col == k) return true;
     return false;
 }

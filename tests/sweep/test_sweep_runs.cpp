@@ -90,9 +90,10 @@ std::vector<std::string> csv_lines(const fs::path& p) {
     return lines;
 }
 
-const char* kHeader = "speed_frac,omega_rad_s,fill_frac,load_mass_kg,ball_count,p_dem_ring_w,p_dem_covers_w,"
-                      "p_dem_mill_w,p_forces_w,diff_forces_dem_pct,t_ff_nm,t_al_nm,t_bf_nm,t_tf_nm,toe_deg,"
-                      "shoulder_deg,energy_balance_rel_err,wall_s";
+const char* kHeader =
+    "speed_frac,omega_rad_s,fill_frac,load_mass_kg,ball_count,p_dem_ring_w,p_dem_covers_w,"
+    "p_dem_mill_w,p_forces_w,diff_forces_dem_pct,t_ff_nm,t_al_nm,t_bf_nm,t_tf_nm,toe_deg,"
+    "shoulder_deg,energy_balance_rel_err,wall_s,diff_forces_exact_dem_pct,p_forces_stderr_w,impact_deg";
 
 fs::file_time_type mtime(const fs::path& p) {
     return fs::last_write_time(p);

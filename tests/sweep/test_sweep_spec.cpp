@@ -131,7 +131,8 @@ TEST(SweepSpec, CoarseFirstOrderRefinesTheGrid) {
             EXPECT_TRUE(on(c.speed_frac, {0.55, 0.95}) && on(c.fill_frac, {0.25, 0.45})) << c.name;
         }
         if (k < 9) {
-            EXPECT_TRUE(on(c.speed_frac, {0.55, 0.75, 0.95}) && on(c.fill_frac, {0.25, 0.35, 0.45})) << c.name;
+            EXPECT_TRUE(on(c.speed_frac, {0.55, 0.75, 0.95}) && on(c.fill_frac, {0.25, 0.35, 0.45}))
+                << c.name;
         }
         EXPECT_TRUE(on(c.speed_frac, {0.55, 0.65, 0.75, 0.85, 0.95}) &&
                     on(c.fill_frac, {0.25, 0.30, 0.35, 0.40, 0.45}))
@@ -229,9 +230,11 @@ TEST(SweepSummary, ColumnsAndSources) {
                            {"energy_balance_rel_err", -0.002},
                            {"wall_s", 61.5},
                            {"p_forces_w", -1.0}}; // p_forces_w must come from analysis
-        nlohmann::json ana{{"p_forces_w", 180.0}, {"diff_forces_dem_pct", 5.5}, {"t_ff_nm", 91.0},
-                           {"t_al_nm", -1.0},     {"t_bf_nm", -47.0},           {"t_tf_nm", 9.0},
-                           {"shoulder_deg", 60.5}};
+        nlohmann::json ana{{"p_forces_w", 180.0},     {"diff_forces_dem_pct", 5.5},
+                           {"t_ff_nm", 91.0},         {"t_al_nm", -1.0},
+                           {"t_bf_nm", -47.0},        {"t_tf_nm", 9.0},
+                           {"shoulder_deg", 60.5},    {"diff_forces_exact_dem_pct", 1.25},
+                           {"p_forces_stderr_w", 4.5}};
         if (with_toe) ana["toe_deg"] = 238.5;
         ms::io::write_file_atomic(case_dir(dir, c.name) + "/summary.json", run.dump());
         ms::io::write_file_atomic(case_dir(dir, c.name) + "/analysis/analysis.json", ana.dump());
@@ -257,11 +260,17 @@ TEST(SweepSummary, ColumnsAndSources) {
     std::getline(csv, row0);
     std::getline(csv, row1);
     EXPECT_FALSE(std::getline(csv, extra));
-    EXPECT_EQ(header, "speed_frac,omega_rad_s,fill_frac,load_mass_kg,ball_count,p_dem_ring_w,p_dem_covers_w,"
-                      "p_dem_mill_w,p_forces_w,diff_forces_dem_pct,t_ff_nm,t_al_nm,t_bf_nm,t_tf_nm,toe_deg,"
-                      "shoulder_deg,energy_balance_rel_err,wall_s");
-    EXPECT_EQ(row0, "0.7,3.2,0.3,55.5,1268,190.5,140.25,330.75,180,5.5,91,-1,-47,9,238.5,60.5,-0.002,61.5");
-    EXPECT_EQ(row1, "0.8,3.2,0.4,55.5,1268,190.5,140.25,330.75,180,5.5,91,-1,-47,9,nan,60.5,-0.002,61.5");
+    EXPECT_EQ(
+        header,
+        "speed_frac,omega_rad_s,fill_frac,load_mass_kg,ball_count,p_dem_ring_w,p_dem_covers_w,"
+        "p_dem_mill_w,p_forces_w,diff_forces_dem_pct,t_ff_nm,t_al_nm,t_bf_nm,t_tf_nm,toe_deg,"
+        "shoulder_deg,energy_balance_rel_err,wall_s,diff_forces_exact_dem_pct,p_forces_stderr_w,impact_deg");
+    EXPECT_EQ(
+        row0,
+        "0.7,3.2,0.3,55.5,1268,190.5,140.25,330.75,180,5.5,91,-1,-47,9,238.5,60.5,-0.002,61.5,1.25,4.5,nan");
+    EXPECT_EQ(
+        row1,
+        "0.8,3.2,0.4,55.5,1268,190.5,140.25,330.75,180,5.5,91,-1,-47,9,nan,60.5,-0.002,61.5,1.25,4.5,nan");
 
     const auto j = nlohmann::json::parse(ms::io::read_file((t.path / "summary.json").string()));
     EXPECT_EQ(j["rows"].size(), 2u);
