@@ -67,7 +67,9 @@ def sequence_colours(n):
 
 
 def panel_label(ax, letter):
-    ax.text(0.01, 0.98, f"({letter})", transform=ax.transAxes, va="top", ha="left", fontweight="bold")
+    """(a), (b), ... just outside the top-left corner of the axes, where no data can hide under it."""
+    ax.annotate(f"({letter})", xy=(0, 1), xycoords="axes fraction", xytext=(-3, 3), textcoords="offset points",
+                ha="right", va="bottom", fontweight="bold")
 
 
 def save_figure(fig, out_dir, name):
