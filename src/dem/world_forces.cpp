@@ -260,7 +260,7 @@ void World::account_step() {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (long cc = 0; cc < nc; ++cc) {
         const auto c = static_cast<std::size_t>(cc);
-        GroupLoad* g = &partial[c * ng];
+        GroupLoad* g = partial.data() + c * ng; // no groups (no walls): an empty vector, no element to bind
         double d = 0, pw = 0;
         for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
             for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k)
