@@ -253,8 +253,13 @@ void World::account_step() {
     const std::size_t n = particles.size(), ng = groups.size();
     constexpr std::size_t kChunk = 2048;
     const std::size_t nchunk = (n + kChunk - 1) / kChunk;
-    std::vector<GroupLoad> partial(nchunk * ng);
-    std::vector<double> diss(nchunk, 0.0), drive(nchunk, 0.0);
+    // per-chunk partial sums: scratch kept in Impl, so the step allocates nothing
+    std::vector<GroupLoad>& partial = im.acct_partial;
+    std::vector<double>& diss = im.acct_dissipated;
+    std::vector<double>& drive = im.acct_drive;
+    partial.assign(nchunk * ng, GroupLoad{});
+    diss.assign(nchunk, 0.0);
+    drive.assign(nchunk, 0.0);
     const Vec3 a0 = settings_.torque_axis_point;
     const auto nc = static_cast<long>(nchunk);
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)

@@ -81,6 +81,10 @@ struct World::Impl {
     double last_dissipation_w = 0, last_drive_w = 0;
 
     std::vector<WallPose> poses;
+
+    // account_step scratch (per-chunk partial sums), not state
+    std::vector<GroupLoad> acct_partial;
+    std::vector<double> acct_dissipated, acct_drive;
 };
 
 } // namespace ms::dem
