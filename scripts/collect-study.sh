@@ -24,6 +24,56 @@ for f in "$SWEEP"/report/*.png "$SWEEP"/report/*.svg "$SWEEP"/report/index.html 
   [ -f "$f" ] && cp "$f" "$DEST/report/"
 done
 
+# One condition's run report (Figs. 11-15, 21, 24) goes along, so the sweep
+# index's link to it works in the repository: the finished case nearest
+# 75 % speed / 35 % fill, the middle of Table 1, unless REPRESENTATIVE names one.
+REP=${REPRESENTATIVE:-$(/usr/bin/env python3 - "$SWEEP" <<'EOF'
+import json, os, sys
+sweep = sys.argv[1]
+best = None
+for c in json.load(open(os.path.join(sweep, "sweep.json")))["cases"]:
+    d = os.path.join(sweep, "cases", c["name"])
+    if not os.path.isfile(os.path.join(d, "DONE")):
+        continue
+    s = json.load(open(os.path.join(d, "summary.json")))
+    dist = abs(s["speed_frac"] - 0.75) + abs(s["fill_frac"] - 0.35)
+    if best is None or dist < best[0]:
+        best = (dist, c["name"])
+print(best[1] if best else "")
+EOF
+)}
+rm -rf "$DEST/cases"
+if [ -n "$REP" ]; then
+  [ -f "$SWEEP/cases/$REP/report/index.html" ] || "$BIN" report "$SWEEP/cases/$REP" ||
+    echo "collect-study: report of $REP exited $?" >&2
+  if [ -f "$SWEEP/cases/$REP/report/index.html" ]; then
+    mkdir -p "$DEST/cases/$REP/report"
+    cp "$SWEEP/cases/$REP"/report/*.png "$SWEEP/cases/$REP"/report/*.svg "$SWEEP/cases/$REP/report/index.html" \
+      "$DEST/cases/$REP/report/"
+    cp "$SWEEP/cases/$REP/summary.json" "$DEST/cases/$REP/"
+    if [ -f "$SWEEP/cases/$REP/analysis/analysis.json" ]; then
+      cp "$SWEEP/cases/$REP/analysis/analysis.json" "$DEST/cases/$REP/"
+    fi
+  fi
+fi
+
+# The sweep index links every case folder; in the repository only the copied
+# case exists, so the other names stay as plain text instead of dead links.
+/usr/bin/env python3 - "$DEST" <<'EOF'
+import os, re, sys
+dest = sys.argv[1]
+page = os.path.join(dest, "report", "index.html")
+if os.path.isfile(page):
+    text = open(page).read()
+    def fix(m):
+        name, label = m.group(1), m.group(3)
+        if os.path.isfile(os.path.join(dest, "cases", name, "report", "index.html")):
+            return f'<a href="../cases/{name}/report/index.html">{label}</a>'
+        return label
+    text = re.sub(r'<a href="\.\./cases/([^/"]+)/([^"]*)">([^<]*)</a>', fix, text)
+    open(page, "w").write(text)
+EOF
+
 /usr/bin/env python3 - "$SWEEP" "$DEST/progress.json" <<'EOF'
 import json, os, platform, sys
 sweep, out = sys.argv[1], sys.argv[2]
