@@ -58,6 +58,46 @@ CellGrid make_grid(const Particles& p, double cell) {
     return g;
 }
 
+/// Builds a CSR list (start, items) with one search per row: rows go in
+/// blocks, each block appends its rows' entries to a buffer of its own, and
+/// the buffers are concatenated in block order, so the result does not depend
+/// on the thread count or the schedule. (Counting first and filling second
+/// searched every row twice; the search is most of a rebuild.)
+/// visit_row(i, out, scratch) appends row i's entries to out.
+template <class T, class VisitRow>
+void gather_rows(std::size_t n, std::vector<std::uint32_t>& start, std::vector<T>& items,
+                 VisitRow&& visit_row) {
+    constexpr std::size_t kBlock = 256;
+    const std::size_t nb = (n + kBlock - 1) / kBlock;
+    std::vector<std::vector<T>> block(nb);
+    start.assign(n + 1, 0);
+    const auto nbl = static_cast<long>(nb);
+    const bool par = static_cast<long>(n) >= kParallelMin;
+#pragma omp parallel if (par)
+    {
+        std::vector<std::uint32_t> scratch;
+        scratch.reserve(64);
+#pragma omp for schedule(dynamic, 1)
+        for (long b = 0; b < nbl; ++b) {
+            std::vector<T>& out = block[static_cast<std::size_t>(b)];
+            const std::size_t i0 = static_cast<std::size_t>(b) * kBlock, i1 = std::min(n, i0 + kBlock);
+            for (std::size_t i = i0; i < i1; ++i) {
+                const std::size_t before = out.size();
+                visit_row(i, out, scratch);
+                start[i + 1] = static_cast<std::uint32_t>(out.size() - before);
+            }
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        start[i + 1] += start[i];
+    items.resize(start[n]);
+#pragma omp parallel for schedule(static) if (par)
+    for (long b = 0; b < nbl; ++b) {
+        const auto& src = block[static_cast<std::size_t>(b)];
+        std::copy(src.begin(), src.end(), items.begin() + start[static_cast<std::size_t>(b) * kBlock]);
+    }
+}
+
 } // namespace
 
 // Spatial sort + list rebuild. Called from World::step when any particle has
@@ -121,10 +161,8 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
             im.cell_items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
     }
 
-    // pass 1 counts, pass 2 fills: rows are independent, so it runs in parallel
-    // and the result does not depend on the thread count
-    std::vector<std::uint32_t> count(n, 0);
-    auto visit = [&](std::size_t i, auto&& emit) {
+    // half list: row i holds the partners j > i within the cutoff
+    auto visit = [&](std::size_t i, std::vector<std::uint32_t>& out, std::vector<std::uint32_t>&) {
         int ix, iy, iz;
         g.cell_of(p.pos[i], ix, iy, iz);
         for (int dz = -1; dz <= 1; ++dz)
@@ -133,26 +171,20 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
                     const int cx = ix + dx, cy = iy + dy, cz = iz + dz;
                     if (cx < 0 || cy < 0 || cz < 0 || cx >= g.nx || cy >= g.ny || cz >= g.nz) continue;
                     const int c = (cz * g.ny + cy) * g.nx + cx;
-                    for (std::uint32_t k = im.cell_start[c]; k < im.cell_start[c + 1]; ++k) {
+                    const std::uint32_t k0 = im.cell_start[c], k1 = im.cell_start[c + 1];
+                    // a cell's items ascend (counting sort): skip it whole when its last is <= i
+                    if (k0 == k1 || im.cell_items[k1 - 1] <= i) continue;
+                    for (std::uint32_t k = k0; k < k1; ++k) {
                         const std::uint32_t j = im.cell_items[k];
                         if (j <= i) continue;
                         const double reach = p.radius[i] + p.radius[j] + im.skin;
-                        if (norm2(p.pos[i] - p.pos[j]) < reach * reach) emit(j);
+                        if (norm2(p.pos[i] - p.pos[j]) < reach * reach) out.push_back(j);
                     }
                 }
     };
+    gather_rows(n, im.row_start, im.partner, visit);
     const auto ni = static_cast<long>(n);
-#pragma omp parallel for schedule(dynamic, 256) if (ni >= kParallelMin)
-    for (long ii = 0; ii < ni; ++ii) {
-        std::uint32_t c = 0;
-        visit(static_cast<std::size_t>(ii), [&](std::uint32_t) { ++c; });
-        count[ii] = c;
-    }
-    im.row_start.assign(n + 1, 0);
-    for (std::size_t i = 0; i < n; ++i)
-        im.row_start[i + 1] = im.row_start[i] + count[i];
     const std::size_t npairs = im.row_start[n];
-    im.partner.resize(npairs);
     im.pair_hist.assign(npairs, ContactHistory{});
     im.side_i.assign(npairs, PairSide{});
     im.side_j.assign(npairs, PairSide{});
@@ -179,9 +211,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
 #pragma omp parallel for schedule(dynamic, 256) if (ni >= kParallelMin)
     for (long ii = 0; ii < ni; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
-        std::uint32_t k = im.row_start[i];
-        const std::uint32_t k0 = k;
-        visit(i, [&](std::uint32_t j) { im.partner[k++] = j; });
+        const std::uint32_t k0 = im.row_start[i], k = im.row_start[i + 1];
         std::sort(im.partner.begin() + k0, im.partner.begin() + k);
         for (std::uint32_t q = k0; q < k; ++q)
             find_old(p.id[i], p.id[im.partner[q]], im.pair_hist[q]);
@@ -206,8 +236,8 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
 
     // wall candidates: triangles within r + skin in each mesh wall's body frame
     const std::size_t nw = w.walls.size();
-    std::vector<std::uint32_t> wcount(n, 0);
-    auto visit_walls = [&](std::size_t i, std::vector<std::uint32_t>& scratch, auto&& emit) {
+    auto visit_walls = [&](std::size_t i, std::vector<WallCandidate>& out,
+                           std::vector<std::uint32_t>& scratch) {
         for (std::size_t wi = 0; wi < nw; ++wi) {
             const Wall& wall = w.walls[wi];
             if (wall.mesh.triangles.empty()) continue;
@@ -221,36 +251,11 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
                 const Vec3 a = wall.mesh.vertices[tri[0]], b = wall.mesh.vertices[tri[1]],
                            c = wall.mesh.vertices[tri[2]];
                 if (closest_point_on_triangle(pb, a, b, c).dist2 <= reach * reach)
-                    emit(WallCandidate{t, static_cast<std::uint16_t>(wi)});
+                    out.push_back(WallCandidate{t, static_cast<std::uint16_t>(wi)});
             }
         }
     };
-#pragma omp parallel if (ni >= kParallelMin)
-    {
-        std::vector<std::uint32_t> scratch;
-        scratch.reserve(64);
-#pragma omp for schedule(dynamic, 256)
-        for (long ii = 0; ii < ni; ++ii) {
-            std::uint32_t c = 0;
-            visit_walls(static_cast<std::size_t>(ii), scratch, [&](const WallCandidate&) { ++c; });
-            wcount[ii] = c;
-        }
-    }
-    im.wall_start.assign(n + 1, 0);
-    for (std::size_t i = 0; i < n; ++i)
-        im.wall_start[i + 1] = im.wall_start[i] + wcount[i];
-    im.wall_cand.resize(im.wall_start[n]);
-#pragma omp parallel if (ni >= kParallelMin)
-    {
-        std::vector<std::uint32_t> scratch;
-        scratch.reserve(64);
-#pragma omp for schedule(dynamic, 256)
-        for (long ii = 0; ii < ni; ++ii) {
-            std::uint32_t k = im.wall_start[ii];
-            visit_walls(static_cast<std::size_t>(ii), scratch,
-                        [&](const WallCandidate& c) { im.wall_cand[k++] = c; });
-        }
-    }
+    gather_rows(n, im.wall_start, im.wall_cand, visit_walls);
 
     // reference positions for the next rebuild test
     im.ref_pos = p.pos;

@@ -123,6 +123,12 @@ void World::setup(const EngineSettings& s) {
     compute_forces(false);
 }
 
+void World::rebuild_neighbor_lists() {
+    if (particles.size() == 0) return;
+    rebuild_lists(*this, *impl_, false, wall_slots_);
+    ++rebuilds_;
+}
+
 bool World::needs_rebuild() const {
     const Impl& im = *impl_;
     const std::size_t n = particles.size();

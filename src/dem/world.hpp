@@ -100,6 +100,10 @@ class World {
     /// Precompute pair constants, choose dt, build neighbour lists. Call after
     /// particles, walls and materials are in place and before step().
     void setup(const EngineSettings& s);
+    /// Rebuild the neighbour and wall-candidate lists from the current
+    /// positions now (contact histories kept, no re-sort): for a state loaded
+    /// with load_state under another skin, whose saved lists are too short.
+    void rebuild_neighbor_lists();
     void step();
     void run_steps(std::uint64_t n);
 

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -260,4 +261,42 @@ TEST(MillHealth, TooLargeTimeStepStopsWithDiagnosticExitTwoAndKeepsTheGoodCheckp
     EXPECT_EQ(run_to_end({"simulate", "--resume", dir}, dir + ".edited.log"), 1);
     EXPECT_NE(text_of(dir + ".edited.log").find("written for another case"), std::string::npos)
         << text_of(dir + ".edited.log");
+}
+
+// bench --from times a run's own state: the interrupted run's checkpoint is
+// loaded (same case fingerprint), stepped, and reported; --skin rebuilds the
+// lists for the new skin first. A folder without a checkpoint is refused.
+TEST(MillBench, FromRunFolderTimesItsCheckpointState) {
+    const Scratch& s = scratch();
+    const std::string dir = s.dir("bench_from");
+    const pid_t pid = spawn(simulate_args(dir), dir + ".log");
+    ASSERT_TRUE(wait_until(pid, [&] { return checkpoint_value(dir, "time_s") >= 1.0; }))
+        << "the run ended before it wrote a checkpoint";
+    ::kill(pid, SIGINT);
+    wait_for(pid);
+    const double t_checkpoint = checkpoint_value(dir, "time_s");
+
+    for (const std::string skin : {"", "1.0"}) {
+        std::vector<std::string> args{"bench", "--from", dir, "--steps", "200", "--threads", "1", "--json"};
+        if (!skin.empty()) args.insert(args.end(), {"--skin", skin});
+        const std::string log = dir + ".bench" + skin + ".json";
+        ASSERT_EQ(run_to_end(args, log), 0) << text_of(log);
+        const nlohmann::json j = nlohmann::json::parse(text_of(log));
+        EXPECT_NE(j["state"].get<std::string>().find(dir), std::string::npos);
+        EXPECT_NE(j["state"].get<std::string>().find(fmt::format("t = {:.3f} s", t_checkpoint)),
+                  std::string::npos)
+            << j["state"];
+        const auto& r = j["runs"][0];
+        EXPECT_EQ(r["particles"].get<int>(), 127); // quick.toml at mass_scale 0.1
+        EXPECT_EQ(r["steps"].get<int>(), 200);
+        EXPECT_GT(r["particle_steps_per_s"].get<double>(), 0);
+        EXPECT_GT(r["contacts_per_particle"].get<double>(),
+                  0); // settled: the filling lattice at t = 0 has none
+    }
+
+    // the reference run is complete: its checkpoint is gone, and bench says so
+    const std::string ref = reference_run(s);
+    EXPECT_EQ(run_to_end({"bench", "--from", ref, "--steps", "10"}, ref + ".bench.log"), 1);
+    EXPECT_NE(text_of(ref + ".bench.log").find("checkpoint"), std::string::npos)
+        << text_of(ref + ".bench.log");
 }
