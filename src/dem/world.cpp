@@ -132,15 +132,21 @@ void World::rebuild_neighbor_lists() {
 bool World::needs_rebuild() const {
     const Impl& im = *impl_;
     const std::size_t n = particles.size();
-    const double lim2 = 0.25 * im.skin * im.skin;
+    // Two particles approach each other by at most the sum of their moves, so
+    // pairs need half the skin each. A mesh is rigid in its body frame: a
+    // particle meets a triangle missing from its candidates (those within
+    // r + skin at the build) only after moving a whole skin in that frame.
+    // Balls falling past the rotating lifters move fastest in the drum's
+    // frame, so the whole skin there halves the rebuilds of a tumbling load.
+    const double pair_lim2 = 0.25 * im.skin * im.skin, wall_lim2 = im.skin * im.skin;
     const auto ni = static_cast<long>(n);
     int flag = 0;
 #pragma omp parallel for reduction(| : flag) if (ni >= kParallelMin)
     for (long i = 0; i < ni; ++i) {
-        if (norm2(particles.pos[i] - im.ref_pos[i]) > lim2) flag |= 1;
+        if (norm2(particles.pos[i] - im.ref_pos[i]) > pair_lim2) flag |= 1;
         for (std::size_t w = 0; w < walls.size(); ++w)
             if (!im.ref_body[w].empty() &&
-                norm2(im.poses[w].to_body(particles.pos[i]) - im.ref_body[w][i]) > lim2)
+                norm2(im.poses[w].to_body(particles.pos[i]) - im.ref_body[w][i]) > wall_lim2)
                 flag |= 1;
     }
     return flag != 0;

@@ -1,8 +1,10 @@
 // Neighbour search edge cases: a particle flung far from the others must not
 // make the cell grid ask for memory without bound, and the contacts near the
-// origin must come out exactly as without it.
+// origin must come out exactly as without it; a mesh spinning under sliding
+// spheres (rebuilds on a whole skin of motion in its frame) misses no contact.
 #include <gtest/gtest.h>
 
+#include "dem/triangle_contact.hpp"
 #include "verification_util.hpp"
 
 namespace ms::dem::verify {
@@ -40,6 +42,57 @@ TEST(NeighborList, StrayParticleNeitherExplodesTheGridNorChangesContacts) {
         EXPECT_EQ(ref.particles.vel[a].x, stray.particles.vel[b].x) << i;
     }
     EXPECT_GT(ref.particles.vel[slot_of(ref.particles, 1)].x, 0); // pushed apart
+}
+
+// The wall-candidate lists hold the triangles within r + skin of each sphere
+// at the build, in the mesh's body frame, and are rebuilt only when a sphere
+// has moved a whole skin in that frame (half a skin in the world frame, for
+// pairs). Spheres resting on a frictionless floor spinning about its normal
+// at 60 rad/s stay put in the world while the floor slides under them at up
+// to 2.4 m/s: only the body-frame rule can trigger a rebuild. Every step,
+// each sphere's "touches the mesh" (brute force over all triangles) must
+// equal "holds an active wall contact"; a rule that waited far too long (4
+// skins, tried by hand) loses contacts of the outer spheres and fails here.
+TEST(NeighborList, SpinningMeshMissesNoContactBetweenRebuilds) {
+    const SingleThread one_thread;
+    World w;
+    const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
+    w.materials.set_interaction(ball, ball, interaction(0.5, 0, 0));
+    w.materials.set_interaction(ball, liner, interaction(0.5, 0, 0));
+    Kinematics spin;
+    spin.axis_dir = {0, 1, 0};
+    spin.omega_rad_s = 60;
+    const std::size_t wi = add_mesh_wall(w, "floor", liner, triangulated_square(0.05, 8, 0, 0), spin);
+    const double r = 0.004;
+    for (int i = -4; i <= 4; ++i)
+        for (int k = -4; k <= 4; ++k)
+            if (i * i + k * k <= 16)
+                w.particles.add({0.01 * i, 0.99 * r, 0.01 * k}, {}, {}, r, kBall.rho, ball);
+    EngineSettings es;
+    es.gravity = {0, -9.81, 0};
+    w.setup(es);
+    const TriangleMesh& mesh = w.walls[wi].mesh;
+    std::size_t touching_steps = 0;
+    const std::uint64_t rebuilds0 = w.rebuild_count();
+    for (int step = 0; step < 4000; ++step) {
+        w.step();
+        const WallPose pose = w.walls[wi].pose_at(w.time());
+        for (std::size_t i = 0; i < w.particles.size(); ++i) {
+            const Vec3 pb = pose.to_body(w.particles.pos[i]);
+            bool touches = false;
+            for (const auto& t : mesh.triangles)
+                touches = touches || closest_point_on_triangle(pb, mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                                               mesh.vertices[t[2]])
+                                             .dist2 < r * r;
+            bool contact = false;
+            for (int q = 0; q < kWallSlots; ++q)
+                contact = contact || w.wall_slots(i)[q].active;
+            ASSERT_EQ(touches, contact) << "sphere slot " << i << " at step " << w.step_count();
+            touching_steps += touches;
+        }
+    }
+    EXPECT_GT(touching_steps, 4000u * 20u);          // most spheres have landed and slide on the floor
+    EXPECT_LT(w.rebuild_count() - rebuilds0, 4000u); // lists are kept over several steps
 }
 
 } // namespace
