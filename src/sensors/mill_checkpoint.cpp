@@ -70,6 +70,18 @@ void write_mill_checkpoint(const std::string& run_dir, std::uint64_t case_fp, co
     io::write_file_atomic(checkpoint_path(run_dir), o.str());
 }
 
+double checkpoint_wall_s(const std::string& run_dir) {
+    std::ifstream in(checkpoint_path(run_dir), std::ios::binary);
+    std::string line;
+    for (int k = 0; k < 16 && std::getline(in, line) && line != "end_header"; ++k) {
+        std::istringstream ls(line);
+        std::string key;
+        double v = 0;
+        if (ls >> key >> v && key == "wall_s") return std::isfinite(v) && v > 0 ? v : 0;
+    }
+    return 0;
+}
+
 MillLoopState read_mill_checkpoint(const std::string& run_dir, std::uint64_t case_fp, dem::World& w) {
     const std::string path = checkpoint_path(run_dir);
     std::ifstream in(path, std::ios::binary);

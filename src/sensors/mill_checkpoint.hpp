@@ -40,6 +40,11 @@ void write_mill_checkpoint(const std::string& run_dir, std::uint64_t case_finger
 /// Read run_dir/checkpoint.bin into w (set up from the same case) and return
 /// the loop state. Throws ms::Error, saying what to do, when the file is
 /// absent, truncated, of another format or version, or of another case.
+/// The wall-clock seconds recorded in run_dir/checkpoint.bin's header (all
+/// sittings so far); 0 when there is no readable checkpoint. For progress
+/// estimates only: nothing is validated.
+double checkpoint_wall_s(const std::string& run_dir);
+
 MillLoopState read_mill_checkpoint(const std::string& run_dir, std::uint64_t case_fingerprint, dem::World& w);
 
 } // namespace ms::sensors

@@ -22,6 +22,7 @@
 #include "io/progress.hpp"
 #include "sensors/mill_checkpoint.hpp"
 #include "sweep/child_process.hpp"
+#include "sweep/sweep_eta.hpp"
 #include "sweep/sweep_state.hpp"
 
 namespace fs = std::filesystem;
@@ -96,6 +97,8 @@ struct RunningCase {
     std::string step; // "simulate", "resume" (simulate --resume) or "analyze"
     Clock::time_point case_start, step_start;
     double simulate_wall_s = 0;
+    double expected_cost = 0;  // ball-seconds (sweep_eta.hpp); 0: unknown
+    double earlier_wall_s = 0; // wall time of earlier sittings (a resumed case's checkpoint)
 };
 
 std::vector<std::string> simulate_args(const SweepSpec& s, const SweepCase& c, const std::string& dir,
@@ -185,8 +188,9 @@ class CasePool {
     PoolResult run(const std::vector<SweepCase>& todo) {
         total_ = static_cast<int>(todo.size());
         start_ = Clock::now();
+        prepare_eta(todo);
         auto last_report = start_;
-        std::size_t next = 0;
+        std::size_t& next = next_;
         while ((next < todo.size() && !stop_) || !running_.empty()) {
             if (!stop_ && StopSignals::received()) {
                 stop_ = StopSignals::received();
@@ -200,7 +204,8 @@ class CasePool {
             while (!stop_ && !base_changed_ && static_cast<int>(running_.size()) < jobs_ &&
                    next < todo.size()) {
                 if (base_case_edited()) break;
-                start(todo[next++]);
+                const std::size_t k = next++;
+                start(todo[k], k < costs_.size() ? costs_[k] : 0);
             }
             if (base_changed_ && running_.empty()) break;
             bool changed = false;
@@ -243,6 +248,10 @@ class CasePool {
     };
     double done_wall_s_ = 0;
     Clock::time_point start_;
+    std::size_t next_ = 0;           // next case of todo to start
+    std::vector<double> costs_;      // expected cost of each todo case (empty: unknown, count cases)
+    std::vector<double> left_after_; // left_after_[k]: sum of costs_[k..]
+    EtaModel eta_before_, eta_now_;  // cases finished in earlier sittings / in this one
     bool base_changed_ = false;
 
     // Every case of a study must run on the same base case: an edit made
@@ -263,7 +272,23 @@ class CasePool {
         return true;
     }
 
-    void start(const SweepCase& c) {
+    /// Costs of the cases to run and the rate of those already finished: the
+    /// ETA weighs each case by its balls and revolutions. Without them (a
+    /// case that does not resolve here fails later with its own message) the
+    /// ETA counts cases.
+    void prepare_eta(const std::vector<SweepCase>& todo) {
+        try {
+            costs_ = expected_case_costs(spec_, todo);
+            eta_before_ = eta_from_finished(dir_, sweep_schedule(spec_));
+        } catch (const std::exception&) {
+            costs_.clear();
+        }
+        left_after_.assign(costs_.size() + 1, 0.0);
+        for (std::size_t k = costs_.size(); k-- > 0;)
+            left_after_[k] = left_after_[k + 1] + costs_[k];
+    }
+
+    void start(const SweepCase& c, double expected_cost) {
         const std::string cdir = case_dir(dir_, c.name);
         try {
             fs::create_directories(cdir);
@@ -278,9 +303,11 @@ class CasePool {
                 return;
             }
             fs::remove(failed_path(dir_, c.name));
-            RunningCase r{c, std::move(lock), {}, "simulate", Clock::now(), Clock::now(), 0};
+            RunningCase r{c, std::move(lock), {}, "simulate", Clock::now(), Clock::now(),
+                          0, expected_cost,   0};
             // an interrupted run with a checkpoint continues from it; anything else starts afresh
             if (fs::exists(sensors::checkpoint_path(cdir))) {
+                r.earlier_wall_s = sensors::checkpoint_wall_s(cdir);
                 launch(r, resume_args(cdir, threads_));
             } else {
                 io::write_file_atomic(case_log_path(dir_, c.name), "");
@@ -332,6 +359,7 @@ class CasePool {
         ++done_;
         const double wall = seconds_since(r.case_start);
         done_wall_s_ += wall;
+        eta_now_.add(r.expected_cost, r.earlier_wall_s + wall);
         log_.line(fmt::format("{} done in {}  {}", r.c.name, io::format_duration(wall), status()));
         return true;
     }
@@ -366,11 +394,19 @@ class CasePool {
     double eta_s() const {
         const int left = total_ - done_ - failed_ - busy_;
         if (left == 0) return 0;
+        const int par = std::max(1, std::min(jobs_, left));
+        const EtaModel& m = eta_now_.known() ? eta_now_ : eta_before_;
+        if (!costs_.empty() && m.known()) {
+            std::vector<std::pair<double, double>> running;
+            for (const auto& r : running_)
+                if (r.proc.pid() > 0)
+                    running.emplace_back(r.expected_cost, r.earlier_wall_s + seconds_since(r.case_start));
+            return m.seconds_left(left_after_[std::min(next_, costs_.size())], running, par);
+        }
         if (done_ == 0) return -1; // unknown until a case has finished
         double running_s = 0;
         for (const auto& r : running_)
             if (r.proc.pid() > 0) running_s += seconds_since(r.case_start); // not the one finishing
-        const double par = std::max(1, std::min(jobs_, left));
         return std::max(0.0, (done_wall_s_ / done_ * left - running_s) / par);
     }
 

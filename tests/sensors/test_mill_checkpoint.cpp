@@ -142,6 +142,7 @@ TEST(MillCheckpoint, CarriesTheWallTimeOfEarlierSittings) {
     write_mill_checkpoint(dir.str(), 5, snap, a.w);
     TinyRun b;
     EXPECT_EQ(read_mill_checkpoint(dir.str(), 5, b.w).wall_s, 123.25);
+    EXPECT_EQ(checkpoint_wall_s(dir.str()), 123.25); // the sweep's ETA reads the header alone
 
     std::string text = io::read_file(checkpoint_path(dir.str()));
     const auto at = text.find("wall_s 123.25\n");
@@ -150,6 +151,8 @@ TEST(MillCheckpoint, CarriesTheWallTimeOfEarlierSittings) {
     io::write_file_atomic(checkpoint_path(dir.str()), text);
     TinyRun c;
     EXPECT_EQ(read_mill_checkpoint(dir.str(), 5, c.w).wall_s, 0.0);
+    EXPECT_EQ(checkpoint_wall_s(dir.str()), 0.0);
+    EXPECT_EQ(checkpoint_wall_s(dir.str() + "/absent"), 0.0);
 }
 
 TEST(MillCheckpoint, LoopObjectStatesRoundTrip) {

@@ -10,6 +10,7 @@
 #include "common/error.hpp"
 #include "io/file_util.hpp"
 #include "sweep/child_process.hpp"
+#include "sweep/sweep_eta.hpp"
 #include "sweep/sweep_spec.hpp"
 #include "sweep/sweep_state.hpp"
 #include "sweep/sweep_summary.hpp"
@@ -280,4 +281,58 @@ TEST(SweepSummary, ColumnsAndSources) {
     EXPECT_EQ(j["failed"][0]["name"], cases[1].name);
     EXPECT_EQ(j["missing"][0], cases[2].name);
     EXPECT_FALSE(j["complete"].get<bool>());
+}
+
+// The ETA weighs each case by balls x expected simulated time:
+// settle + ramp + 3 revolutions of transient + the window's revolutions.
+TEST(SweepEta, ExpectedCostIsBallsTimesScheduledTime) {
+    ms::mill::ScheduleSpec sch;
+    sch.settle_s = 0.5;
+    sch.ramp_s = 0.5;
+    sch.revolutions = 3;
+    const double one_rev_per_s = 2 * M_PI;
+    EXPECT_DOUBLE_EQ(expected_ball_seconds(1000, one_rev_per_s, sch), 1000 * (1.0 + 3 + 3));
+    sch.steady_start_s = 2; // a fixed window start replaces the detected transient
+    EXPECT_DOUBLE_EQ(expected_ball_seconds(1000, one_rev_per_s, sch), 1000 * (1.0 + 2 + 3));
+
+    // SetupD100: 45 % fill at 55 % of critical costs about 3 times 25 % at 95 %
+    // (15,215 against 8,454 balls; revolutions 95/55 = 1.73 times as long)
+    const SweepSpec s = load_sweep(kSrc + "/cases/setupd100-sweep.toml");
+    const std::vector<double> c =
+        expected_case_costs(s, {{0, "c55-j45", 0.55, 0.45}, {1, "c95-j25", 0.95, 0.25}});
+    ASSERT_EQ(c.size(), 2u);
+    EXPECT_GT(c[0] / c[1], 2.5);
+    EXPECT_LT(c[0] / c[1], 3.5);
+}
+
+TEST(SweepEta, SecondsLeftFromFinishedCasesRate) {
+    EtaModel m;
+    EXPECT_EQ(m.seconds_left(100, {}, 1), -1); // nothing finished yet
+    m.add(100, 50);                            // 0.5 wall s per ball-second
+    m.add(0, 10);                              // unknown cost: ignored
+    EXPECT_DOUBLE_EQ(m.seconds_left(200, {}, 1), 100);
+    // a running case of cost 100 that has taken 20 s has 30 s left; one over its estimate, none
+    EXPECT_DOUBLE_EQ(m.seconds_left(200, {{100, 20}, {100, 80}}, 1), 130);
+    EXPECT_DOUBLE_EQ(m.seconds_left(200, {{100, 20}}, 2), 65);
+}
+
+// eta_from_finished reads the finished cases' summary.json (balls, omega, wall
+// time of all sittings); unfinished or unreadable ones do not count.
+TEST(SweepEta, SeededFromTheFinishedCasesOfTheFolder) {
+    TempDir t;
+    ms::mill::ScheduleSpec sch;
+    sch.settle_s = 0.5;
+    sch.ramp_s = 0.5;
+    sch.revolutions = 3;
+    auto write_case = [&](const std::string& name, bool done, const std::string& summary) {
+        fs::create_directories(t.path / "cases" / name);
+        std::ofstream(t.path / "cases" / name / "summary.json") << summary;
+        if (done) std::ofstream(t.path / "cases" / name / "DONE") << "{}";
+    };
+    write_case("a", true, R"({"ball_count": 1000, "omega_rad_s": 6.283185307179586, "wall_s": 700})");
+    write_case("b", false, R"({"ball_count": 1000, "omega_rad_s": 6.283185307179586, "wall_s": 5})");
+    write_case("c", true, R"({"status": "completed"})");
+    const EtaModel m = eta_from_finished(t.path.string(), sch);
+    ASSERT_TRUE(m.known());
+    EXPECT_DOUBLE_EQ(m.seconds_left(7000, {}, 1), 700); // case a: 700 s for 7000 ball-seconds
 }

@@ -1,0 +1,101 @@
+#include "sweep/sweep_eta.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+#include "io/case_spec.hpp"
+#include "io/file_util.hpp"
+#include "mill/operating.hpp"
+#include "sweep/sweep_state.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ms::sweep {
+
+namespace {
+
+std::vector<io::Override> sweep_overrides(const SweepSpec& s) {
+    std::vector<io::Override> sets;
+    for (const auto& kv : s.sets) {
+        const auto eq = kv.find('=');
+        sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    return sets;
+}
+
+} // namespace
+
+double expected_ball_seconds(int ball_count, double omega_rad_s, const mill::ScheduleSpec& schedule) {
+    const double revolution_s = 2 * std::numbers::pi / omega_rad_s;
+    const double transient_s =
+        schedule.steady_start_s > 0 ? schedule.steady_start_s : kExpectedTransientRevolutions * revolution_s;
+    const double window_s = std::max(schedule.revolutions, 1) * revolution_s;
+    return ball_count * (schedule.settle_s + schedule.ramp_s + transient_s + window_s);
+}
+
+std::vector<double> expected_case_costs(const SweepSpec& s, const std::vector<SweepCase>& cases) {
+    const std::vector<io::Override> sets = sweep_overrides(s);
+    std::vector<double> out;
+    out.reserve(cases.size());
+    for (const auto& c : cases) {
+        std::vector<io::Override> o{io::speed_override(c.speed_frac), io::fill_override(c.fill_frac)};
+        o.insert(o.end(), sets.begin(), sets.end());
+        const io::CaseSpec spec = io::load_case(s.base_case, o);
+        if (!spec.mill) throw Error(fmt::format("{}: the base case has no [mill] table", s.base_case));
+        const mill::OperatingCondition op =
+            mill::resolve_operating(spec.mill->geometry, spec.mill->operating);
+        out.push_back(expected_ball_seconds(op.ball_count, op.omega_rad_s, spec.mill->schedule));
+    }
+    return out;
+}
+
+mill::ScheduleSpec sweep_schedule(const SweepSpec& s) {
+    const io::CaseSpec spec = io::load_case(s.base_case, sweep_overrides(s));
+    if (!spec.mill) throw Error(fmt::format("{}: the base case has no [mill] table", s.base_case));
+    return spec.mill->schedule;
+}
+
+void EtaModel::add(double expected_ball_seconds, double wall_s) {
+    if (!(expected_ball_seconds > 0) || !(wall_s > 0)) return;
+    cost_ += expected_ball_seconds;
+    wall_ += wall_s;
+}
+
+double EtaModel::seconds_left(double left_cost, const std::vector<std::pair<double, double>>& running,
+                              int parallel) const {
+    if (!known()) return -1;
+    const double rate = wall_ / cost_; // wall seconds per expected ball-second
+    double work = left_cost * rate;
+    // a running case has its expected wall time minus what it has taken, and
+    // never less than nothing (it may run longer than expected)
+    for (const auto& [cost, spent] : running)
+        work += std::max(0.0, cost * rate - spent);
+    return work / std::max(1, parallel);
+}
+
+EtaModel eta_from_finished(const std::string& sweep_dir, const mill::ScheduleSpec& schedule) {
+    EtaModel m;
+    const fs::path root = fs::path(sweep_dir) / "cases";
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(root, ec)) {
+        const std::string name = e.path().filename().string();
+        if (!case_done(sweep_dir, name)) continue;
+        try {
+            const auto j = nlohmann::json::parse(io::read_file((e.path() / "summary.json").string()));
+            m.add(expected_ball_seconds(j.at("ball_count").get<int>(), j.at("omega_rad_s").get<double>(),
+                                        schedule),
+                  j.at("wall_s").get<double>());
+        } catch (const std::exception&) {
+            // a summary without these keys (an older run) just does not count
+        }
+    }
+    return m;
+}
+
+} // namespace ms::sweep

@@ -1,0 +1,53 @@
+#pragma once
+// The sweep's time left. Conditions differ in cost by more than 2x (SetupD100:
+// 8,454 to 15,215 balls; a revolution at 55 % of critical lasts 1.7 times one
+// at 95 %, and the run is a number of revolutions), so "time per case x cases
+// left" misleads, worst of all right after a restart, when the first case to
+// finish had run mostly in an earlier sitting. Each condition's cost is
+// estimated before it runs in ball-seconds (balls x expected simulated time);
+// finished cases give the wall seconds per estimated ball-second.
+#include <string>
+#include <vector>
+
+#include "mill/mill_spec.hpp"
+#include "sweep/sweep_spec.hpp"
+
+namespace ms::sweep {
+
+/// Revolutions of transient the steady-state detector usually grants (at
+/// least 2, then two consecutive revolution means within 3 %): what every
+/// SetupD100 condition has taken so far. Only the ETA uses it.
+inline constexpr double kExpectedTransientRevolutions = 3;
+
+/// Balls x expected simulated time: settle + ramp + transient + window, the
+/// transient being schedule.steady_start_s when the case fixes it.
+double expected_ball_seconds(int ball_count, double omega_rad_s, const mill::ScheduleSpec& schedule);
+
+/// expected_ball_seconds of every case, from the base case with the sweep's
+/// overrides (the same resolution as validate_cases). Throws ms::Error.
+std::vector<double> expected_case_costs(const SweepSpec& s, const std::vector<SweepCase>& cases);
+
+/// Wall seconds per expected ball-second, from finished cases.
+class EtaModel {
+  public:
+    void add(double expected_ball_seconds, double wall_s);
+    bool known() const { return cost_ > 0; }
+    /// Seconds until `left_cost` (cases not started) and `running` (expected
+    /// cost, wall seconds already spent, one per running case) are done at
+    /// `parallel` cases at a time; -1 while nothing has finished.
+    double seconds_left(double left_cost, const std::vector<std::pair<double, double>>& running,
+                        int parallel) const;
+
+  private:
+    double cost_ = 0, wall_ = 0;
+};
+
+/// An EtaModel seeded from the cases already finished in the sweep folder
+/// (their summary.json: ball_count, omega_rad_s and the wall time of all
+/// their sittings), so the first progress line after a restart has an ETA.
+EtaModel eta_from_finished(const std::string& sweep_dir, const mill::ScheduleSpec& schedule);
+
+/// The schedule the sweep's cases run (base case with the sweep's --set overrides).
+mill::ScheduleSpec sweep_schedule(const SweepSpec& s);
+
+} // namespace ms::sweep
