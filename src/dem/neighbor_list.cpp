@@ -101,7 +101,8 @@ void gather_rows(std::size_t n, std::vector<std::uint32_t>& start, std::vector<T
 } // namespace
 
 // Spatial sort + list rebuild. Called from World::step when any particle has
-// moved more than half the skin since the last build.
+// moved more than half the skin since the last build, or a whole skin in a
+// turning mesh's frame (World::needs_rebuild).
 void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlot>& slots) {
     Particles& p = w.particles;
     const std::size_t n = p.size();
