@@ -158,16 +158,9 @@ int StopSignals::received() {
 /// Every condition must be a valid case before anything starts: a fill
 /// outside the mass table fails here in a second, not after hours.
 void validate_cases(const SweepSpec& s, const std::vector<SweepCase>& cases) {
-    std::vector<io::Override> sets;
-    for (const auto& kv : s.sets) {
-        const auto eq = kv.find('=');
-        sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    }
     for (const auto& c : cases) {
-        std::vector<io::Override> o{io::speed_override(c.speed_frac), io::fill_override(c.fill_frac)};
-        o.insert(o.end(), sets.begin(), sets.end());
         try {
-            const io::CaseSpec spec = io::load_case(s.base_case, o);
+            const io::CaseSpec spec = load_sweep_case(s, c);
             if (!spec.mill)
                 throw Error("the base case has no [mill] table: a sweep varies mill speed and fill");
         } catch (const Error& e) {

@@ -18,19 +18,6 @@ namespace fs = std::filesystem;
 
 namespace ms::sweep {
 
-namespace {
-
-std::vector<io::Override> sweep_overrides(const SweepSpec& s) {
-    std::vector<io::Override> sets;
-    for (const auto& kv : s.sets) {
-        const auto eq = kv.find('=');
-        sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    }
-    return sets;
-}
-
-} // namespace
-
 double expected_ball_seconds(int ball_count, double omega_rad_s, const mill::ScheduleSpec& schedule) {
     const double revolution_s = 2 * std::numbers::pi / omega_rad_s;
     const double transient_s =
@@ -40,13 +27,10 @@ double expected_ball_seconds(int ball_count, double omega_rad_s, const mill::Sch
 }
 
 std::vector<double> expected_case_costs(const SweepSpec& s, const std::vector<SweepCase>& cases) {
-    const std::vector<io::Override> sets = sweep_overrides(s);
     std::vector<double> out;
     out.reserve(cases.size());
     for (const auto& c : cases) {
-        std::vector<io::Override> o{io::speed_override(c.speed_frac), io::fill_override(c.fill_frac)};
-        o.insert(o.end(), sets.begin(), sets.end());
-        const io::CaseSpec spec = io::load_case(s.base_case, o);
+        const io::CaseSpec spec = load_sweep_case(s, c);
         if (!spec.mill) throw Error(fmt::format("{}: the base case has no [mill] table", s.base_case));
         const mill::OperatingCondition op =
             mill::resolve_operating(spec.mill->geometry, spec.mill->operating);
@@ -56,7 +40,10 @@ std::vector<double> expected_case_costs(const SweepSpec& s, const std::vector<Sw
 }
 
 mill::ScheduleSpec sweep_schedule(const SweepSpec& s) {
-    const io::CaseSpec spec = io::load_case(s.base_case, sweep_overrides(s));
+    // the schedule does not depend on speed and fill: any condition of the grid tells it
+    const std::vector<SweepCase> cases = sweep_cases(s);
+    if (cases.empty()) return {};
+    const io::CaseSpec spec = load_sweep_case(s, cases.front());
     if (!spec.mill) throw Error(fmt::format("{}: the base case has no [mill] table", s.base_case));
     return spec.mill->schedule;
 }

@@ -211,4 +211,13 @@ Shard parse_shard(const std::string& text) {
     return s;
 }
 
+io::CaseSpec load_sweep_case(const SweepSpec& s, const SweepCase& c) {
+    std::vector<io::Override> o{io::speed_override(c.speed_frac), io::fill_override(c.fill_frac)};
+    for (const auto& kv : s.sets) {
+        const auto eq = kv.find('=');
+        o.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    return io::load_case(s.base_case, o);
+}
+
 } // namespace ms::sweep

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "io/case_spec.hpp"
+
 namespace ms::sweep {
 
 /// One operating condition of the grid. index is the position in the grid
@@ -54,6 +56,11 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& path);
 /// "c<speed %>-j<fill %>", trailing zeros dropped: c75-j30, c72.5-j27.5.
 std::string case_name(double speed_frac, double fill_frac);
 std::vector<SweepCase> sweep_cases(const SweepSpec& s);
+
+/// The base case resolved for condition c: its speed and fill, then the
+/// sweep's `set` overrides (the case every child process of c runs). Throws
+/// ms::Error (a value out of range, an unknown key).
+io::CaseSpec load_sweep_case(const SweepSpec& s, const SweepCase& c);
 
 /// Bisection level of each of n axis positions: the ends are level 0, the
 /// middle level 1, the quarter points level 2, ... (n = 9: 0 3 2 3 1 3 2 3 0).
