@@ -2,16 +2,20 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include "common/error.hpp"
 #include "io/csv_writer.hpp"
 #include "io/file_util.hpp"
+#include "io/progress.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -228,8 +232,10 @@ void MillRunFolder::write_summary(const std::string& json) {
     io::write_file_atomic((fs::path(dir_) / "summary.json").string(), json + "\n");
 }
 
-Progress::Progress(bool quiet) : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0) {
-    start_ = last_ = std::chrono::steady_clock::now();
+Progress::Progress(bool quiet, double t_start_s)
+    : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0), t_start_(t_start_s) {
+    start_ = last_line_ = std::chrono::steady_clock::now();
+    last_file_ = start_ - std::chrono::seconds(9); // the first progress.json after a second
 }
 
 void Progress::update(double t, double t_end, std::uint64_t steps, std::size_t particles,
@@ -237,16 +243,35 @@ void Progress::update(double t, double t_end, std::uint64_t steps, std::size_t p
     // quiet (sweep children): no live line, but a log line a minute, so
     // `tail DIR/cases/NAME/log.txt` shows how far a case is
     const auto now = std::chrono::steady_clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (since < (quiet_ ? 60.0 : tty_ ? 0.5 : 10.0)) return;
-    last_ = now;
+    const double since_line = std::chrono::duration<double>(now - last_line_).count();
+    const double since_file = std::chrono::duration<double>(now - last_file_).count();
+    const bool line_due = since_line >= (quiet_ ? 60.0 : tty_ ? 0.5 : 10.0), file_due = since_file >= 10.0;
+    if (!line_due && !file_due) return;
     const double el = std::chrono::duration<double>(now - start_).count();
-    const double frac = std::clamp(t / t_end, 1e-9, 1.0);
-    const double eta = el / frac * (1 - frac);
-    const double rate = static_cast<double>(steps) * static_cast<double>(particles) / el;
-    const std::string line =
-        fmt::format("t = {:.3f}/{:.3f} s  {:3.0f} %  ETA {}m{:02d}s  {:.2f} M particle-steps/s", t, t_end,
-                    100 * frac, static_cast<int>(eta) / 60, static_cast<int>(eta) % 60, rate / 1e6);
+    const double frac = std::clamp(t / t_end, 0.0, 1.0);
+    // this sitting's pace: a resumed run has done t - t_start in el seconds
+    const double done_here = std::max(t - t_start_, 1e-12), left = std::max(t_end - t, 0.0);
+    const double eta = el * left / done_here;
+    const double rate = static_cast<double>(steps) * static_cast<double>(particles) / std::max(el, 1e-9);
+    if (file_due) {
+        last_file_ = now;
+        const nlohmann::json j{{"t_s", t},
+                               {"t_end_estimate_s", t_end},
+                               {"fraction", frac},
+                               {"eta_s", eta},
+                               {"particle_steps_per_s", rate},
+                               {"elapsed_this_sitting_s", el},
+                               {"updated_unix_s", static_cast<double>(std::time(nullptr))}};
+        try {
+            io::write_file_atomic(progress_path(out.dir()), j.dump(2) + "\n");
+        } catch (const Error&) {
+            // progress is a courtesy: a full disk shows up where it matters (signals, checkpoints)
+        }
+    }
+    if (!line_due) return;
+    last_line_ = now;
+    const std::string line = fmt::format("t = {:.3f}/{:.3f} s  {:3.0f} %  ETA {}  {:.2f} M particle-steps/s",
+                                         t, t_end, 100 * frac, io::format_duration(eta), rate / 1e6);
     if (tty_ && !quiet_)
         fmt::print(stderr, "\r{}   ", line);
     else
@@ -255,6 +280,20 @@ void Progress::update(double t, double t_end, std::uint64_t steps, std::size_t p
 
 void Progress::finish() {
     if (tty_ && !quiet_) fmt::print(stderr, "\n");
+}
+
+std::string progress_path(const std::string& run_dir) {
+    return (std::filesystem::path(run_dir) / "progress.json").string();
+}
+
+double progress_fraction(const std::string& run_dir) {
+    try {
+        const auto j = nlohmann::json::parse(io::read_file(progress_path(run_dir)));
+        const double f = j.at("fraction").get<double>();
+        return std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : -1;
+    } catch (const std::exception&) {
+        return -1;
+    }
 }
 
 } // namespace ms::sensors

@@ -93,15 +93,27 @@ class MillRunFolder {
 void truncate_csv_rows(const std::string& path, std::uint64_t rows);
 
 /// One updating line on a terminal, periodic log lines otherwise.
+/// Progress of a mill run: a live line on a terminal, a log line every 10 s
+/// otherwise (every minute with --quiet), and RUN_DIR/progress.json (written
+/// atomically at most every 10 s) for scripts and the sweep's status line.
+/// The ETA and rate count this sitting only: a resumed run started at t_start.
 class Progress {
   public:
-    explicit Progress(bool quiet);
+    Progress(bool quiet, double t_start_s);
     void update(double t, double t_end, std::uint64_t steps, std::size_t particles, MillRunFolder& out);
     void finish();
 
   private:
     bool quiet_, tty_;
-    std::chrono::steady_clock::time_point start_, last_;
+    double t_start_;
+    std::chrono::steady_clock::time_point start_, last_line_, last_file_;
 };
+
+/// RUN_DIR/progress.json of a running (or interrupted) mill run.
+std::string progress_path(const std::string& run_dir);
+
+/// Fraction of the run's simulated time done, from RUN_DIR/progress.json;
+/// -1 when there is none or it does not parse.
+double progress_fraction(const std::string& run_dir);
 
 } // namespace ms::sensors

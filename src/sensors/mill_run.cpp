@@ -243,7 +243,7 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     auto last_ckpt_wall = wall0;
     double last_ckpt_t = resume ? w.time() : -1;
     const std::uint64_t step0 = w.step_count();
-    Progress progress(opt.quiet);
+    Progress progress(opt.quiet, w.time());
     auto checkpoint = [&] {
         out.commit_signals();
         MillLoopState snap = loop.snapshot(out.signal_rows());
@@ -393,6 +393,7 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     std::error_code ec;
     if (std::filesystem::remove(checkpoint_path(dir), ec))
         out.log("checkpoint.bin removed: the run is complete");
+    std::filesystem::remove(progress_path(dir), ec); // summary.json tells the rest
     out.log(fmt::format(
         "done: P_DEM,Ring = {:.2f} W, P_DEM,Mill = {:.2f} W, energy balance {:+.2f} %, {:.1f} s wall, "
         "{:.3g} particle-steps/s",

@@ -21,6 +21,7 @@
 #include "io/file_util.hpp"
 #include "io/progress.hpp"
 #include "sensors/mill_checkpoint.hpp"
+#include "sensors/mill_output.hpp"
 #include "sweep/child_process.hpp"
 #include "sweep/sweep_eta.hpp"
 #include "sweep/sweep_state.hpp"
@@ -390,10 +391,12 @@ class CasePool {
         const int par = std::max(1, std::min(jobs_, left));
         const EtaModel& m = eta_now_.known() ? eta_now_ : eta_before_;
         if (!costs_.empty() && m.known()) {
-            std::vector<std::pair<double, double>> running;
+            std::vector<RunningCost> running;
             for (const auto& r : running_)
                 if (r.proc.pid() > 0)
-                    running.emplace_back(r.expected_cost, r.earlier_wall_s + seconds_since(r.case_start));
+                    running.push_back(
+                        {r.expected_cost, r.earlier_wall_s + seconds_since(r.case_start),
+                         r.step == "analyze" ? 1.0 : sensors::progress_fraction(case_dir(dir_, r.c.name))});
             return m.seconds_left(left_after_[std::min(next_, costs_.size())], running, par);
         }
         if (done_ == 0) return -1; // unknown until a case has finished
@@ -404,8 +407,16 @@ class CasePool {
     }
 
     std::string status() const {
-        return fmt::format("[{}/{} done, {} failed, {} running, elapsed {}, ETA {}]", done_, total_, failed_,
-                           running_.size() - static_cast<std::size_t>(finishing_),
+        // each running case with how far it is ("c65-j35 76 %"), from its progress.json
+        std::string which;
+        for (const auto& r : running_) {
+            if (r.proc.pid() <= 0) continue;
+            const double f = r.step == "analyze" ? 1.0 : sensors::progress_fraction(case_dir(dir_, r.c.name));
+            which += fmt::format("{}{}", which.empty() ? ": " : ", ", r.c.name);
+            if (f >= 0) which += fmt::format(" {:.0f} %", 100 * f);
+        }
+        return fmt::format("[{}/{} done, {} failed, {} running{}, elapsed {}, ETA {}]", done_, total_,
+                           failed_, running_.size() - static_cast<std::size_t>(finishing_), which,
                            io::format_duration(seconds_since(start_)), io::format_duration(eta_s()));
     }
 };

@@ -54,15 +54,12 @@ void EtaModel::add(double expected_ball_seconds, double wall_s) {
     wall_ += wall_s;
 }
 
-double EtaModel::seconds_left(double left_cost, const std::vector<std::pair<double, double>>& running,
-                              int parallel) const {
+double EtaModel::seconds_left(double left_cost, const std::vector<RunningCost>& running, int parallel) const {
     if (!known()) return -1;
     const double rate = wall_ / cost_; // wall seconds per expected ball-second
     double work = left_cost * rate;
-    // a running case has its expected wall time minus what it has taken, and
-    // never less than nothing (it may run longer than expected)
-    for (const auto& [cost, spent] : running)
-        work += std::max(0.0, cost * rate - spent);
+    for (const auto& r : running)
+        work += r.fraction >= 0 ? (1 - r.fraction) * r.cost * rate : std::max(0.0, r.cost * rate - r.spent_s);
     return work / std::max(1, parallel);
 }
 

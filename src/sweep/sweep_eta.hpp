@@ -27,16 +27,23 @@ double expected_ball_seconds(int ball_count, double omega_rad_s, const mill::Sch
 /// overrides (the same resolution as validate_cases). Throws ms::Error.
 std::vector<double> expected_case_costs(const SweepSpec& s, const std::vector<SweepCase>& cases);
 
+/// A case that is running: its expected cost, the wall seconds it has taken
+/// (all sittings) and the fraction of its simulated time done (its
+/// progress.json; -1 when not known yet).
+struct RunningCost {
+    double cost = 0, spent_s = 0, fraction = -1;
+};
+
 /// Wall seconds per expected ball-second, from finished cases.
 class EtaModel {
   public:
     void add(double expected_ball_seconds, double wall_s);
     bool known() const { return cost_ > 0; }
-    /// Seconds until `left_cost` (cases not started) and `running` (expected
-    /// cost, wall seconds already spent, one per running case) are done at
-    /// `parallel` cases at a time; -1 while nothing has finished.
-    double seconds_left(double left_cost, const std::vector<std::pair<double, double>>& running,
-                        int parallel) const;
+    /// Seconds until `left_cost` (cases not started) and the running cases
+    /// are done at `parallel` cases at a time; -1 while nothing has finished.
+    /// A running case has (1 - fraction) of its expected wall time left, or,
+    /// before its first progress report, that time minus what it has taken.
+    double seconds_left(double left_cost, const std::vector<RunningCost>& running, int parallel) const;
 
   private:
     double cost_ = 0, wall_ = 0;

@@ -25,6 +25,7 @@
 #include "io/csv_writer.hpp"
 #include "io/file_util.hpp"
 #include "quick_run.hpp"
+#include "sensors/mill_output.hpp"
 
 extern char** environ;
 
@@ -299,4 +300,28 @@ TEST(MillBench, FromRunFolderTimesItsCheckpointState) {
     EXPECT_EQ(run_to_end({"bench", "--from", ref, "--steps", "10"}, ref + ".bench.log"), 1);
     EXPECT_NE(text_of(ref + ".bench.log").find("checkpoint"), std::string::npos)
         << text_of(ref + ".bench.log");
+}
+
+// A running mill run keeps RUN_DIR/progress.json (first after about a second,
+// then every 10 s): simulated time, fraction, ETA and rate of this sitting.
+// The sweep's status line reads the fraction; a completed run removes it.
+TEST(MillProgress, ProgressJsonWhileRunningGoneWhenComplete) {
+    const Scratch& s = scratch();
+    const std::string dir = s.dir("progress");
+    const pid_t pid = spawn(simulate_args(dir, {"--set", "schedule.revolutions=4"}), dir + ".log");
+    ASSERT_TRUE(wait_until(pid, [&] { return fs::exists(dir + "/progress.json"); }))
+        << "the run ended before its first progress report";
+    const nlohmann::json j = nlohmann::json::parse(text_of(dir + "/progress.json"));
+    EXPECT_GT(j["t_s"].get<double>(), 0);
+    EXPECT_GT(j["fraction"].get<double>(), 0);
+    EXPECT_LT(j["fraction"].get<double>(), 1);
+    EXPECT_GE(j["eta_s"].get<double>(), 0);
+    EXPECT_GT(j["particle_steps_per_s"].get<double>(), 0);
+    const double f = sensors::progress_fraction(dir);
+    EXPECT_GT(f, 0);
+    EXPECT_LE(f, 1);
+    EXPECT_EQ(sensors::progress_fraction(dir + "/absent"), -1);
+    ASSERT_EQ(wait_for(pid), 0) << text_of(dir + ".log");
+    EXPECT_FALSE(fs::exists(dir + "/progress.json"));
+    EXPECT_TRUE(fs::exists(dir + "/summary.json"));
 }

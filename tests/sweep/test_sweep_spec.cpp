@@ -314,6 +314,8 @@ TEST(SweepEta, SecondsLeftFromFinishedCasesRate) {
     // a running case of cost 100 that has taken 20 s has 30 s left; one over its estimate, none
     EXPECT_DOUBLE_EQ(m.seconds_left(200, {{100, 20}, {100, 80}}, 1), 130);
     EXPECT_DOUBLE_EQ(m.seconds_left(200, {{100, 20}}, 2), 65);
+    // with a progress report the fraction decides: 40 % done leaves 60 % of 50 s
+    EXPECT_DOUBLE_EQ(m.seconds_left(0, {{100, 80, 0.4}}, 1), 30);
 }
 
 // eta_from_finished reads the finished cases' summary.json (balls, omega, wall
