@@ -19,6 +19,29 @@ namespace {
 constexpr const char* kFormat = "millsense-mill-checkpoint 1";
 constexpr std::uint64_t kTrailer = 0x444e452d4c4c494dull; // "MILL-END": the file is complete
 
+/// The text lines after the format line, up to end_header (the stream is
+/// left after it; it fails when end_header is missing).
+struct CheckpointHeader {
+    std::string version, case_fp;
+    double wall_s = 0; // absent in older checkpoints: 0
+};
+CheckpointHeader read_header(std::istream& in) {
+    CheckpointHeader h;
+    std::string line;
+    while (std::getline(in, line) && line != "end_header") {
+        std::istringstream ls(line);
+        std::string key;
+        ls >> key;
+        if (key == "millsense_version")
+            ls >> h.version;
+        else if (key == "case")
+            ls >> h.case_fp;
+        else if (key == "wall_s")
+            ls >> h.wall_s;
+    }
+    return h;
+}
+
 template <class T> void put(std::ostream& o, const T& v) {
     o.write(reinterpret_cast<const char*>(&v), sizeof(T));
 }
@@ -73,13 +96,9 @@ void write_mill_checkpoint(const std::string& run_dir, std::uint64_t case_fp, co
 double checkpoint_wall_s(const std::string& run_dir) {
     std::ifstream in(checkpoint_path(run_dir), std::ios::binary);
     std::string line;
-    for (int k = 0; k < 16 && std::getline(in, line) && line != "end_header"; ++k) {
-        std::istringstream ls(line);
-        std::string key;
-        double v = 0;
-        if (ls >> key >> v && key == "wall_s") return std::isfinite(v) && v > 0 ? v : 0;
-    }
-    return 0;
+    if (!std::getline(in, line) || line != kFormat) return 0;
+    const double v = read_header(in).wall_s;
+    return in && std::isfinite(v) && v > 0 ? v : 0;
 }
 
 MillLoopState read_mill_checkpoint(const std::string& run_dir, std::uint64_t case_fp, dem::World& w) {
@@ -97,19 +116,9 @@ MillLoopState read_mill_checkpoint(const std::string& run_dir, std::uint64_t cas
         throw Error(fmt::format("{}: not a mill-run checkpoint of this format (first line '{}', expected "
                                 "'{}'): it was written by another millsense version or for a generic scene",
                                 path, line.substr(0, 60), kFormat));
-    std::string version, fp;
-    double wall_s = 0;
-    while (std::getline(in, line) && line != "end_header") {
-        std::istringstream ls(line);
-        std::string key;
-        ls >> key;
-        if (key == "millsense_version")
-            ls >> version;
-        else if (key == "case")
-            ls >> fp;
-        else if (key == "wall_s")
-            ls >> wall_s;
-    }
+    const CheckpointHeader h = read_header(in);
+    const std::string &version = h.version, &fp = h.case_fp;
+    const double wall_s = h.wall_s;
     if (!in) throw Error(fmt::format("{}: the checkpoint is truncated (no end of header)", path));
     if (version != kMillsenseVersion)
         throw Error(fmt::format(

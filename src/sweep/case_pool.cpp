@@ -184,8 +184,7 @@ class CasePool {
         start_ = Clock::now();
         prepare_eta(todo);
         auto last_report = start_;
-        std::size_t& next = next_;
-        while ((next < todo.size() && !stop_) || !running_.empty()) {
+        while ((next_ < todo.size() && !stop_) || !running_.empty()) {
             if (!stop_ && StopSignals::received()) {
                 stop_ = StopSignals::received();
                 log_.line(
@@ -196,9 +195,9 @@ class CasePool {
                     r.proc.signal(SIGTERM);
             }
             while (!stop_ && !base_changed_ && static_cast<int>(running_.size()) < jobs_ &&
-                   next < todo.size()) {
+                   next_ < todo.size()) {
                 if (base_case_edited()) break;
-                const std::size_t k = next++;
+                const std::size_t k = next_++;
                 start(todo[k], k < costs_.size() ? costs_[k] : 0);
             }
             if (base_changed_ && running_.empty()) break;
@@ -385,6 +384,12 @@ class CasePool {
         return lines;
     }
 
+    /// Fraction of a running case's simulation done (its progress.json; -1
+    /// before the first report); 1 once it has reached analyze.
+    double fraction_done(const RunningCase& r) const {
+        return r.step == "analyze" ? 1.0 : sensors::progress_fraction(case_dir(dir_, r.c.name));
+    }
+
     double eta_s() const {
         const int left = total_ - done_ - failed_ - busy_;
         if (left == 0) return 0;
@@ -395,8 +400,7 @@ class CasePool {
             for (const auto& r : running_)
                 if (r.proc.pid() > 0)
                     running.push_back(
-                        {r.expected_cost, r.earlier_wall_s + seconds_since(r.case_start),
-                         r.step == "analyze" ? 1.0 : sensors::progress_fraction(case_dir(dir_, r.c.name))});
+                        {r.expected_cost, r.earlier_wall_s + seconds_since(r.case_start), fraction_done(r)});
             return m.seconds_left(left_after_[std::min(next_, costs_.size())], running, par);
         }
         if (done_ == 0) return -1; // unknown until a case has finished
@@ -411,7 +415,7 @@ class CasePool {
         std::string which;
         for (const auto& r : running_) {
             if (r.proc.pid() <= 0) continue;
-            const double f = r.step == "analyze" ? 1.0 : sensors::progress_fraction(case_dir(dir_, r.c.name));
+            const double f = fraction_done(r);
             which += fmt::format("{}{}", which.empty() ? ": " : ", ", r.c.name);
             if (f >= 0) which += fmt::format(" {:.0f} %", 100 * f);
         }
