@@ -119,15 +119,19 @@ int processes_mentioning(const std::string& text) {
 // its DONE and results untouched by the rerun; the interrupted one (folder
 // without DONE) got SIGTERM from the dying sweep, wrote a checkpoint and
 // exited (no child outlives the sweep), and the rerun continues it from there.
+// One job at a time, and the kill waits for the second case's progress.json
+// (written a second into its simulate, removed when it ends): the second case
+// is mid-simulation whatever the machine's speed. (Racing two cases side by
+// side failed on CI: the "slow" one finished its simulate first.)
 TEST(SweepRuns, ResumesAfterKill) {
     TempDir t;
-    // c95 simulates 6.2 s, c70 8.3 s (revolution times): c70 is unfinished when c95 is done
-    const std::string file = write_sweep_file(t.path, "[0.95, 0.70]", "[0.25]");
+    const std::string file = write_sweep_file(t.path, "[0.95, 0.70]", "[0.25]"); // "grid" order: c95 first
     const fs::path out = t.path / "out";
     const fs::path fast = out / "cases/c95-j25", slow = out / "cases/c70-j25";
-    const pid_t sweep = start(sweep_args(file, out, {"--jobs", "2"}), t.path / "first.log");
+    const pid_t sweep = start(sweep_args(file, out, {"--jobs", "1"}), t.path / "first.log");
     const auto t0 = std::chrono::steady_clock::now();
-    while (!fs::exists(fast / "DONE") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(240))
+    while (!fs::exists(slow / "progress.json") &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(240))
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ::kill(sweep, SIGKILL);
     wait_exit(sweep);
