@@ -47,6 +47,7 @@ struct LocalContact {
 };
 
 constexpr int kMaxLocal = 16;
+constexpr std::size_t kSlotPrefetchAhead = 4; // particles ahead: a few hundred ns of work each
 
 // Find the slot that continues this contact: same primitive first, else the
 // closest normal on the same wall (a sphere rolling across facets of a
@@ -143,6 +144,17 @@ template <class N, class R> void World::force_pass() {
 #pragma omp for schedule(dynamic, 128)
         for (long ii = 0; ii < ni; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
+            // A particle's wall slots are 1.1 kB apart from the next one's and
+            // only particles at a wall touch theirs: the hardware prefetcher
+            // cannot guess them, and the first read of a slot stalled on memory
+            // (16 % of this pass). Ask for a later particle's active slots now.
+            if (const auto ip = i + kSlotPrefetchAhead; ip < p.size())
+                for (unsigned m = im.slot_mask[ip]; m; m &= m - 1) {
+                    const char* sp =
+                        reinterpret_cast<const char*>(&wall_slots_[ip * kWallSlots + __builtin_ctz(m)]);
+                    for (std::size_t b = 0; b < sizeof(WallSlot); b += 64)
+                        __builtin_prefetch(sp + b);
+                }
             Vec3 f = settings_.gravity * p.mass[i], t{};
             // pairs not in contact hold zeros: both ranges are summed whole,
             // in a fixed order
