@@ -95,5 +95,60 @@ TEST(NeighborList, SpinningMeshMissesNoContactBetweenRebuilds) {
     EXPECT_LT(w.rebuild_count() - rebuilds0, 4000u); // lists are kept over several steps
 }
 
+// Pair lists are rebuilt once a particle has moved half a skin since the
+// build (a missing pair needs |dx_i| + |dx_j| > skin to touch). A lattice of
+// resting spheres is shot through by projectiles at 2-6 m/s from six
+// directions, and eight pairs meet head on at 5 m/s each, their gaps a
+// fraction of the skin apart so that, whatever the rebuild phase, some close
+// the last skin between two rebuilds. Every step the contacts the engine holds
+// must equal the overlapping pairs by brute force; elastic and frictionless,
+// so a contact carries a force while it overlaps. A rule on a whole skin of
+// the largest move (tried by hand) misses contacts here at step 501.
+// (A rule on the sum of the two largest moves also passes, but on the
+// cataracting SetupD100 load it rebuilt 281 times in 1500 steps against 285:
+// many balls fly at once, so it was not kept.)
+TEST(NeighborList, HalfSkinRuleMissesNoPairContact) {
+    const SingleThread one_thread;
+    World w;
+    const MaterialId ball = add_material(w, kBall);
+    w.materials.set_interaction(ball, ball, interaction(1.0, 0, 0));
+    const double r = 0.004, a = 0.012; // lattice spacing: 4 mm gaps
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            for (int k = 0; k < 4; ++k)
+                w.particles.add({a * i, a * j, a * k}, {}, {}, r, kBall.rho, ball);
+    const Vec3 c{1.5 * a, 1.5 * a, 1.5 * a};
+    const Vec3 dirs[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0.6, 0, 0.8}, {0, -0.8, 0.6}};
+    for (int q = 0; q < 6; ++q) {
+        // start 3 cm outside, aimed slightly off the lattice rows so the hits are glancing
+        const Vec3 start = c - dirs[q] * 0.06 + Vec3{0.001 * q, 0.0015 * q, -0.001 * q};
+        w.particles.add(start, dirs[q] * (2.0 + 0.8 * q), {}, r, kBall.rho, ball);
+    }
+    // head-on pairs whose gaps differ by a fraction of the skin: whatever the
+    // rebuild phase, some of them close the last skin between two rebuilds
+    for (int q = 0; q < 8; ++q) {
+        const double x0 = 0.1 + 0.0002 * q, y = 0.2 + 0.03 * q;
+        w.particles.add({-x0, y, 0}, {5, 0, 0}, {}, r, kBall.rho, ball);
+        w.particles.add({x0, y, 0.002}, {-5, 0, 0}, {}, r, kBall.rho, ball);
+    }
+    EngineSettings es;
+    es.gravity = {0, 0, 0};
+    w.setup(es);
+    std::size_t contact_steps = 0;
+    const Particles& p = w.particles;
+    for (int step = 0; step < 1500; ++step) {
+        w.step();
+        std::size_t touching = 0;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            for (std::size_t j = i + 1; j < p.size(); ++j)
+                touching +=
+                    norm2(p.pos[i] - p.pos[j]) < (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]);
+        ASSERT_EQ(w.pair_contact_count(), touching) << "at step " << w.step_count();
+        contact_steps += touching;
+    }
+    EXPECT_GT(contact_steps, 100u); // the projectiles did hit
+    EXPECT_LT(w.rebuild_count(), 1500u);
+}
+
 } // namespace
 } // namespace ms::dem::verify
