@@ -1,7 +1,8 @@
 // Neighbour search edge cases: a particle flung far from the others must not
 // make the cell grid ask for memory without bound, and the contacts near the
 // origin must come out exactly as without it; a mesh spinning under sliding
-// spheres (rebuilds on a whole skin of motion in its frame) misses no contact.
+// spheres (rebuilds on a whole skin of motion in its frame) misses no contact,
+// and neither do projectiles shot through resting spheres (half a skin).
 #include <gtest/gtest.h>
 
 #include "dem/triangle_contact.hpp"
