@@ -115,8 +115,10 @@ void check_time_axis(const CsvTable& tab, const std::vector<double>& t, std::vec
                         tab.source, *mn, *mx, med));
     for (std::size_t i = 0; i < dt.size(); ++i)
         if (dt[i] > 5 * med) {
-            warnings.push_back(fmt::format("{}:{}: time gap of {:.3g} s; pulses across it are rejected",
-                                           tab.source, tab.row_line[i + 1], dt[i]));
+            warnings.push_back(fmt::format(
+                "{}:{}: time gap of {:.3g} s ({:.0f} median intervals): a pulse across it is rejected where "
+                "the gap spans more than 3 bins or 4 median steps of drum angle, interpolated otherwise",
+                tab.source, tab.row_line[i + 1], dt[i], dt[i] / med));
         }
 }
 
@@ -150,6 +152,14 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
     // (samples are interval midpoints); further than that it is clipped.
     const double slack = 1.5 * (t.back() - t.front()) / static_cast<double>(t.size() - 1);
     res.window_start_s = *in.window_start_s;
+    res.window_start_rule = in.window_start_rule;
+    if (in.window_start_rule == "forced" || in.window_start_rule == "not_detected")
+        res.warnings.push_back(fmt::format(
+            "the analysis window starts at {:.4g} s without a detected steady state (the simulation's "
+            "transient limit was reached{}): the load may still drift, and P_Forces and "
+            "diff_Forces,DEM carry that drift; run more transient revolutions or check "
+            "summary.json's revolution_mean_ring_tz_nm",
+            *in.window_start_s, in.window_start_rule == "not_detected" ? ", or the start was set" : ""));
     res.window_end_s = in.window_end_s.value_or(t.back());
     if (res.window_start_s < t.front() - slack || res.window_end_s > t.back() + slack) {
         res.warnings.push_back(
@@ -300,7 +310,12 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
     }
     res.p_forces_w = sum_t * res.omega_rad_s; // eq. 32
     per_pulse_power(res, alpha, nl);
-    if (res.n_pulses < 10 && std::isfinite(res.p_forces_stderr_w))
+    if (res.n_pulses < 2)
+        res.warnings.push_back(fmt::format(
+            "only {} pulse pooled: P_Forces = {:.4g} W comes from a single revolution of one lifter and has "
+            "no scatter estimate; record more revolutions or more lifters (sensors.all_lifters)",
+            res.n_pulses, res.p_forces_w));
+    else if (res.n_pulses < 10 && std::isfinite(res.p_forces_stderr_w))
         res.warnings.push_back(fmt::format(
             "only {} pulses pooled: P_Forces = {:.4g} W has a standard error of about {:.2g} W ({:.1f} %) "
             "from the pulse-to-pulse scatter; record more revolutions or more lifters "

@@ -18,7 +18,12 @@ namespace ms::analysis {
 struct AnalyzeOptions {
     double theta_ref_deg = 135.0; // front-face reference position for pulse separation
     double bin_deg = 0.5;         // angular grid
-    int discard = 1;              // leading pulses dropped per sensor
+    // Leading pulses dropped per sensor. The paper drops its first pulse because
+    // its signal starts at t = 0, with the load still forming; here pulses are
+    // taken inside the steady-state window only, so none is dropped: with the
+    // study's 3-revolution window a sensor has 2 complete pulses, and dropping
+    // one doubled the variance of P_Forces.
+    int discard = 0;
     LeverArmChoice lever_arms = LeverArmChoice::Centroid; // eq. 27 corrected (docs/analysis.md)
     bool write_pulses = true;                             // pulses_<face>.csv
     /// Only these sensors (names as in signals.csv, e.g. "vs1"); empty: all.
@@ -50,7 +55,9 @@ struct RunAnalysis {
     int n_pulses = 0;                   // pooled FF pulses accepted
     bool all_lifters = false;
     double window_start_s = 0, window_end_s = 0, revolutions = 0;
-    double omega_rad_s = 0;                                  // mean over the window from the drum angle
+    std::string
+        window_start_rule;  // "detected", "set", "forced", "not_detected" or "unknown" (from summary.json)
+    double omega_rad_s = 0; // mean over the window from the drum angle
     std::vector<double> t_s, mill_angle_rad, ring_torque_nm; // window samples; ring = -ring_tz
     double p_forces_w = 0, p_forces_exact_w = 0, p_forces_paper_w = 0, p_forces_centroid_w = 0;
     double p_dem_ring_w = 0, p_ring_from_signals_w = 0;

@@ -50,6 +50,10 @@ RunInput load_run(const std::filesystem::path& run_dir) {
     in.p_dem_mill_w = optional_number(s, "p_dem_mill_w", sfile);
     in.window_start_s = optional_number(s, "window_start_s", sfile);
     in.window_end_s = optional_number(s, "window_end_s", sfile);
+    if (s.contains("window_start_rule") && s["window_start_rule"].is_string())
+        in.window_start_rule = s["window_start_rule"].get<std::string>();
+    else if (s.contains("steady_state_detected") && s["steady_state_detected"].is_boolean())
+        in.window_start_rule = s["steady_state_detected"].get<bool>() ? "detected" : "not_detected";
     if (!s.contains("geometry") || !s["geometry"].is_object())
         throw input_error(sfile, 0, "geometry", "required object is missing");
     const json& g = s["geometry"];

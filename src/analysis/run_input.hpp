@@ -23,6 +23,10 @@ struct RunInput {
     double speed_frac = 0, fill_frac = 0;
     std::optional<double> p_dem_ring_w, p_dem_mill_w;
     std::optional<double> window_start_s, window_end_s;
+    /// How the simulation chose the window start: "detected", "set" or
+    /// "forced" (summary.json's window_start_rule); runs written before that
+    /// key give "detected" or "not_detected" (steady_state_detected), others "unknown".
+    std::string window_start_rule = "unknown";
     LifterGeometry geometry;
     std::vector<SensorInfo> sensors;
     CsvTable signals;

@@ -92,6 +92,7 @@ json RunAnalysis::to_json() const {
     j["omega_rad_s"] = omega_rad_s;
     j["window_start_s"] = window_start_s;
     j["window_end_s"] = window_end_s;
+    j["window_start_rule"] = window_start_rule;
     j["revolutions"] = revolutions;
     j["toe_deg"] = load_shape.computed ? json(load_shape.toe_deg) : json(nullptr);
     j["shoulder_deg"] = load_shape.computed ? json(load_shape.shoulder_deg) : json(nullptr);

@@ -372,6 +372,11 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     s["window_end_s"] = loop.st.window_end_s;
     s["window_revolutions"] = loop.revs;
     s["steady_state_detected"] = m.schedule.steady_start_s > 0 ? false : !loop.detector.forced();
+    // how the window start was chosen: "detected" (consecutive revolution means
+    // agreed), "set" (schedule.steady_start_s) or "forced" (the transient limit
+    // was reached first: the load may still drift; analyze warns)
+    s["window_start_rule"] =
+        m.schedule.steady_start_s > 0 ? "set" : (loop.detector.forced() ? "forced" : "detected");
     s["revolution_mean_ring_tz_nm"] = loop.detector.means();
     s["mean_overlap_ratio"] = r.mean_overlap_ratio;
     s["max_overlap_ratio"] = r.max_overlap_ratio;

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -31,8 +32,8 @@ double max_error(const RunAnalysis& r, const FaceProfiles& p, Face f, bool norma
 } // namespace
 
 // Prescribed profiles + white noise (sigma 0.3 N per global component, so
-// also per local component: the frames are orthonormal). 15 pulses (3
-// sensors) x ~1.4 samples per 0.5 deg bin: sigma of a bin mean ~0.075 N, the
+// also per local component: the frames are orthonormal). 18 pulses (3
+// sensors) x ~1.4 samples per 0.5 deg bin: sigma of a bin mean ~0.07 N, the
 // max over 720 bins (< 4.5 sigma) ~0.30 N, below 1 % of the smallest peak (40 N).
 TEST(RunAnalysis, RecoversAveragesNoiseAndPower) {
     FixtureSpec spec;
@@ -40,12 +41,11 @@ TEST(RunAnalysis, RecoversAveragesNoiseAndPower) {
     spec.revolutions_total = 8;
     const FaceProfiles prof = default_profiles();
     const RunAnalysis r = analyze_run(make_run(spec, prof), AnalyzeOptions{});
-    EXPECT_EQ(r.n_pulses,
-              3 * 5); // 7 revolutions in the window: 6 complete pulses per sensor, first discarded
+    EXPECT_EQ(r.n_pulses, 3 * 6); // 7 revolutions in the window: 6 complete pulses per sensor
     for (Face f : kFaces) {
         EXPECT_LT(max_error(r, prof, f, true), 0.01 * peak_of(prof.normal[face_index(f)])) << face_name(f);
         EXPECT_LT(max_error(r, prof, f, false), 0.01 * peak_of(prof.parallel[face_index(f)])) << face_name(f);
-        // Random part RMS vs the injected sigma: pooled over the grid, ~12 x 1.4 samples per bin -> 2 %
+        // Random part RMS vs the injected sigma: pooled over the grid, ~15 x 1.4 samples per bin -> 2 %
         // spread.
         for (const auto* pa : {&r.faces[face_index(f)].normal, &r.faces[face_index(f)].parallel}) {
             double ms2 = 0;
@@ -122,9 +122,9 @@ TEST(RunAnalysis, PerPulsePowerAndSensorSubset) {
     one.sensors = {"vs2"};
     const RunAnalysis r2 = analyze_run(in, one);
     EXPECT_EQ(r2.sensor_names, std::vector<std::string>{"vs2"});
-    EXPECT_EQ(r2.n_pulses, 5);
+    EXPECT_EQ(r2.n_pulses, 6);
     EXPECT_NEAR(r2.p_forces_w, r.p_forces_w, 2e-3 * std::abs(r.p_forces_w));
-    bool warned = false; // 5 pulses: the small-sample warning names the standard error
+    bool warned = false; // 6 pulses: the small-sample warning names the standard error
     for (const auto& w : r2.warnings)
         warned = warned || w.find("standard error") != std::string::npos;
     EXPECT_TRUE(warned);
@@ -136,6 +136,67 @@ TEST(RunAnalysis, PerPulsePowerAndSensorSubset) {
         FAIL() << "unknown sensor accepted";
     } catch (const ms::Error& e) {
         EXPECT_NE(std::string(e.what()).find("'vs9'"), std::string::npos) << e.what();
+    }
+}
+
+// --discard drops each sensor's leading pulses (the paper's practice for a
+// signal that starts with the load still forming); none by default, since
+// the pulses come from the steady-state window.
+TEST(RunAnalysis, DiscardDropsLeadingPulses) {
+    FixtureSpec spec;
+    spec.revolutions_total = 8;
+    const RunInput in = make_run(spec, default_profiles());
+    AnalyzeOptions opt;
+    EXPECT_EQ(opt.discard, 0);
+    opt.discard = 1;
+    const RunAnalysis r = analyze_run(in, opt);
+    EXPECT_EQ(r.n_pulses, 3 * 5);
+    EXPECT_EQ(r.pulses_per_sensor, (std::vector<int>{5, 5, 5}));
+    opt.discard = 6; // nothing left: an error, not an empty average
+    try {
+        analyze_run(in, opt);
+        FAIL() << "analysed without a pulse";
+    } catch (const ms::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("no usable pulse"), std::string::npos) << e.what();
+    }
+}
+
+// One pulse has no scatter estimate; it still gets a warning (the standard
+// error warning needs two).
+TEST(RunAnalysis, SinglePulseWarns) {
+    FixtureSpec spec;
+    spec.revolutions_total = 8;
+    AnalyzeOptions opt;
+    opt.sensors = {"vs1"};
+    opt.discard = 5;
+    const RunAnalysis r = analyze_run(make_run(spec, default_profiles()), opt);
+    ASSERT_EQ(r.n_pulses, 1);
+    EXPECT_FALSE(std::isfinite(r.p_forces_stderr_w));
+    bool warned = false;
+    for (const auto& w : r.warnings)
+        warned = warned || w.find("only 1 pulse pooled") != std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
+// A window the simulation started at its transient limit (means still
+// drifting) is analysed but flagged, in the warnings and in analysis.json.
+TEST(RunAnalysis, WindowWithoutDetectedSteadyStateWarns) {
+    FixtureSpec spec;
+    RunInput in = make_run(spec, default_profiles());
+    auto flagged = [](const RunAnalysis& r) {
+        for (const auto& w : r.warnings)
+            if (w.find("without a detected steady state") != std::string::npos) return true;
+        return false;
+    };
+    for (const char* rule : {"detected", "set", "unknown"}) {
+        in.window_start_rule = rule;
+        const RunAnalysis r = analyze_run(in, {});
+        EXPECT_FALSE(flagged(r)) << rule;
+        EXPECT_EQ(r.window_start_rule, rule);
+    }
+    for (const char* rule : {"forced", "not_detected"}) {
+        in.window_start_rule = rule;
+        EXPECT_TRUE(flagged(analyze_run(in, {}))) << rule;
     }
 }
 
@@ -164,8 +225,7 @@ TEST(RunAnalysis, NaNRunRejectsPulsesWithWarning) {
     for (std::size_t i = 3000; i < 3040; ++i)
         fx[i] = NAN; // 40 ms = 14 deg in revolution 4
     const RunAnalysis r = analyze_run(in, {});
-    EXPECT_EQ(r.n_pulses,
-              3 * 3 - 1); // 5 revolutions: 4 complete pulses per sensor, first discarded, one rejected
+    EXPECT_EQ(r.n_pulses, 3 * 4 - 1); // 5 revolutions: 4 complete pulses per sensor, one rejected
     bool warned = false;
     for (const auto& w : r.warnings)
         warned |= w.find("vs2_p") != std::string::npos && w.find("FF") != std::string::npos;
@@ -229,14 +289,31 @@ TEST(RunAnalysis, WritesOutputsFromRunFolder) {
     for (const char* k :
          {"p_forces_w", "p_dem_ring_w", "diff_forces_dem_pct", "t_ff_nm", "t_al_nm", "t_bf_nm", "t_tf_nm",
           "t_ff_exact_nm", "t_al_exact_nm", "t_bf_exact_nm", "t_tf_exact_nm", "p_forces_exact_w", "n_pulses",
-          "theta_ref_deg", "toe_deg", "shoulder_deg", "impact_deg", "warnings"})
+          "theta_ref_deg", "toe_deg", "shoulder_deg", "impact_deg", "warnings", "window_start_rule"})
         EXPECT_TRUE(j.contains(k)) << k;
+    EXPECT_EQ(j["window_start_rule"], "unknown"); // the fixture's summary.json does not say
     EXPECT_DOUBLE_EQ(j["theta_ref_deg"].get<double>(), 100);
     EXPECT_TRUE(j["toe_deg"].is_null()); // no front_view.csv in this fixture, and a warning says so
     EXPECT_LT(j["diff_forces_dem_pct"].get<double>(), 0.2);
     for (auto& entry : std::filesystem::directory_iterator(dir / "analysis"))
         EXPECT_NE(entry.path().extension(), ".tmp");
     (void)kPiR;
+}
+
+// summary.json's window_start_rule is read as written; a run written before
+// that key falls back on steady_state_detected.
+TEST(RunAnalysis, WindowStartRuleFromSummary) {
+    const auto dir = fresh_dir("rule");
+    FixtureSpec spec;
+    write_run(dir, spec, default_profiles());
+    const auto path = dir / "summary.json";
+    auto s = nlohmann::json::parse(read_text(path));
+    s["steady_state_detected"] = false;
+    std::ofstream(path) << s.dump();
+    EXPECT_EQ(load_run(dir).window_start_rule, "not_detected");
+    s["window_start_rule"] = "forced";
+    std::ofstream(path) << s.dump();
+    EXPECT_EQ(load_run(dir).window_start_rule, "forced");
 }
 
 TEST(RunAnalysis, MissingColumnNamesTheFile) {

@@ -61,6 +61,15 @@ TEST(E2E, QuickRunPowerFromForces) {
     RecordProperty("diff_forces_exact_dem_pct", std::to_string(a["diff_forces_exact_dem_pct"].get<double>()));
     EXPECT_LE(diff, 5.0);
     EXPECT_GE(a["n_pulses"].get<int>(), 30); // every lifter is recorded in the reduced case
+    // The sheets of all lifters are the ring: their window-mean torques times
+    // omega (no pulses, no lever arms) equal the ring power summed from the
+    // same signals, to round-off (16 digits agree on the SetupD100 cases).
+    const double direct = a["p_direct_exact_w"], ring = a["p_ring_from_signals_w"];
+    EXPECT_NEAR(direct, ring, 1e-9 * std::abs(ring));
+    // The exact sheet torques through the pulse averages differ from the ring
+    // only by what the pulses cover (whole revolutions per lifter against the
+    // whole window): measured 0.66 %; 3 % leaves room for another trajectory.
+    EXPECT_LE(a["diff_forces_exact_dem_pct"].get<double>(), 3.0);
 }
 
 TEST(E2E, QuickRunFolderHoldsEveryOutput) {
@@ -74,8 +83,10 @@ TEST(E2E, QuickRunFolderHoldsEveryOutput) {
     for (const char* k :
          {"speed_frac", "omega_rad_s", "fill_frac", "load_mass_kg", "ball_count", "dt_s", "steps", "wall_s",
           "particle_steps_per_s", "p_dem_ring_w", "p_dem_cover1_w", "p_dem_cover2_w", "p_dem_mill_w",
-          "energy_balance_rel_err", "window_start_s", "window_end_s"})
+          "energy_balance_rel_err", "window_start_s", "window_end_s", "window_start_rule"})
         EXPECT_TRUE(s.contains(k)) << k;
+    const std::string rule = s["window_start_rule"];
+    EXPECT_TRUE(rule == "detected" || rule == "set" || rule == "forced") << rule;
     // the window spans whole revolutions
     const double revs = (s["window_end_s"].get<double>() - s["window_start_s"].get<double>()) *
                         s["omega_rad_s"].get<double>() / (2 * M_PI);
