@@ -394,7 +394,7 @@ class CasePool {
         const int left = total_ - done_ - failed_ - busy_;
         if (left == 0) return 0;
         const int par = std::max(1, std::min(jobs_, left));
-        const EtaModel& m = eta_now_.known() ? eta_now_ : eta_before_;
+        const EtaModel m = EtaModel::choose(eta_before_, eta_now_);
         if (!costs_.empty() && m.known()) {
             std::vector<RunningCost> running;
             for (const auto& r : running_)

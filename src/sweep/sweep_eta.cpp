@@ -52,6 +52,16 @@ void EtaModel::add(double expected_ball_seconds, double wall_s) {
     if (!(expected_ball_seconds > 0) || !(wall_s > 0)) return;
     cost_ += expected_ball_seconds;
     wall_ += wall_s;
+    ++n_;
+}
+
+EtaModel EtaModel::choose(const EtaModel& earlier, const EtaModel& this_sitting) {
+    if (this_sitting.n_ >= kMinCasesThisSitting) return this_sitting;
+    EtaModel m = earlier;
+    m.cost_ += this_sitting.cost_;
+    m.wall_ += this_sitting.wall_;
+    m.n_ += this_sitting.n_;
+    return m;
 }
 
 double EtaModel::seconds_left(double left_cost, const std::vector<RunningCost>& running, int parallel) const {

@@ -39,14 +39,24 @@ class EtaModel {
   public:
     void add(double expected_ball_seconds, double wall_s);
     bool known() const { return cost_ > 0; }
+    int cases() const { return n_; }
     /// Seconds until `left_cost` (cases not started) and the running cases
     /// are done at `parallel` cases at a time; -1 while nothing has finished.
     /// A running case has (1 - fraction) of its expected wall time left, or,
     /// before its first progress report, that time minus what it has taken.
     double seconds_left(double left_cost, const std::vector<RunningCost>& running, int parallel) const;
 
+    /// The rate to use: this sitting's once it has kMinCasesThisSitting
+    /// finished cases (the machine or --jobs may differ from earlier
+    /// sittings), else earlier and this sitting's cases pooled: one case,
+    /// finished right after a restart and slowed by whatever shared the
+    /// machine, doubled the SetupD100 ETA on its own.
+    static EtaModel choose(const EtaModel& earlier, const EtaModel& this_sitting);
+    static constexpr int kMinCasesThisSitting = 3;
+
   private:
     double cost_ = 0, wall_ = 0;
+    int n_ = 0;
 };
 
 /// An EtaModel seeded from the cases already finished in the sweep folder

@@ -318,6 +318,22 @@ TEST(SweepEta, SecondsLeftFromFinishedCasesRate) {
     EXPECT_DOUBLE_EQ(m.seconds_left(0, {{100, 80, 0.4}}, 1), 30);
 }
 
+// Until this sitting has finished 3 cases its rate is pooled with the earlier
+// ones: one slow first case must not double the ETA; from 3 on, this sitting's.
+TEST(SweepEta, ThisSittingsRateOnceItHasThreeCases) {
+    EtaModel earlier, now;
+    for (int k = 0; k < 20; ++k)
+        earlier.add(100, 50); // 0.5 wall s per ball-second
+    now.add(100, 100);        // 1.0
+    const EtaModel pooled = EtaModel::choose(earlier, now);
+    EXPECT_EQ(pooled.cases(), 21);
+    EXPECT_DOUBLE_EQ(pooled.seconds_left(100, {}, 1), 100 * (20 * 50.0 + 100) / 2100);
+    now.add(100, 100);
+    now.add(100, 100);
+    EXPECT_DOUBLE_EQ(EtaModel::choose(earlier, now).seconds_left(100, {}, 1), 100);
+    EXPECT_FALSE(EtaModel::choose(EtaModel{}, EtaModel{}).known());
+}
+
 // eta_from_finished reads the finished cases' summary.json (balls, omega, wall
 // time of all sittings); unfinished or unreadable ones do not count.
 TEST(SweepEta, SeededFromTheFinishedCasesOfTheFolder) {
