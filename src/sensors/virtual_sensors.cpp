@@ -24,8 +24,10 @@ SensorLayout make_layout(const mill::MillMesh& mesh, const mill::MillGeometrySpe
         L.sensors.push_back(s);
     };
     if (spec.all_lifters) {
-        for (int i = 0; i < n; ++i)
-            add(i, std::fmod(geom.first_lifter_back_face_deg + i * pitch, 360.0));
+        for (int i = 0; i < n; ++i) {
+            const double theta0 = std::fmod(geom.first_lifter_back_face_deg + i * pitch, 360.0);
+            add(i, theta0 < 0 ? theta0 + 360.0 : theta0);
+        }
     } else {
         for (double th : spec.theta0_deg) {
             double k = (th - geom.first_lifter_back_face_deg) / pitch;
@@ -36,7 +38,9 @@ SensorLayout make_layout(const mill::MillMesh& mesh, const mill::MillGeometrySpe
                                 "{:.4g} deg from {} deg)",
                                 th, pitch, geom.first_lifter_back_face_deg));
             const int lifter = ((static_cast<int>(kr) % n) + n) % n;
-            add(lifter, geom.first_lifter_back_face_deg + lifter * pitch);
+            // the lifter's own back-face angle, in [0, 360) as for all_lifters
+            const double theta0 = std::fmod(geom.first_lifter_back_face_deg + lifter * pitch, 360.0);
+            add(lifter, theta0 < 0 ? theta0 + 360.0 : theta0);
         }
     }
     for (std::size_t g = 0; g < mesh.group_names.size(); ++g)
@@ -53,11 +57,11 @@ SignalRecorder::SignalRecorder(SensorLayout layout, double interval_s, const dem
 
 std::vector<std::string> SignalRecorder::columns() const {
     std::vector<std::string> c{"t_s", "mill_angle_rad", "omega_rad_s"};
-    static const char* faces[4] = {"FF", "BF", "TF", "AL"};
-    for (std::size_t k = 0; k < layout_.sensors.size(); ++k)
-        for (int f = 0; f < 4; ++f)
+    for (const auto& s : layout_.sensors)
+        for (int f = 0; f < mill::kFacesPerLifter; ++f) // sheet order of the accumulator: mill::LifterFace
             for (const char* comp : {"fx_n", "fy_n", "fz_n", "tz_nm"})
-                c.push_back(fmt::format("vs{}_{}_{}", k + 1, faces[f], comp));
+                c.push_back(
+                    fmt::format("{}_{}_{}", s.name, mill::face_name(static_cast<mill::LifterFace>(f)), comp));
     c.insert(c.end(), {"ring_tz_nm", "cover1_tz_nm", "cover2_tz_nm"});
     return c;
 }
