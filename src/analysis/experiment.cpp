@@ -19,6 +19,43 @@ double median_of(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
+struct DrumAngles {
+    std::vector<double> angle;     // unwrapped, 2 pi per tachometer edge
+    std::vector<std::size_t> rows; // row of each angle in the data
+};
+
+// Drum angle of the samples inside regular revolutions (any one, discarded or
+// not, so that bins at pulse ends see their neighbours), linear in time within
+// each. A pulse's end bins reach up to half a bin beyond its edges, and a bin
+// needs a sample on each side; where the neighbouring interval has no angle
+// (irregular, or before the first / after the last edge) the revolution's own
+// speed carries its angle that half bin and one sample further, as the samples
+// of a contiguous signal would be, so the pulse is not lost.
+DrumAngles drum_angles(std::span<const double> t, const TachoEdges& te, const AngularGrid& grid) {
+    const auto n_rev = static_cast<long>(te.regular.size());
+    auto edge = [&](long k) { return te.edge_t_s[static_cast<std::size_t>(k)]; };
+    auto regular = [&](long r) { return r >= 0 && r < n_rev && te.regular[static_cast<std::size_t>(r)]; };
+    auto half_bin_s = [&](long r) { return 0.5 * grid.bin_rad / kTwoPi * (edge(r + 1) - edge(r)); };
+    DrumAngles d;
+    long k = -1; // t[i] in [edge k, edge k+1); -1 before the first edge, n_rev after the last
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        while (k < n_rev && t[i] >= edge(k + 1))
+            ++k;
+        long r = k; // the revolution whose angle sample i gets
+        if (!regular(k)) {
+            if (regular(k - 1) && i > 0 && t[i - 1] <= edge(k) + half_bin_s(k - 1))
+                r = k - 1; // just after the end of revolution k-1
+            else if (regular(k + 1) && i + 1 < t.size() && t[i + 1] >= edge(k + 1) - half_bin_s(k + 1))
+                r = k + 1; // just before the start of revolution k+1
+            else
+                continue;
+        }
+        d.angle.push_back(kTwoPi * (static_cast<double>(r) + (t[i] - edge(r)) / (edge(r + 1) - edge(r))));
+        d.rows.push_back(i);
+    }
+    return d;
+}
+
 } // namespace
 
 TachoEdges detect_tacho_edges(std::span<const double> t, std::span<const double> v, const std::string& source,
@@ -75,7 +112,8 @@ TachoEdges detect_tacho_edges(std::span<const double> t, std::span<const double>
     const auto p = periods();
     te.median_period_s = median_of(p);
     te.regular.resize(p.size());
-    double pmin = p[0], pmax = p[0];
+    // Spread of the regular periods only: a missing pulse (even the first) is reported above.
+    double pmin = std::numeric_limits<double>::infinity(), pmax = -pmin;
     for (std::size_t k = 0; k < p.size(); ++k) {
         te.regular[k] = p[k] <= 1.5 * te.median_period_s;
         if (!te.regular[k])
@@ -86,7 +124,7 @@ TachoEdges detect_tacho_edges(std::span<const double> t, std::span<const double>
         else
             pmin = std::min(pmin, p[k]), pmax = std::max(pmax, p[k]);
     }
-    if (pmax > 1.05 * pmin)
+    if (pmax > 1.05 * pmin) // false without any regular period (inf > inf)
         warnings.push_back(
             fmt::format("{}: revolution period varies from {:.5g} s to {:.5g} s (> 5 %); angles are "
                         "interpolated linearly in time within each revolution",
@@ -130,20 +168,9 @@ ExperimentAnalysis analyze_experiment(const CsvTable& data, const ExperimentOpti
                                 revs.size(), opt.discard));
     revs.erase(revs.begin(), revs.begin() + opt.discard);
     res.n_revolutions = static_cast<int>(revs.size());
-    // Drum angle of each sample inside a regular revolution (any one, discarded
-    // or not, so that bins at pulse ends see their neighbours): 2 pi per edge.
-    std::vector<double> angle, tsel;
-    std::vector<std::size_t> rows;
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < t.size(); ++i) {
-        while (k < te.regular.size() && t[i] >= te.edge_t_s[k + 1])
-            ++k;
-        if (k >= te.regular.size() || t[i] < te.edge_t_s[0] || !te.regular[k]) continue;
-        const double frac = (t[i] - te.edge_t_s[k]) / (te.edge_t_s[k + 1] - te.edge_t_s[k]);
-        angle.push_back(kTwoPi * (static_cast<double>(k) + frac));
-        tsel.push_back(t[i]);
-        rows.push_back(i);
-    }
+    const DrumAngles drum = drum_angles(t, te, res.grid);
+    const std::vector<double>& angle = drum.angle;
+    const std::vector<std::size_t>& rows = drum.rows;
     const double max_gap = default_max_gap_rad(angle, res.grid);
     // Calibrated signal of one instrumented lifter, on the selected samples.
     auto channel = [&](const std::string& col, const std::string& key, std::optional<double> cal_override,
@@ -184,7 +211,6 @@ ExperimentAnalysis analyze_experiment(const CsvTable& data, const ExperimentOpti
     if (res.has_ff) res.ff = average(ff_val, "tacho_ff_angle_deg", "ff");
     if (res.has_bf) res.bf = average(bf_val, "tacho_bf_angle_deg", "bf");
     // Shaft torque and P_Exp = T omega over the used revolutions.
-    const double t0 = te.edge_t_s[revs.front()], t1 = te.edge_t_s[revs.back() + 1];
     double used_time = 0;
     for (auto rev : revs)
         used_time += te.edge_t_s[rev + 1] - te.edge_t_s[rev];
@@ -195,19 +221,22 @@ ExperimentAnalysis analyze_experiment(const CsvTable& data, const ExperimentOpti
         const double cal = opt.torque_cal.value_or(data.meta_number("torque_cal", 1.0));
         const double offset = data.meta_number("torque_offset", 0.0);
         const auto& raw = data.col("torque_raw");
-        std::vector<double> tt, tv;
-        for (std::size_t r = 0; r < rows.size(); ++r) {
-            const double ti = tsel[r];
-            if (ti < t0 || ti > t1) continue;
-            const double rev_pos = angle[r] / kTwoPi;
-            const auto rev = static_cast<std::size_t>(std::floor(rev_pos));
-            if (std::find(revs.begin(), revs.end(), rev) == revs.end()) continue;
-            tt.push_back(ti);
-            tv.push_back(cal * (raw[rows[r]] - offset));
+        std::vector<double> torque(raw.size());
+        for (std::size_t i = 0; i < raw.size(); ++i)
+            torque[i] = cal * (raw[i] - offset);
+        // T-bar: integral over each used revolution (interpolated to its edges)
+        // over their total duration. A left-out interval between them must
+        // weigh nothing; a sample-weighted mean of the samples inside them gave
+        // the two samples beside it half the hole each (+10 % with a 30 %
+        // torque ripple at the lifter passages).
+        TimeIntegral sum;
+        for (auto rev : revs) {
+            const TimeIntegral part = time_integral(t, torque, te.edge_t_s[rev], te.edge_t_s[rev + 1]);
+            sum.integral += part.integral, sum.covered_s += part.covered_s;
         }
-        if (tt.size() < 2)
+        if (!(sum.covered_s > 0))
             throw Error(fmt::format("{}: no shaft-torque samples in the used revolutions", data.source));
-        res.t_exp_nm = time_weighted_mean(tt, tv);
+        res.t_exp_nm = sum.integral / sum.covered_s;
         res.p_exp_w = res.t_exp_nm * res.omega_rad_s;
     } else {
         res.warnings.push_back("no 'torque_raw' column: P_Exp not computed");

@@ -16,7 +16,7 @@ namespace ms::analysis {
 
 struct ExperimentOptions {
     double bin_deg = 0.5;
-    int discard = 1; // leading regular revolutions dropped (as for the virtual sensors)
+    int discard = 1; // leading regular revolutions dropped: the paper drops the first of a measurement
     // Command-line overrides of the file's calibration header keys.
     std::optional<double> ff_cal, bf_cal, torque_cal;
 };

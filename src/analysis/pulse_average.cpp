@@ -61,9 +61,21 @@ struct BinRange {
     double centre;
 };
 
+// Centre of bin j in [start, start + 2 pi). When start is a bin centre (e.g.
+// theta_ref = 135 deg) the wrap of centre - start gives +-0 or, by rounding of
+// the unwrapped angles, 2 pi - a few ulps, which would move that bin from the
+// pulse's start to past its end. Within a millionth of a bin of 2 pi it is the
+// start (8.7e-9 rad for 0.5 deg bins; unwrapped angles round by ~1e-15 rad per
+// revolution).
+double bin_centre(const AngularGrid& grid, double start, std::size_t j) {
+    double d = wrap_2pi(grid.centre_rad(j) - start);
+    if (d > kTwoPi - 1e-6 * grid.bin_rad) d = 0;
+    return start + d;
+}
+
 // Samples of `ch` in bin j of the pulse starting at `start`.
 BinRange bin_range(const Channel& ch, const AngularGrid& grid, double start, std::size_t j) {
-    const double phi = start + wrap_2pi(grid.centre_rad(j) - start);
+    const double phi = bin_centre(grid, start, j);
     const auto a = ch.angle_rad.begin();
     const double off = ch.angle_offset_rad;
     const auto lo = std::lower_bound(a, ch.angle_rad.end(), phi - 0.5 * grid.bin_rad - off);

@@ -1,6 +1,8 @@
 #include "analysis/time_delay.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "common/error.hpp"
 
@@ -40,6 +42,33 @@ double time_weighted_mean(std::span<const double> t, std::span<const double> v) 
     }
     if (!(sw > 0)) throw Error("time_weighted_mean: no finite samples");
     return s / sw;
+}
+
+TimeIntegral time_integral(std::span<const double> t, std::span<const double> v, double a, double b) {
+    if (t.size() != v.size()) throw Error("time_integral: mismatched series");
+    TimeIntegral res;
+    // From the last finite sample at or before a (or the first one after it, if none).
+    auto first = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), a) - t.begin());
+    for (std::size_t i = first; i-- > 0;)
+        if (std::isfinite(v[i])) {
+            first = i;
+            break;
+        }
+    std::optional<std::size_t> prev;
+    for (std::size_t i = first; i < t.size(); ++i) {
+        if (!std::isfinite(v[i])) continue;
+        if (prev) { // segment [t[prev], t[i]] clipped to [a, b]; the interpolant's midpoint value is exact
+            const double lo = std::max(a, t[*prev]), hi = std::min(b, t[i]);
+            if (hi > lo) {
+                const double w = (0.5 * (lo + hi) - t[*prev]) / (t[i] - t[*prev]);
+                res.integral += (hi - lo) * (v[*prev] * (1 - w) + v[i] * w);
+                res.covered_s += hi - lo;
+            }
+        }
+        prev = i;
+        if (t[i] >= b) break;
+    }
+    return res;
 }
 
 } // namespace ms::analysis

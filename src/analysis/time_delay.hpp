@@ -23,4 +23,16 @@ std::vector<double> delayed_sum_series(const std::vector<double>& profile, const
 /// rule), so non-uniform sampling does not bias it.
 double time_weighted_mean(std::span<const double> t, std::span<const double> v);
 
+/// Integral over [a, b] of the piecewise-linear interpolant through the finite
+/// samples of v(t), t increasing (samples on either side of a and b included,
+/// NaN samples bridged by the interpolant), and how much
+/// of [a, b] it covers (less than b - a only beyond the first or last finite
+/// sample). Summed over some intervals of a series and divided by the summed
+/// coverage, it is their mean: unlike time_weighted_mean on the samples inside
+/// them, a hole between the intervals weighs nothing.
+struct TimeIntegral {
+    double integral = 0, covered_s = 0;
+};
+TimeIntegral time_integral(std::span<const double> t, std::span<const double> v, double a, double b);
+
 } // namespace ms::analysis

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -15,9 +16,13 @@ constexpr double kPiE = 3.14159265358979323846;
 const std::filesystem::path kExample =
     std::filesystem::path(MILLSENSE_SOURCE_DIR) / "examples/experiment/example_75pct_30fill.csv";
 
-// Synthetic measurement: 1 rev/s, 1 kHz, tacho pulse at angle 0, FF force bump peak 50 N at 300 deg.
-CsvTable synthetic(int revs, const std::vector<double>& glitch_t, const std::vector<int>& missing_rev) {
-    std::string text = "# tacho_ff_angle_deg = 90\n# ff_cal = 2\nt_s,tacho_v,ff_raw,torque_raw\n";
+// Synthetic measurement: 1 rev/s, 1 kHz, tacho pulse at drum angle 0, FF force bump peak 50 N at
+// 300 deg (face angle; the FF face is at ff_angle_deg at each tachometer edge). Shaft torque 10 N m
+// with a relative ripple `ripple` at 8 lifter passages per revolution, largest at the edges.
+CsvTable synthetic(int revs, const std::vector<double>& glitch_t, const std::vector<int>& missing_rev,
+                   double ripple = 0, double ff_angle_deg = 90) {
+    std::string text =
+        fmt::format("# tacho_ff_angle_deg = {}\n# ff_cal = 2\nt_s,tacho_v,ff_raw,torque_raw\n", ff_angle_deg);
     for (int i = 0; i < revs * 1000; ++i) {
         const double t = i * 1e-3 + 0.0003, phi = 2 * kPiE * (t - 0.2);
         const double frac = phi / (2 * kPiE) - std::floor(phi / (2 * kPiE));
@@ -26,11 +31,16 @@ CsvTable synthetic(int revs, const std::vector<double>& glitch_t, const std::vec
             frac < 0.01 && std::find(missing_rev.begin(), missing_rev.end(), rev) == missing_rev.end();
         for (double g : glitch_t)
             high |= std::abs(t - g) < 0.002;
-        const double face = std::remainder(phi + kPiE / 2 - 300 * kPiE / 180, 2 * kPiE);
+        const double face = std::remainder(phi + (ff_angle_deg - 300) * kPiE / 180, 2 * kPiE);
         const double ff = std::abs(face) < 1 ? 25 * (1 + std::cos(kPiE * face)) / 2 : 0.0;
-        text += fmt::format("{},{},{},{}\n", t, high ? 5.0 : 0.0, ff, 10.0);
+        const double torque = 10 * (1 + ripple * std::cos(8 * phi));
+        text += fmt::format("{},{},{},{}\n", t, high ? 5.0 : 0.0, ff, torque);
     }
     return parse_csv(text, "synthetic.csv");
+}
+bool has_warning(const ExperimentAnalysis& r, const std::string& text) {
+    return std::any_of(r.warnings.begin(), r.warnings.end(),
+                       [&](const std::string& w) { return w.find(text) != std::string::npos; });
 }
 } // namespace
 
@@ -105,4 +115,46 @@ TEST(Experiment, BadTachometerIsAnError) {
     CsvTable missing_key = good;
     missing_key.meta.erase("tacho_ff_angle_deg");
     EXPECT_THROW(analyze_experiment(missing_key, {}), ms::Error);
+}
+
+// Eq. 34's T-bar with a +-30 % torque ripple at the lifter-passage frequency and a missing pulse
+// in the middle (the 2 s interval 4.2-6.2 s is left out). The mean over whole revolutions is 10 N m
+// exactly; the trapezoid rule at 1 kHz errs at most (h w)^2 / 12 x 30 % = 6e-5 relative for the
+// 8 Hz ripple (and cancels over whole periods), so 1e-4. Weighting the samples beside the hole with
+// half the hole each gave 11.0 N m (+10 %).
+TEST(Experiment, TorqueMeanIgnoresTheLeftOutInterval) {
+    const ExperimentAnalysis r = analyze_experiment(synthetic(8, {}, {5}, 0.3), ExperimentOptions{});
+    EXPECT_TRUE(has_warning(r, "missing tachometer pulse"));
+    ASSERT_EQ(r.n_revolutions, 4);
+    EXPECT_NEAR(r.t_exp_nm, 10, 1e-4 * 10);
+    EXPECT_NEAR(r.p_exp_w, r.t_exp_nm * r.omega_rad_s, 1e-12 * r.p_exp_w);
+}
+
+// The revolution after a left-out interval is a full pulse: every regular revolution is averaged,
+// none rejected. With the FF face on a bin centre at the edge (90 deg) the first bin reaches half a
+// bin before the edge; at 90.2 deg the last bin reaches past the next edge (revolution before the
+// hole, and the last one before the end of the data).
+TEST(Experiment, RevolutionsBesideAMissingPulseAreAveraged) {
+    for (double face0 : {90.0, 90.2}) {
+        SCOPED_TRACE(face0);
+        const ExperimentAnalysis r = analyze_experiment(synthetic(8, {}, {5}, 0, face0), ExperimentOptions{});
+        EXPECT_EQ(r.n_revolutions, 4);
+        EXPECT_EQ(r.ff.pulses.size(), 4u);
+        EXPECT_TRUE(r.ff.rejected.empty());
+        EXPECT_FALSE(has_warning(r, "pulse ff_rev"));
+        EXPECT_EQ(r.ff.labels, (std::vector<std::string>{"ff_rev2", "ff_rev3", "ff_rev4", "ff_rev6"}));
+        // Same tolerance as IrregularTachometerIsHandledAndReported (bin averaging of the peak).
+        const auto peak = std::max_element(r.ff.mean.begin(), r.ff.mean.end());
+        EXPECT_NEAR(*peak, 50, 0.5);
+        EXPECT_NEAR(static_cast<double>(peak - r.ff.mean.begin()) * 0.5, 300, 1);
+    }
+}
+
+// A missing first pulse makes the first interval irregular; the period spread is that of the
+// regular revolutions (all 1 s here), so no "period varies" warning.
+TEST(Experiment, MissingFirstPulseGivesNoPeriodWarning) {
+    const ExperimentAnalysis r = analyze_experiment(synthetic(8, {}, {1}), ExperimentOptions{});
+    EXPECT_TRUE(has_warning(r, "missing tachometer pulse"));
+    EXPECT_FALSE(has_warning(r, "revolution period varies"));
+    EXPECT_EQ(r.n_revolutions, 4); // edges 0.2, 2.2, ..., 7.2 s: 5 regular, 1 discarded
 }

@@ -109,6 +109,25 @@ TEST(PulseAverage, GapsAndNaNRejectThePulse) {
         average_pulses(pulses_of(shortnan, 3, 0.0), g, default_max_gap_rad(s.angle, g)).rejected.empty());
 }
 
+// A pulse starting on a bin centre (theta_ref 135 deg, as in `analyze`) owns that bin at its
+// start, [start - bin/2, start + bin/2), whatever the rounding of centre - start (+-0 or 2 pi - 1 ulp;
+// the latter happens from the 11th revolution on). A ramp value = angle tells which: the bin mean
+// is its centre (the ramp is linear), start or start + 2 pi; 1e-9 rad is rounding.
+TEST(PulseAverage, PulseStartingOnABinCentreOwnsThatBin) {
+    const AngularGrid g = make_grid(0.5);
+    Series s;
+    for (double a = 0; a < 40 * kTwoPi; a += 0.1 * kPiP / 180)
+        s.angle.push_back(a), s.value.push_back(a);
+    const double theta_ref = 135.0 / (180.0 / kPiP);
+    std::vector<PulseSource> src;
+    for (int m = 0; m < 38; ++m)
+        src.push_back({Channel{s.angle, s.value, 0.0}, theta_ref + kTwoPi * m, fmt::format("p{}", m)});
+    const PulseAverage pa = average_pulses(src, g, default_max_gap_rad(s.angle, g));
+    ASSERT_EQ(pa.pulses.size(), src.size());
+    for (std::size_t k = 0; k < src.size(); ++k)
+        EXPECT_NEAR(pa.pulses[k][270], src[k].start_rad, 1e-9) << src[k].label;
+}
+
 // Eq. 31 via eq. 24: summing the single-lifter profile over N lifters spaced
 // 2 pi / N equals the direct sum of N copies at their own angles (exact on
 // grid points; between them both interpolate the same way).
@@ -143,4 +162,24 @@ TEST(TimeDelay, TimeWeightedMeanHandlesNonUniformSampling) {
     for (int i = 0; i <= 10; ++i)
         t.push_back(0.5 + i * 0.05), v.push_back(1.0); // [0.5, 1], sparse
     EXPECT_NEAR(time_weighted_mean(t, v), 0.5, 0.03);
+}
+
+// The linear interpolant's integral over sub-intervals whose ends fall between samples, around a hole
+// in the samples (0.4-0.6 s) and across a NaN sample: for v = t^2 at h = 0.01 the trapezoid error
+// is h^2/12 (f'(b) - f'(a)) < 4e-6 and the bridged NaN adds (2h)^3/6 = 1.3e-6, so 1e-5. The
+// coverage stops at the first sample.
+TEST(TimeDelay, TimeIntegralOverSubIntervals) {
+    std::vector<double> t, v;
+    for (int i = 0; i <= 100; ++i)
+        if (i <= 40 || i >= 60) t.push_back(i * 0.01), v.push_back(i * 0.01 * i * 0.01);
+    v[20] = NAN;
+    auto exact = [](double a, double b) { return (b * b * b - a * a * a) / 3; };
+    const TimeIntegral p = time_integral(t, v, 0.105, 0.305), q = time_integral(t, v, 0.705, 0.905);
+    EXPECT_NEAR(p.covered_s, 0.2, 1e-12);
+    EXPECT_NEAR(q.covered_s, 0.2, 1e-12);
+    EXPECT_NEAR(p.integral, exact(0.105, 0.305), 1e-5);
+    EXPECT_NEAR(q.integral, exact(0.705, 0.905), 1e-5);
+    const TimeIntegral r = time_integral(t, v, -0.5, 0.1);
+    EXPECT_NEAR(r.covered_s, 0.1, 1e-12);
+    EXPECT_NEAR(r.integral, exact(0, 0.1), 1e-5);
 }
