@@ -44,8 +44,11 @@ EOF
 )}
 rm -rf "$DEST/cases"
 if [ -n "$REP" ]; then
-  [ -f "$SWEEP/cases/$REP/report/index.html" ] || "$BIN" report "$SWEEP/cases/$REP" ||
-    echo "collect-study: report of $REP exited $?" >&2
+  # (re)made when missing or older than the case's analysis (a case analysed again)
+  if [ ! -f "$SWEEP/cases/$REP/report/index.html" ] ||
+    [ "$SWEEP/cases/$REP/analysis/analysis.json" -nt "$SWEEP/cases/$REP/report/index.html" ]; then
+    "$BIN" report "$SWEEP/cases/$REP" || echo "collect-study: report of $REP exited $?" >&2
+  fi
   if [ -f "$SWEEP/cases/$REP/report/index.html" ]; then
     mkdir -p "$DEST/cases/$REP/report"
     cp "$SWEEP/cases/$REP"/report/*.png "$SWEEP/cases/$REP"/report/*.svg "$SWEEP/cases/$REP/report/index.html" \
