@@ -66,7 +66,7 @@ if(MILLSENSE_TESTS)
   # One test executable per module, linked only to what that module needs, so
   # a module can be built and tested while another is half-written.
   set(test_libs_dem ms_dem)
-  set(test_libs_mill ms_mill)
+  set(test_libs_mill ms_mill ms_analysis) # analysis: the face conventions shared with the mesh
   set(test_libs_analysis ms_analysis)
   set(test_libs_io ms_io)
   set(test_libs_sensors ms_sensors)

@@ -1,0 +1,119 @@
+// The analysis (src/analysis, which knows nothing of meshes) and the mill mesh
+// the engine turns must agree on what each face is: its centre angle from the
+// back face (eqs. 13-15: TF gamma, FF epsilon, AL xi), the direction in which
+// pressing balls push it (F_N > 0), and the sense of F_P (> 0 resists the
+// counter-clockwise rotation). The analysis tests build their signals with
+// the analysis's own conventions, so only this test would notice, say, the
+// offsets of FF and AL swapped or a frame's sign flipped.
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "analysis/face_geometry.hpp"
+#include "mill/mill_measure.hpp"
+#include "mill/mill_mesh.hpp"
+
+namespace {
+
+using ms::Vec3;
+namespace an = ms::analysis;
+namespace mi = ms::mill;
+
+constexpr double kDeg = 3.14159265358979323846 / 180;
+
+struct Sheet {
+    Vec3 centroid{};    // area centroid
+    Vec3 mean_normal{}; // area-weighted, unit; points into the drum (mesh convention)
+};
+
+Sheet sheet_of(const mi::MillMesh& mesh, int lifter, mi::LifterFace f) {
+    const ms::dem::GroupId g = mesh.lifter_group(lifter, f);
+    const auto& m = mesh.ring;
+    Sheet s;
+    double area = 0;
+    Vec3 n_sum{};
+    for (std::size_t t = 0; t < m.n_triangles(); ++t) {
+        if (m.triangle_group[t] != g) continue;
+        const Vec3 &a = m.vertices[m.triangles[t][0]], &b = m.vertices[m.triangles[t][1]],
+                   &c = m.vertices[m.triangles[t][2]];
+        const Vec3 n2 = cross(b - a, c - a); // twice the area, along the normal
+        const double A = 0.5 * norm(n2);
+        s.centroid += (a + b + c) * (A / 3);
+        area += A;
+        n_sum += n2;
+    }
+    s.centroid = s.centroid / area;
+    s.mean_normal = normalized(Vec3{n_sum.x, n_sum.y, 0});
+    return s;
+}
+
+an::Face analysis_face(mi::LifterFace f) {
+    switch (f) {
+    case mi::LifterFace::FF:
+        return an::Face::FF;
+    case mi::LifterFace::BF:
+        return an::Face::BF;
+    case mi::LifterFace::TF:
+        return an::Face::TF;
+    case mi::LifterFace::AL:
+        return an::Face::AL;
+    }
+    return an::Face::FF;
+}
+
+TEST(FaceConventions, AnalysisFacesAreTheMeshSheets) {
+    const mi::MillGeometrySpec spec; // SetupD100
+    const mi::MillMesh mesh = mi::build_mill_mesh(spec, 0);
+    an::LifterGeometry g;
+    g.diameter_m = spec.diameter_m;
+    g.n_lifters = spec.n_lifters;
+    g.lifter_height_m = spec.lifter.height_m;
+    g.base_width_m = spec.lifter.base_width_m;
+    g.front_face_angle_rad = spec.lifter.front_face_angle_deg * kDeg;
+    const an::FaceAngles fa = an::face_angles(g);
+    for (int lifter : {0, 7, 29}) {
+        const double theta_bf = (spec.first_lifter_back_face_deg + 12.0 * lifter) * kDeg;
+        for (int k = 0; k < mi::kFacesPerLifter; ++k) {
+            const auto mf = static_cast<mi::LifterFace>(k);
+            const an::Face af = analysis_face(mf);
+            ASSERT_STREQ(an::face_name(af), mi::face_name(mf));
+            const Sheet s = sheet_of(mesh, lifter, mf);
+            // 1. Centre angle: the analysis's offset against the sheet's area
+            // centroid. They differ by up to 0.2 deg (the paper puts the FF and
+            // AL centres on the projected, uncurved base; docs/mill-geometry.md);
+            // the faces' offsets are 1.8 deg or more apart, so 0.3 deg tells
+            // every face from its neighbours.
+            double d = std::atan2(s.centroid.y, s.centroid.x) - theta_bf;
+            d -= 2 * 3.14159265358979323846 * std::round(d / (2 * 3.14159265358979323846));
+            EXPECT_NEAR(d / kDeg, fa.offset_rad(af) / kDeg, 0.3) << mi::face_name(mf) << " lifter " << lifter;
+            // 2. Normal: balls pressing on the sheet push the wall against its
+            // into-the-drum normal; that is F_N > 0. The frame at the analysis's
+            // face angle is that normal to 0.3 deg (the AL is a 6 deg arc of
+            // liner facets, its mean normal at the arc's middle), except where
+            // the paper takes a flat face's frame at its centre angle instead of
+            // the back face's: eq. 16 measures alpha from the radial at theta_FF
+            // (the face is tilted by alpha from the BF radial): turned by
+            // epsilon; eq. 22 uses e_r(theta_TF) for the TF, which is
+            // perpendicular to the BF radial: turned by gamma (docs/analysis.md,
+            // "Local frames"; the torques are not affected).
+            const double th = theta_bf + fa.offset_rad(af);
+            const an::FaceFrame fr = an::face_frame(af, th, g.front_face_angle_rad);
+            const double cosang = -(fr.nx * s.mean_normal.x + fr.ny * s.mean_normal.y);
+            const double expected_deg =
+                af == an::Face::FF ? fa.epsilon_rad / kDeg : (af == an::Face::TF ? fa.gamma_rad / kDeg : 0.0);
+            EXPECT_NEAR(std::acos(std::min(cosang, 1.0)) / kDeg, expected_deg, 0.3)
+                << mi::face_name(mf) << " lifter " << lifter;
+            // 3. Parallel: a force on the wall along +p at the sheet's centroid
+            // turns it clockwise (resists the drive), except on the radial BF,
+            // whose parallel force has no arm.
+            const double tz = s.centroid.x * fr.py - s.centroid.y * fr.px;
+            if (af == an::Face::BF)
+                EXPECT_NEAR(tz, 0, 1e-6) << "lifter " << lifter;
+            else
+                EXPECT_LT(tz, -0.2) << mi::face_name(mf) << " lifter " << lifter; // 0.44 m (FF: x sin 30 deg)
+        }
+    }
+}
+
+} // namespace
