@@ -5,19 +5,16 @@
 #include <limits>
 
 #include "analysis/run_analysis.hpp"
+#include "analysis/stats.hpp"
 #include "analysis/time_delay.hpp"
 #include "common/error.hpp"
+#include "common/vec3.hpp"
 
 namespace ms::analysis {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
-
-double median_of(std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-}
+constexpr double kDegPerRad = 180.0 / kPi;
 
 struct DrumAngles {
     std::vector<double> angle;     // unwrapped, 2 pi per tachometer edge
@@ -92,7 +89,7 @@ TachoEdges detect_tacho_edges(std::span<const double> t, std::span<const double>
             p.push_back(te.edge_t_s[k] - te.edge_t_s[k - 1]);
         return p;
     };
-    te.median_period_s = median_of(periods());
+    te.median_period_s = median(periods());
     // Glitches: an edge closer than half a period to its predecessor. Drop
     // whichever of the two leaves the period closer to the median.
     for (std::size_t k = 1; k < te.edge_t_s.size();) {
@@ -110,7 +107,7 @@ TachoEdges detect_tacho_edges(std::span<const double> t, std::span<const double>
         e.erase(e.begin() + static_cast<long>(drop));
     }
     const auto p = periods();
-    te.median_period_s = median_of(p);
+    te.median_period_s = median(p);
     te.regular.resize(p.size());
     // Spread of the regular periods only: a missing pulse (even the first) is reported above.
     double pmin = std::numeric_limits<double>::infinity(), pmax = -pmin;

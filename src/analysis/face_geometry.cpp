@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "common/vec3.hpp"
 
 namespace ms::analysis {
 
@@ -43,10 +44,10 @@ FaceAngles face_angles(const LifterGeometry& g) {
         throw Error(fmt::format("lifter geometry: top face width w_b0 - h tan(alpha) = {} m is not positive",
                                 wb - h * std::tan(a)));
     FaceAngles fa;
-    fa.gamma_rad = std::atan((wb - h * std::tan(a)) / (d - 2 * h));     // eq. 8
-    fa.epsilon_rad = std::atan((2 * wb - h * std::tan(a)) / (d - h));   // eq. 9
-    fa.beta_rad = 2 * (fa.epsilon_rad - fa.gamma_rad);                  // eq. 10
-    fa.xi_rad = 3.14159265358979323846 / g.n_lifters + fa.beta_rad / 2; // eq. 11
+    fa.gamma_rad = std::atan((wb - h * std::tan(a)) / (d - 2 * h));   // eq. 8
+    fa.epsilon_rad = std::atan((2 * wb - h * std::tan(a)) / (d - h)); // eq. 9
+    fa.beta_rad = 2 * (fa.epsilon_rad - fa.gamma_rad);                // eq. 10
+    fa.xi_rad = kPi / g.n_lifters + fa.beta_rad / 2;                  // eq. 11
     return fa;
 }
 

@@ -5,11 +5,10 @@
 #include <set>
 
 #include "common/error.hpp"
+#include "common/vec3.hpp"
 
 namespace ms::analysis {
 namespace {
-
-constexpr double kPiL = 3.14159265358979323846;
 
 double min_spacing(const std::vector<double>& v) {
     std::set<double> u;
@@ -59,7 +58,7 @@ LoadShape load_shape_from_front_view(const CsvTable& fv, double radius_m, double
     ls.band_outer_m = radius_m;
     ls.band_inner_m = radius_m - 2 * lifter_height_m - cell;
     // Angular bins: at least 2 deg and 1.5 cells of arc at the shell, so each bin sees several cells.
-    const double min_bin_deg = std::max(2.0, 1.5 * cell / radius_m * 180.0 / kPiL);
+    const double min_bin_deg = std::max(2.0, 1.5 * cell / radius_m * 180.0 / kPi);
     const auto nb = static_cast<std::size_t>(std::max(8.0, std::floor(360.0 / min_bin_deg)));
     ls.bin_deg = 360.0 / static_cast<double>(nb);
     std::vector<double> max_occ(nb, 0.0), vt_mass(nb, 0.0), mass(nb, 0.0), flux_in(nb, 0.0);
@@ -68,8 +67,8 @@ LoadShape load_shape_from_front_view(const CsvTable& fv, double radius_m, double
         const double r = std::hypot(x[i], y[i]);
         if (r < ls.band_inner_m || r > ls.band_outer_m) continue;
         double th = std::atan2(y[i], x[i]);
-        if (th < 0) th += 2 * kPiL;
-        const auto b = std::min(nb - 1, static_cast<std::size_t>(th / (2 * kPiL) * static_cast<double>(nb)));
+        if (th < 0) th += 2 * kPi;
+        const auto b = std::min(nb - 1, static_cast<std::size_t>(th / (2 * kPi) * static_cast<double>(nb)));
         const double cx = x[i] / r, cy = y[i] / r;
         const double vxi = std::isfinite(vx[i]) ? vx[i] : 0.0, vyi = std::isfinite(vy[i]) ? vy[i] : 0.0;
         const double v_r = vxi * cx + vyi * cy, v_t = -vxi * cy + vyi * cx;

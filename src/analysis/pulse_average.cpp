@@ -5,7 +5,9 @@
 #include <limits>
 #include <optional>
 
+#include "analysis/stats.hpp"
 #include "common/error.hpp"
+#include "common/vec3.hpp"
 
 namespace ms::analysis {
 
@@ -19,7 +21,7 @@ double wrap_2pi(double a) {
 std::vector<double> AngularGrid::centres_deg() const {
     std::vector<double> out(n);
     for (std::size_t j = 0; j < n; ++j)
-        out[j] = centre_rad(j) * 180.0 / 3.14159265358979323846;
+        out[j] = rad2deg(centre_rad(j));
     return out;
 }
 
@@ -46,12 +48,7 @@ double default_max_gap_rad(std::span<const double> angle, const AngularGrid& gri
     steps.reserve(angle.size());
     for (std::size_t i = 1; i < angle.size(); ++i)
         steps.push_back(angle[i] - angle[i - 1]);
-    double median = 0;
-    if (!steps.empty()) {
-        std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
-        median = steps[steps.size() / 2];
-    }
-    return std::max(3 * grid.bin_rad, 4 * median);
+    return std::max(3 * grid.bin_rad, 4 * median(std::move(steps)));
 }
 
 namespace {
@@ -93,7 +90,7 @@ bool bin_value(const Channel& ch, const AngularGrid& grid, double start, std::si
     const BinRange r = bin_range(ch, grid, start, j);
     double a = r.centre - 0.5 * grid.bin_rad, b = r.centre + 0.5 * grid.bin_rad;
     const std::size_t n = ch.value.size();
-    constexpr double deg = 180.0 / 3.14159265358979323846;
+    constexpr double deg = 180.0 / kPi;
     std::optional<std::size_t> left, right;
     for (std::size_t i = r.lo; i-- > 0;) {
         if (a - ch.angle(i) > max_gap) break;

@@ -4,13 +4,15 @@
 #include <cmath>
 #include <limits>
 
+#include "analysis/stats.hpp"
 #include "analysis/time_delay.hpp"
 #include "common/error.hpp"
+#include "common/vec3.hpp"
 
 namespace ms::analysis {
 namespace {
 
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
+constexpr double kDeg = 180.0 / kPi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Linear interpolation of y(x) on increasing x, extrapolating linearly past
@@ -104,9 +106,7 @@ void check_time_axis(const CsvTable& tab, const std::vector<double>& t, std::vec
     std::vector<double> dt(t.size() - 1);
     for (std::size_t i = 1; i < t.size(); ++i)
         dt[i - 1] = t[i] - t[i - 1];
-    std::vector<double> sorted = dt;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
-    const double med = sorted[sorted.size() / 2];
+    const double med = median(dt);
     const auto [mn, mx] = std::minmax_element(dt.begin(), dt.end());
     if (*mx > 1.5 * med || *mn < 0.5 * med)
         warnings.push_back(

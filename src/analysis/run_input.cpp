@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "common/vec3.hpp"
 
 namespace ms::analysis {
 namespace {
@@ -62,8 +63,7 @@ RunInput load_run(const std::filesystem::path& run_dir) {
     in.geometry.n_lifters = static_cast<int>(std::lround(number(g, "n_lifters", gfile)));
     in.geometry.lifter_height_m = number(g, "lifter_height_m", gfile);
     in.geometry.base_width_m = number(g, "lifter_base_width_m", gfile);
-    in.geometry.front_face_angle_rad =
-        number(g, "front_face_angle_deg", gfile) * 3.14159265358979323846 / 180.0;
+    in.geometry.front_face_angle_rad = deg2rad(number(g, "front_face_angle_deg", gfile));
     (void)face_angles(in.geometry); // validates
     if (!s.contains("sensors") || !s["sensors"].is_array() || s["sensors"].empty())
         throw input_error(sfile, 0, "sensors", "required non-empty array is missing");
@@ -73,8 +73,7 @@ RunInput load_run(const std::filesystem::path& run_dir) {
             throw input_error(sfile, 0, "sensors[].name", "each sensor needs a string name");
         si.name = js["name"].get<std::string>();
         si.lifter = static_cast<int>(std::lround(optional_number(js, "lifter", sfile).value_or(-1)));
-        si.theta0_rad =
-            number(js, "theta0_deg", sfile + " (sensor " + si.name + ")") * 3.14159265358979323846 / 180.0;
+        si.theta0_rad = deg2rad(number(js, "theta0_deg", sfile + " (sensor " + si.name + ")"));
         in.sensors.push_back(si);
     }
     in.signals = read_csv(run_dir / "signals.csv");

@@ -4,6 +4,7 @@
 #include "analysis/csv_table.hpp"
 #include "analysis/run_analysis.hpp"
 #include "common/error.hpp"
+#include "common/vec3.hpp"
 
 namespace ms::analysis {
 namespace {
@@ -76,7 +77,7 @@ json RunAnalysis::to_json() const {
     j["lever_arms_m"] = arms_json(arms);
     j["p_forces_paper_arms_w"] = num(p_forces_paper_w);
     j["p_forces_centroid_arms_w"] = num(p_forces_centroid_w);
-    const double deg = 180.0 / 3.14159265358979323846;
+    const double deg = 180.0 / kPi;
     j["face_angles_deg"] = {{"gamma", angles.gamma_rad * deg},
                             {"epsilon", angles.epsilon_rad * deg},
                             {"beta", angles.beta_rad * deg},

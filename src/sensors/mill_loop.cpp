@@ -31,10 +31,7 @@ MillLoopState MillLoop::snapshot(std::uint64_t signal_rows) const {
 std::string MillLoop::after_step() {
     const double t = w.time(), dt = w.dt();
     if (t > sc.ramp_end_s) {
-        double ring = 0;
-        for (dem::GroupId g : sc.layout.ring_groups)
-            ring += w.group_loads()[g].torque_axis;
-        st.rev_torque_nms += ring * dt;
+        st.rev_torque_nms += ring_torque_nm(sc.layout, w.group_loads()) * dt;
         st.rev_time_s += dt;
     }
     if (st.in_window) {

@@ -33,10 +33,7 @@ void WindowSums::begin(const dem::World& w) {
 
 void WindowSums::add_step(const dem::World& w, const SensorLayout& layout, double dt) {
     const auto& L = w.group_loads();
-    double ring = 0;
-    for (dem::GroupId g : layout.ring_groups)
-        ring += L[g].torque_axis;
-    ring_ += ring * dt;
+    ring_ += ring_torque_nm(layout, L) * dt;
     c1_ += L[layout.cover1].torque_axis * dt;
     c2_ += L[layout.cover2].torque_axis * dt;
     time_ += dt;

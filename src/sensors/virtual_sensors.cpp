@@ -78,10 +78,7 @@ bool SignalRecorder::accumulate(const dem::World& w) {
             acc_[q++] += L.force.z * dt;
             acc_[q++] += L.torque_axis * dt;
         }
-    double ring = 0;
-    for (dem::GroupId g : layout_.ring_groups)
-        ring += loads[g].torque_axis;
-    acc_[q++] += ring * dt;
+    acc_[q++] += ring_torque_nm(layout_, loads) * dt;
     acc_[q++] += loads[layout_.cover1].torque_axis * dt;
     acc_[q++] += loads[layout_.cover2].torque_axis * dt;
     t_acc_ += dt;

@@ -28,6 +28,14 @@ struct SensorLayout {
     dem::GroupId cover1 = 0, cover2 = 0;
 };
 
+/// Axial torque on the whole ring (sum over its groups, in layout order), N m.
+inline double ring_torque_nm(const SensorLayout& layout, const std::vector<dem::GroupLoad>& loads) {
+    double ring = 0;
+    for (dem::GroupId g : layout.ring_groups)
+        ring += loads[g].torque_axis;
+    return ring;
+}
+
 /// Sensors at the lifters whose back faces start at spec.theta0_deg (each must
 /// be within 0.5 deg of a lifter's back face), or every lifter when
 /// spec.all_lifters. Throws ms::Error otherwise.
