@@ -122,21 +122,9 @@ void check_time_axis(const CsvTable& tab, const std::vector<double>& t, std::vec
         }
 }
 
-RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
-    RunAnalysis res;
-    res.options = opt;
-    res.grid = make_grid(opt.bin_deg);
-    res.geometry = in.geometry;
-    res.angles = face_angles(in.geometry);
-    res.arms_paper = lever_arms(in.geometry, LeverArmChoice::Paper);
-    res.arms_centroid = lever_arms(in.geometry, LeverArmChoice::Centroid);
-    res.arms = opt.lever_arms == LeverArmChoice::Paper ? res.arms_paper : res.arms_centroid;
-    if (opt.discard < 0) throw Error("--discard must be >= 0");
-    const double alpha = in.geometry.front_face_angle_rad;
-    const CsvTable& sig = in.signals;
-    const auto& t = sig.col("t_s");
-    const auto& mill = sig.col("mill_angle_rad");
-    check_time_axis(sig, t, res.warnings);
+namespace {
+
+void check_drum_angle(const CsvTable& sig, const std::vector<double>& mill) {
     for (std::size_t i = 0; i < mill.size(); ++i) {
         if (!std::isfinite(mill[i]))
             throw input_error(sig.source, sig.row_line[i], "mill_angle_rad",
@@ -145,7 +133,17 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
             throw input_error(sig.source, sig.row_line[i], "mill_angle_rad",
                               "drum angle decreases; the analysis needs a drum turning counter-clockwise");
     }
-    // Steady-state window (whole revolutions, at least 2).
+}
+
+/// Drum angle at the window's ends.
+struct WindowAngles {
+    double start_rad = 0, end_rad = 0;
+};
+
+// The steady-state window of summary.json (whole revolutions, at least 2),
+// clipped to the signals; sets res.window_*, revolutions and omega.
+WindowAngles steady_window(const RunInput& in, const std::vector<double>& t, const std::vector<double>& mill,
+                           RunAnalysis& res) {
     if (!in.window_start_s)
         throw Error(fmt::format("{}: no steady state: summary.json has no window_start_s", in.source));
     // The window may reach 1.5 sample intervals past the first/last sample
@@ -168,13 +166,13 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
         res.window_start_s = std::max(res.window_start_s, t.front());
         res.window_end_s = std::min(res.window_end_s, t.back());
     }
-    const double a_start = interp(t, mill, res.window_start_s), a_end = interp(t, mill, res.window_end_s);
-    res.revolutions = (a_end - a_start) / kTwoPi;
+    const WindowAngles a{interp(t, mill, res.window_start_s), interp(t, mill, res.window_end_s)};
+    res.revolutions = (a.end_rad - a.start_rad) / kTwoPi;
     if (!(res.window_end_s > res.window_start_s) || res.revolutions < 2 - 0.01)
         throw Error(fmt::format(
             "{}: no steady state: the window [{}, {}] s holds {:.3f} revolutions, at least 2 needed",
             in.source, res.window_start_s, res.window_end_s, res.revolutions));
-    res.omega_rad_s = (a_end - a_start) / (res.window_end_s - res.window_start_s);
+    res.omega_rad_s = (a.end_rad - a.start_rad) / (res.window_end_s - res.window_start_s);
     if (std::abs(res.omega_rad_s - in.omega_rad_s) > 0.01 * std::abs(in.omega_rad_s))
         res.warnings.push_back(
             fmt::format("mean omega in the window {:.5g} rad/s differs from summary omega_rad_s "
@@ -186,8 +184,11 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
             fmt::format("the window holds {:.3f} revolutions, not a whole number; the mean torques "
                         "carry a partial-revolution bias",
                         res.revolutions));
+    return a;
+}
 
-    // The sensors analysed: all, or the --sensors subset.
+// The sensors analysed: all, or the --sensors subset (each name must exist).
+std::vector<SensorInfo> selected_sensors(const RunInput& in, const AnalyzeOptions& opt) {
     std::vector<SensorInfo> sensors;
     for (const auto& s : in.sensors)
         if (opt.sensors.empty() ||
@@ -201,18 +202,21 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
                 have += (have.empty() ? "" : ", ") + s.name;
             throw Error(fmt::format("--sensors: {} has no sensor '{}' (it has {})", in.source, name, have));
         }
-    // Local forces of every sensor (eqs. 12-23).
-    std::vector<SensorSeries> series;
-    for (const auto& s : sensors) {
-        series.push_back(local_series(sig, s, mill, res.angles, alpha));
-        res.sensor_names.push_back(s.name);
-    }
-    // Pulse separation: the front face passes theta_ref (eq. 14 angle).
+    return sensors;
+}
+
+/// A pulse: the FF start angle (drum angle + sensor offset) and its number in the window.
+using PulseStarts = std::vector<std::pair<double, int>>;
+
+// Pulse separation: a pulse starts each time the front face passes theta_ref
+// (eq. 14 angle); complete pulses in the window, the first opt.discard dropped.
+std::vector<PulseStarts> pulse_starts(const std::vector<SensorInfo>& sensors, const WindowAngles& win,
+                                      const AnalyzeOptions& opt, RunAnalysis& res) {
     const double theta_ref = opt.theta_ref_deg / kDeg;
-    std::vector<std::vector<std::pair<double, int>>> starts(sensors.size()); // FF start angle, pulse number
+    std::vector<PulseStarts> starts(sensors.size());
     for (std::size_t k = 0; k < sensors.size(); ++k) {
         const double off_ff = sensors[k].theta0_rad + res.angles.epsilon_rad;
-        const double f0 = a_start + off_ff, f1 = a_end + off_ff;
+        const double f0 = win.start_rad + off_ff, f1 = win.end_rad + off_ff;
         auto m = static_cast<long>(std::ceil((f0 - theta_ref) / kTwoPi - 1e-12));
         int number = 0;
         for (; theta_ref + kTwoPi * static_cast<double>(m + 1) <= f1 + 1e-9; ++m) {
@@ -226,7 +230,15 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
                 fmt::format("sensor {}: no complete pulse in the window after discarding {}", sensors[k].name,
                             opt.discard));
     }
-    // Average pulses, pooled over sensors (§4.2).
+    return starts;
+}
+
+// Average pulses of every face, pooled over sensors (§4.2), and the
+// single-lifter torque profile of eqs. 27-30 from the average forces.
+void average_faces(const RunInput& in, const std::vector<SensorInfo>& sensors,
+                   const std::vector<SensorSeries>& series, const std::vector<PulseStarts>& starts,
+                   const std::vector<double>& mill, RunAnalysis& res) {
+    const double alpha = in.geometry.front_face_angle_rad;
     const std::span<const double> mill_span(mill);
     const double max_gap = default_max_gap_rad(mill_span, res.grid);
     for (Face f : kFaces) {
@@ -259,15 +271,20 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
                 paper_face_torque_nm(f, {fr.normal.mean[j], fr.parallel.mean[j]}, alpha, res.arms);
     }
     res.n_pulses = static_cast<int>(res.faces[face_index(Face::FF)].normal.pulses.size());
+}
 
-    // Window samples, time delay to all lifters (eqs. 24-25, 31) and means.
-    std::vector<std::size_t> idx;
-    for (std::size_t i = 0; i < t.size(); ++i)
-        if (t[i] >= res.window_start_s - 1e-12 && t[i] <= res.window_end_s + 1e-12) idx.push_back(i);
-    if (idx.size() < 4)
-        throw Error(fmt::format("{}: fewer than 4 samples in the steady-state window", in.source));
-    for (auto i : idx)
-        res.t_s.push_back(t[i]), res.mill_angle_rad.push_back(mill[i]);
+/// Window means summed over the faces, N m (eq. 31 paths and the direct sums).
+struct TorqueSums {
+    double time_delay = 0, exact = 0, paper = 0, centroid = 0, direct = 0, direct_exact = 0;
+};
+
+// Time delay of the average pulses to all lifters (eqs. 24-25, 31) and the
+// window means; with every lifter recorded also the direct sums over them.
+// idx: the window's sample rows.
+TorqueSums lifter_sums(const RunInput& in, const std::vector<SensorInfo>& sensors,
+                       const std::vector<SensorSeries>& series, const std::vector<std::size_t>& idx,
+                       RunAnalysis& res) {
+    const double alpha = in.geometry.front_face_angle_rad;
     std::vector<int> lifters;
     for (const auto& s : sensors)
         lifters.push_back(s.lifter);
@@ -276,7 +293,7 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
                       std::adjacent_find(lifters.begin(), lifters.end()) == lifters.end() &&
                       lifters.front() >= 0;
     const int nl = in.geometry.n_lifters;
-    double sum_t = 0, sum_exact = 0, sum_direct = 0, sum_direct_exact = 0, sum_paper = 0, sum_centroid = 0;
+    TorqueSums sum;
     for (Face f : kFaces) {
         FaceResult& fr = res.faces[face_index(f)];
         std::vector<double> ref(idx.size());
@@ -286,11 +303,11 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
         fr.exact_torque_nm = delayed_sum_series(fr.exact_torque.mean, res.grid, nl, ref);
         fr.mean_torque_nm = time_weighted_mean(res.t_s, fr.torque_nm);
         fr.mean_exact_torque_nm = time_weighted_mean(res.t_s, fr.exact_torque_nm);
-        sum_t += fr.mean_torque_nm;
-        sum_exact += fr.mean_exact_torque_nm;
+        sum.time_delay += fr.mean_torque_nm;
+        sum.exact += fr.mean_exact_torque_nm;
         // Eqs. 27-30 are linear in the arm, so the other arm choice is a rescale.
-        sum_paper += fr.mean_torque_nm * res.arms_paper.of(f) / res.arms.of(f);
-        sum_centroid += fr.mean_torque_nm * res.arms_centroid.of(f) / res.arms.of(f);
+        sum.paper += fr.mean_torque_nm * res.arms_paper.of(f) / res.arms.of(f);
+        sum.centroid += fr.mean_torque_nm * res.arms_centroid.of(f) / res.arms.of(f);
         if (res.all_lifters) {
             fr.direct_torque_nm.assign(idx.size(), 0.0);
             fr.direct_exact_torque_nm.assign(idx.size(), 0.0);
@@ -304,12 +321,14 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
                 }
             fr.mean_direct_torque_nm = time_weighted_mean(res.t_s, fr.direct_torque_nm);
             fr.mean_direct_exact_torque_nm = time_weighted_mean(res.t_s, fr.direct_exact_torque_nm);
-            sum_direct += fr.mean_direct_torque_nm;
-            sum_direct_exact += fr.mean_direct_exact_torque_nm;
+            sum.direct += fr.mean_direct_torque_nm;
+            sum.direct_exact += fr.mean_direct_exact_torque_nm;
         }
     }
-    res.p_forces_w = sum_t * res.omega_rad_s; // eq. 32
-    per_pulse_power(res, alpha, nl);
+    return sum;
+}
+
+void warn_few_pulses(RunAnalysis& res) {
     if (res.n_pulses < 2)
         res.warnings.push_back(fmt::format(
             "only {} pulse pooled: P_Forces = {:.4g} W comes from a single revolution of one lifter and has "
@@ -322,13 +341,12 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
             "(sensors.all_lifters) for a tighter average",
             res.n_pulses, res.p_forces_w, res.p_forces_stderr_w,
             100 * res.p_forces_stderr_w / std::abs(res.p_forces_w)));
-    res.p_forces_exact_w = sum_exact * res.omega_rad_s;
-    res.p_forces_paper_w = sum_paper * res.omega_rad_s;
-    res.p_forces_centroid_w = sum_centroid * res.omega_rad_s;
-    res.p_direct_w = res.all_lifters ? sum_direct * res.omega_rad_s : kNaN;
-    res.p_direct_exact_w = res.all_lifters ? sum_direct_exact * res.omega_rad_s : kNaN;
+}
 
-    // Ring power from the signals, as a cross-check of summary.json.
+// P_DEM,Ring: summary.json's, cross-checked against the ring torque in the
+// signals (or taken from it), and the differences of eq. 33.
+void ring_power(const RunInput& in, const std::vector<std::size_t>& idx, RunAnalysis& res) {
+    const CsvTable& sig = in.signals;
     res.p_ring_from_signals_w = kNaN;
     if (sig.has("ring_tz_nm")) {
         const auto& ring = sig.col("ring_tz_nm");
@@ -358,6 +376,57 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
     };
     res.diff_forces_dem_pct = diff(res.p_forces_w);
     res.diff_forces_exact_dem_pct = diff(res.p_forces_exact_w);
+}
+
+} // namespace
+
+// The methodology of §4 in its order: local forces, pulses, averages, time
+// delay to all lifters, torques and P_Forces, then the comparison with the
+// ring and the load shape.
+RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
+    RunAnalysis res;
+    res.options = opt;
+    res.grid = make_grid(opt.bin_deg);
+    res.geometry = in.geometry;
+    res.angles = face_angles(in.geometry);
+    res.arms_paper = lever_arms(in.geometry, LeverArmChoice::Paper);
+    res.arms_centroid = lever_arms(in.geometry, LeverArmChoice::Centroid);
+    res.arms = opt.lever_arms == LeverArmChoice::Paper ? res.arms_paper : res.arms_centroid;
+    if (opt.discard < 0) throw Error("--discard must be >= 0");
+    const double alpha = in.geometry.front_face_angle_rad;
+    const CsvTable& sig = in.signals;
+    const auto& t = sig.col("t_s");
+    const auto& mill = sig.col("mill_angle_rad");
+    check_time_axis(sig, t, res.warnings);
+    check_drum_angle(sig, mill);
+    const WindowAngles win = steady_window(in, t, mill, res);
+
+    const std::vector<SensorInfo> sensors = selected_sensors(in, opt);
+    std::vector<SensorSeries> series; // local forces of every sensor (eqs. 12-23)
+    for (const auto& s : sensors) {
+        series.push_back(local_series(sig, s, mill, res.angles, alpha));
+        res.sensor_names.push_back(s.name);
+    }
+    const std::vector<PulseStarts> starts = pulse_starts(sensors, win, opt, res);
+    average_faces(in, sensors, series, starts, mill, res);
+
+    std::vector<std::size_t> idx; // the window's samples
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (t[i] >= res.window_start_s - 1e-12 && t[i] <= res.window_end_s + 1e-12) idx.push_back(i);
+    if (idx.size() < 4)
+        throw Error(fmt::format("{}: fewer than 4 samples in the steady-state window", in.source));
+    for (auto i : idx)
+        res.t_s.push_back(t[i]), res.mill_angle_rad.push_back(mill[i]);
+    const TorqueSums sum = lifter_sums(in, sensors, series, idx, res);
+    res.p_forces_w = sum.time_delay * res.omega_rad_s; // eq. 32
+    per_pulse_power(res, alpha, in.geometry.n_lifters);
+    warn_few_pulses(res);
+    res.p_forces_exact_w = sum.exact * res.omega_rad_s;
+    res.p_forces_paper_w = sum.paper * res.omega_rad_s;
+    res.p_forces_centroid_w = sum.centroid * res.omega_rad_s;
+    res.p_direct_w = res.all_lifters ? sum.direct * res.omega_rad_s : kNaN;
+    res.p_direct_exact_w = res.all_lifters ? sum.direct_exact * res.omega_rad_s : kNaN;
+    ring_power(in, idx, res);
 
     if (in.front_view) {
         res.load_shape = load_shape_from_front_view(*in.front_view, 0.5 * in.geometry.diameter_m,
