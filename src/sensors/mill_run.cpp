@@ -175,6 +175,79 @@ void refuse_completed_run(const std::string& dir) {
             "--resume {}: the run is complete (summary.json); there is nothing to continue", dir));
 }
 
+// summary.json of a completed run: the condition, the window's powers and
+// energy balance, how the window was chosen, and the run's cost.
+nlohmann::json completed_summary(const io::CaseSpec& spec, const MillScene& sc, const dem::World& w,
+                                 const MillLoop& loop, const WindowResult& r, bool resume, double wall_before,
+                                 double wall_s, std::uint64_t steps_this_sitting, std::size_t signal_rows) {
+    const auto& m = *spec.mill;
+    const double omega = sc.op.omega_rad_s;
+    nlohmann::json s = condition_json(spec, sc, w.dt());
+    s["status"] = "completed";
+    s["resumed"] = resume;
+    s["steps"] = w.step_count();
+    s["wall_s"] = wall_before + wall_s; // every sitting of the run
+    s["wall_s_this_sitting"] = wall_s;
+    s["threads"] = omp_get_max_threads();
+    s["particle_steps_per_s"] =
+        static_cast<double>(steps_this_sitting) * static_cast<double>(w.particles.size()) / wall_s;
+    s["p_dem_ring_w"] = r.p_ring_w;
+    s["p_dem_cover1_w"] = r.p_cover1_w;
+    s["p_dem_cover2_w"] = r.p_cover2_w;
+    s["p_dem_covers_w"] = r.p_cover1_w + r.p_cover2_w;
+    s["p_dem_mill_w"] = r.p_ring_w + r.p_cover1_w + r.p_cover2_w;
+    s["t_dem_ring_nm"] = r.p_ring_w / omega;
+    s["drive_power_w"] = r.drive_power_w;
+    s["dissipation_w"] = r.dissipation_w;
+    s["energy_change_w"] = r.energy_change_w;
+    s["energy_balance_rel_err"] =
+        r.drive_power_w != 0 ? (r.drive_power_w - r.dissipation_w) / r.drive_power_w : 0.0;
+    s["window_start_s"] = loop.st.window_start_s;
+    s["window_end_s"] = loop.st.window_end_s;
+    s["window_revolutions"] = loop.revs;
+    s["steady_state_detected"] = m.schedule.steady_start_s > 0 ? false : !loop.detector.forced();
+    // how the window start was chosen: "detected" (consecutive revolution means
+    // agreed), "set" (schedule.steady_start_s) or "forced" (the transient limit
+    // was reached first: the load may still drift; analyze warns)
+    s["window_start_rule"] =
+        m.schedule.steady_start_s > 0 ? "set" : (loop.detector.forced() ? "forced" : "detected");
+    s["revolution_mean_ring_tz_nm"] = loop.detector.means();
+    s["mean_overlap_ratio"] = r.mean_overlap_ratio;
+    s["max_overlap_ratio"] = r.max_overlap_ratio;
+    s["wall_slot_overflows"] = w.slot_overflows();
+    s["signal_rows"] = signal_rows;
+    s["sign_convention"] =
+        "torques *_tz_nm: z-torque of the force exerted by the particles on the wall; powers: "
+        "power the drive delivers, -tz * omega";
+    nlohmann::json warns = nlohmann::json::array();
+    for (const auto& x : w.warnings())
+        warns.push_back(x);
+    s["warnings"] = warns;
+    return s;
+}
+
+// summary.json of a run stopped by a failed health check: what failed,
+// where, and what is left on disk to look at.
+nlohmann::json failed_summary(const io::CaseSpec& spec, const MillScene& sc, const dem::World& w,
+                              const dem::HealthReport& r, std::size_t signal_rows,
+                              std::uint64_t last_good_step, double last_ckpt_t) {
+    nlohmann::json s = condition_json(spec, sc, w.dt());
+    s["status"] = "failed";
+    s["diagnostic"] = {{"problem", dem::health_problem_name(r.problem)},
+                       {"particle_id", r.particle_id},
+                       {"step", r.step},
+                       {"time_s", r.time_s},
+                       {"value", std::isfinite(r.value) ? r.value : 0.0},
+                       {"limit", r.limit},
+                       {"what", r.what},
+                       {"likely_cause", r.likely_cause},
+                       {"message", r.message()}};
+    s["signal_rows"] = signal_rows;
+    s["last_healthy_step"] = last_good_step;
+    s["last_checkpoint_s"] = last_ckpt_t >= 0 ? nlohmann::json(last_ckpt_t) : nlohmann::json(nullptr);
+    return s;
+}
+
 } // namespace
 
 int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
@@ -266,21 +339,8 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
                                   "start again with --force",
                                   last_ckpt_t, kept)
                     : fmt::format("no checkpoint was written; {}", kept));
-        nlohmann::json s = condition_json(spec, sc, w.dt());
-        s["status"] = "failed";
-        s["diagnostic"] = {{"problem", dem::health_problem_name(r.problem)},
-                           {"particle_id", r.particle_id},
-                           {"step", r.step},
-                           {"time_s", r.time_s},
-                           {"value", std::isfinite(r.value) ? r.value : 0.0},
-                           {"limit", r.limit},
-                           {"what", r.what},
-                           {"likely_cause", r.likely_cause},
-                           {"message", r.message()}};
-        s["signal_rows"] = out.signal_rows();
-        s["last_healthy_step"] = last_good_step;
-        s["last_checkpoint_s"] = last_ckpt_t >= 0 ? nlohmann::json(last_ckpt_t) : nlohmann::json(nullptr);
-        out.write_summary(s.dump(2));
+        out.write_summary(
+            failed_summary(spec, sc, w, r, out.signal_rows(), last_good_step, last_ckpt_t).dump(2));
         return kExitUnstable;
     };
 
@@ -346,49 +406,9 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     out.close_signals();
 
-    nlohmann::json s = condition_json(spec, sc, w.dt());
-    const double omega = sc.op.omega_rad_s;
-    const WindowResult r = loop.win.result(w, omega);
-    s["status"] = "completed";
-    s["resumed"] = resume;
-    s["steps"] = w.step_count();
-    s["wall_s"] = wall_before + wall_s; // every sitting of the run
-    s["wall_s_this_sitting"] = wall_s;
-    s["threads"] = omp_get_max_threads();
-    s["particle_steps_per_s"] =
-        static_cast<double>(w.step_count() - step0) * static_cast<double>(w.particles.size()) / wall_s;
-    s["p_dem_ring_w"] = r.p_ring_w;
-    s["p_dem_cover1_w"] = r.p_cover1_w;
-    s["p_dem_cover2_w"] = r.p_cover2_w;
-    s["p_dem_covers_w"] = r.p_cover1_w + r.p_cover2_w;
-    s["p_dem_mill_w"] = r.p_ring_w + r.p_cover1_w + r.p_cover2_w;
-    s["t_dem_ring_nm"] = r.p_ring_w / omega;
-    s["drive_power_w"] = r.drive_power_w;
-    s["dissipation_w"] = r.dissipation_w;
-    s["energy_change_w"] = r.energy_change_w;
-    s["energy_balance_rel_err"] =
-        r.drive_power_w != 0 ? (r.drive_power_w - r.dissipation_w) / r.drive_power_w : 0.0;
-    s["window_start_s"] = loop.st.window_start_s;
-    s["window_end_s"] = loop.st.window_end_s;
-    s["window_revolutions"] = loop.revs;
-    s["steady_state_detected"] = m.schedule.steady_start_s > 0 ? false : !loop.detector.forced();
-    // how the window start was chosen: "detected" (consecutive revolution means
-    // agreed), "set" (schedule.steady_start_s) or "forced" (the transient limit
-    // was reached first: the load may still drift; analyze warns)
-    s["window_start_rule"] =
-        m.schedule.steady_start_s > 0 ? "set" : (loop.detector.forced() ? "forced" : "detected");
-    s["revolution_mean_ring_tz_nm"] = loop.detector.means();
-    s["mean_overlap_ratio"] = r.mean_overlap_ratio;
-    s["max_overlap_ratio"] = r.max_overlap_ratio;
-    s["wall_slot_overflows"] = w.slot_overflows();
-    s["signal_rows"] = out.signal_rows();
-    s["sign_convention"] =
-        "torques *_tz_nm: z-torque of the force exerted by the particles on the wall; powers: "
-        "power the drive delivers, -tz * omega";
-    nlohmann::json warns = nlohmann::json::array();
-    for (const auto& x : w.warnings())
-        warns.push_back(x);
-    s["warnings"] = warns;
+    const WindowResult r = loop.win.result(w, sc.op.omega_rad_s);
+    const nlohmann::json s = completed_summary(spec, sc, w, loop, r, resume, wall_before, wall_s,
+                                               w.step_count() - step0, out.signal_rows());
     out.write_front_view(loop.front.to_csv());
     out.write_mesh_average(w, sc.mesh);
     out.write_particles_vtk(w);
