@@ -110,7 +110,8 @@ TEST(ValidationSignals, UnusableTimeAxisIsAnError) {
 }
 
 // A gap (here 11 samples' worth missing at line 13) is reported with its
-// line and length; the analysis then rejects the pulses across it.
+// line and length; the analysis then rejects the pulses across it if it is
+// long in drum angle, and bridges it otherwise.
 TEST(ValidationSignals, GapsAndIrregularSamplingAreWarnings) {
     std::vector<std::string> t;
     for (int i = 0; i < 10; ++i)
@@ -119,7 +120,9 @@ TEST(ValidationSignals, GapsAndIrregularSamplingAreWarnings) {
         t.push_back(std::to_string(i) + "e-3");
     EXPECT_EQ(time_axis(series(t)), "signals.csv: non-uniform sampling (dt from 0.001 s to 0.011 s, median "
                                     "0.001 s); handled by binning in angle | signals.csv:13: time gap of "
-                                    "0.011 s; pulses across it are rejected");
+                                    "0.011 s (11 median intervals): a pulse across it is rejected where the "
+                                    "gap spans more than 3 bins or 4 median steps of drum angle, "
+                                    "interpolated otherwise");
     std::vector<std::string> regular;
     for (int i = 0; i < 10; ++i)
         regular.push_back(std::to_string(i) + "e-3");
