@@ -119,6 +119,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
         for (std::uint32_t k = old_start[i]; k < old_start[i + 1]; ++k)
             old_partner_id[k] = p.id[im.partner[k]];
     std::vector<ContactHistory> old_hist = std::move(im.pair_hist);
+    std::vector<std::uint8_t> old_active = std::move(im.pair_active);
 
     CellGrid g = make_grid(p, cell);
     const int ncell = g.nx * g.ny * g.nz;
@@ -192,18 +193,34 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
     im.pair_dissipated_j.assign(npairs, 0.0);
     im.pair_active.assign(npairs, 0);
 
-    auto find_old = [&](std::uint32_t id_a, std::uint32_t id_b, ContactHistory& out) {
+    // The history of pair (a, b) is oriented from its row particle, the lower
+    // slot: the spring is the displacement of that particle's surface and the
+    // force on it is -kt s; the rolling torque acts on it. A spatial sort can
+    // swap which of the two has the lower slot; the record found in b's old row
+    // is then b's view and both vectors change sign. (Copied unchanged, a
+    // sticking contact's friction reversed at every sort that flipped it.)
+    // The activity flag goes along: a contact that ends on the step of a
+    // rebuild is then seen ending by the force pass, which clears its history;
+    // with the flag reset to 0 here, its spring, rolling torque and the
+    // Walton-Braun maximum overlap outlived it and came back at the next touch.
+    auto find_old = [&](std::uint32_t id_a, std::uint32_t id_b, ContactHistory& out, std::uint8_t& active) {
         if (old_start.empty()) return;
         const std::uint32_t ra = old_row_of_id[id_a];
         for (std::uint32_t k = old_start[ra]; k < old_start[ra + 1]; ++k)
             if (old_partner_id[k] == id_b) {
+                if (!old_active[k]) return;
                 out = old_hist[k];
+                active = 1;
                 return;
             }
         const std::uint32_t rb = old_row_of_id[id_b];
         for (std::uint32_t k = old_start[rb]; k < old_start[rb + 1]; ++k)
             if (old_partner_id[k] == id_a) {
+                if (!old_active[k]) return;
                 out = old_hist[k];
+                out.tangential_spring = -out.tangential_spring;
+                out.rolling_torque = -out.rolling_torque;
+                active = 1;
                 return;
             }
     };
@@ -215,7 +232,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
         const std::uint32_t k0 = im.row_start[i], k = im.row_start[i + 1];
         std::sort(im.partner.begin() + k0, im.partner.begin() + k);
         for (std::uint32_t q = k0; q < k; ++q)
-            find_old(p.id[i], p.id[im.partner[q]], im.pair_hist[q]);
+            find_old(p.id[i], p.id[im.partner[q]], im.pair_hist[q], im.pair_active[q]);
     }
 
     // reverse index for the deterministic gather

@@ -151,5 +151,97 @@ TEST(NeighborList, HalfSkinRuleMissesNoPairContact) {
     EXPECT_LT(w.rebuild_count(), 1500u);
 }
 
+// The spatial sort only renumbers the particles: with it at every rebuild or
+// never, 400 balls tumbling in a turning box (friction, EPSD rolling) must
+// follow the same trajectories but for round-off. The history of a pair is
+// stored from its lower slot's side, and a sort that swaps the two slots must
+// turn it round; copied unchanged, sticking friction reversed at such sorts.
+TEST(NeighborList, SpatialSortLeavesThePhysicsAlone) {
+    const SingleThread one_thread;
+    auto run = [](int sort_every) {
+        World w;
+        const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
+        w.materials.set_interaction(ball, ball, interaction(0.5, 0.5, 0.4, 0.05));
+        w.materials.set_interaction(ball, liner, interaction(0.5, 0.5, 0.4, 0.05));
+        Kinematics spin;
+        spin.axis_dir = {0, 0, 1};
+        spin.omega_rad_s = 4;
+        spin.ramp_end_s = 0.02;
+        add_box(w, "drum", liner, {-0.05, -0.05, -0.02}, {0.05, 0.05, 0.02}, true, spin);
+        Rng rng{2024};
+        fill_lattice(w, ball, kBall.rho, {-0.05, -0.034, -0.02}, {0.05, 0.045, 0.02}, 0.0095, 0.0042, 0.08,
+                     0.3, 400, rng);
+        EngineSettings es;
+        es.gravity = {0, -9.81, 0};
+        es.rolling = RollingModel::EPSD;
+        es.sort_every_rebuilds = sort_every;
+        w.setup(es);
+        w.run_steps(3000);
+        std::vector<Vec3> pos(w.particles.size());
+        for (std::size_t i = 0; i < w.particles.size(); ++i)
+            pos[w.particles.id[i]] = w.particles.pos[i];
+        return std::make_pair(pos, w.rebuild_count());
+    };
+    const auto [never, rebuilds] = run(0);
+    const auto [always, rebuilds_sorted] = run(1);
+    double worst = 0;
+    for (std::size_t k = 0; k < never.size(); ++k)
+        worst = std::max(worst, norm(never[k] - always[k]));
+    EXPECT_EQ(rebuilds, rebuilds_sorted);
+    // measured 1.9e-11 m after 3000 steps (0.2 s); the reversed springs moved balls by 3.7 mm
+    EXPECT_LT(worst, 1e-8);
+}
+
+// Two balls shuttle between two planes 0.5 mm beyond them and hit each other
+// again every few milliseconds (linear hysteretic model, e = 0.9, elastic
+// walls, no gravity, no friction), never parting by more than the skin, so
+// the pair stays in the list. A third ball flies off at 40 m/s: it moves
+// more than half a skin every step, so the lists are rebuilt every step and
+// every pair contact ends on a rebuild step. Every impact must rebound with
+// e: a contact ending on a rebuild step used to keep its history (the
+// Walton-Braun maximum overlap), and the next impact then started on the
+// unloading branch and came out nearly elastic.
+TEST(NeighborList, EveryReimpactStartsFromAnEmptyHistory) {
+    const SingleThread one_thread;
+    World w;
+    const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
+    w.materials.set_interaction(ball, ball, interaction(0.9, 0, 0));
+    w.materials.set_interaction(ball, liner, interaction(1.0, 0, 0));
+    const double r = 0.004;
+    add_plane_wall(w, "ends", liner,
+                   {{{-0.0087, 0, 0}, {1, 0, 0}, "x-"}, {{0.0087, 0, 0}, {-1, 0, 0}, "x+"}});
+    w.particles.add({-0.0042, 0, 0}, {0.3, 0, 0}, {}, r, kBall.rho, ball);
+    w.particles.add({0.0042, 0, 0}, {-0.2, 0, 0}, {}, r, kBall.rho, ball);
+    w.particles.add({0, 0.05, 0}, {0, 40, 0}, {}, r, kBall.rho, ball);
+    EngineSettings es;
+    es.normal = NormalModel::LinearHysteretic;
+    es.gravity = {0, 0, 0};
+    w.setup(es);
+    auto vn = [&] { // approach speed of the pair along x, by id
+        const std::size_t a = slot_of(w.particles, 0), b = slot_of(w.particles, 1);
+        return w.particles.vel[a].x - w.particles.vel[b].x;
+    };
+    int impacts = 0;
+    double before = 0, worst = 0;
+    std::size_t touching = 0;
+    bool clean = true; // no wall contact during this pair contact: the rebound is the pair's alone
+    for (int step = 0; step < 20000 && impacts < 40; ++step) {
+        const double v = vn();
+        w.step();
+        const std::size_t now = w.pair_contact_count();
+        if (!touching && now) before = v, clean = true;
+        if (now && w.wall_contact_count() > 0) clean = false;
+        if (touching && !now && clean) {
+            worst = std::max(worst, std::abs(-vn() / before - 0.9));
+            ++impacts;
+        }
+        touching = now;
+    }
+    EXPECT_GE(impacts, 20);
+    // At the default step (t_c / 20 or so) entry and exit fall between steps:
+    // measured within 2.3 % of e; the kept history gave e = 1.008 (10.8 %).
+    EXPECT_LT(worst, 0.05);
+}
+
 } // namespace
 } // namespace ms::dem::verify
