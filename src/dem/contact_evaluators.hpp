@@ -117,13 +117,19 @@ inline Vec3 RollingEPSD::torque(const PairConstants& p, const ContactState& c, c
     // keep the spring torque in the tangent plane
     Vec3 ms = h.rolling_torque;
     ms -= c.n * dot(ms, c.n);
+    const Vec3 m_old = ms;
     ms -= c.omega_rel * (kr * c.dt);
     const double m_lim = p.mu_rolling * c.r_eff * nf.fn;
     const double ms2 = norm2(ms);
     if (ms2 > m_lim * m_lim) {
-        // full mobilisation: spring torque at the limit, no damping (EPSD2)
+        // full mobilisation: spring torque at the limit, no damping (EPSD2).
+        // Loss = work of the relative rotation against the torque minus the
+        // change of the stored spring energy, as for sliding friction; steady
+        // rolling at the limit loses exactly M_lim |omega| dt. ((|M_trial|^2 -
+        // M_lim^2) / 2 k_r counted the whole increment as stored: 25 % too much
+        // at 40 rad/s in the rolling test.)
         const Vec3 lim = ms * (m_lim / std::sqrt(ms2));
-        if (kr > 0) dissipated_j += (ms2 - m_lim * m_lim) / (2 * kr);
+        if (kr > 0) dissipated_j += -dot(lim, c.omega_rel) * c.dt - (m_lim * m_lim - norm2(m_old)) / (2 * kr);
         h.rolling_torque = lim;
         return lim;
     }

@@ -60,7 +60,9 @@ double hertz_damping_ratio(double e) {
         else
             hi = mid;
     }
-    return 0.5 * (lo + hi);
+    const double beta = 0.5 * (lo + hi);
+    cache.emplace(e, beta);
+    return beta;
 }
 
 double hertz_contact_time(double m_eff, double r_eff, double e_star, double v) {

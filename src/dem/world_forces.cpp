@@ -141,6 +141,11 @@ template <class N, class R> void World::force_pass() {
         // particle and wall cost 7 % of the step
         LocalContact local[kMaxLocal];
         WallContact mc[kMaxLocal];
+        // a wall's candidate triangles, all of them: sphere_mesh_contacts keeps
+        // the 64 nearest (a cap here kept the 64 lowest indices, and a sphere
+        // on a finely triangulated STL could lose every triangle it touched)
+        std::vector<std::uint32_t> tri;
+        tri.reserve(64);
 #pragma omp for schedule(dynamic, 128)
         for (long ii = 0; ii < ni; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
@@ -177,12 +182,10 @@ template <class N, class R> void World::force_pass() {
                 const Wall& wall = walls[w];
                 const WallPose& pose = im.poses[w];
                 // candidates of this wall are contiguous (the list is built wall by wall)
-                std::uint32_t tri[64];
-                int ntri = 0;
-                while (cand_k < cand_end && im.wall_cand[cand_k].wall == w) {
-                    if (ntri < 64) tri[ntri++] = im.wall_cand[cand_k].triangle;
-                    ++cand_k;
-                }
+                tri.clear();
+                while (cand_k < cand_end && im.wall_cand[cand_k].wall == w)
+                    tri.push_back(im.wall_cand[cand_k++].triangle);
+                const int ntri = static_cast<int>(tri.size());
                 if (ntri == 0 && wall.planes.empty()) continue;
                 const Vec3 pb = pose.to_body(xi);
                 int nl = 0;
@@ -195,7 +198,8 @@ template <class N, class R> void World::force_pass() {
                                    true};
                 }
                 if (ntri > 0) {
-                    const int nmc = sphere_mesh_contacts(wall.mesh, tri, ntri, pb, ri, mc, kMaxLocal - nl);
+                    const int nmc =
+                        sphere_mesh_contacts(wall.mesh, tri.data(), ntri, pb, ri, mc, kMaxLocal - nl);
                     for (int q = 0; q < nmc; ++q)
                         local[nl++] = {mc[q], false};
                 }

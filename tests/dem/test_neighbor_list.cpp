@@ -243,5 +243,29 @@ TEST(NeighborList, EveryReimpactStartsFromAnEmptyHistory) {
     EXPECT_LT(worst, 0.05);
 }
 
+// A ball resting on a floor of 0.5 mm triangles (r = 10 mm: hundreds of
+// candidates within r + skin, 300 of them touching) stays on it: all of a
+// wall's candidates go to the sphere-mesh contact, which keeps the nearest 64.
+// (The force pass used to keep the 64 lowest triangle indices, all of them
+// more than 1.3 r away here: the ball fell through.)
+TEST(NeighborList, FineMeshWithHundredsOfCandidatesHoldsABall) {
+    const SingleThread one_thread;
+    World w;
+    const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
+    w.materials.set_interaction(ball, ball, interaction(0.5, 0.5, 0.4));
+    w.materials.set_interaction(ball, liner, interaction(0.5, 0.5, 0.4));
+    add_mesh_wall(w, "floor", liner, triangulated_square(0.02, 80, 0, 0));
+    const double r = 0.01;
+    w.particles.add({0.0003, r, 0.0002}, {}, {}, r, kBall.rho, ball);
+    EngineSettings es;
+    es.gravity = {0, -9.81, 0};
+    w.setup(es);
+    w.run_steps(3000);
+    const double d0 = hertz_static_overlap(sphere_mass(r, kBall.rho) * 9.81, e_star_of(kBall, kLiner), r);
+    // at rest on the floor: the static Hertz overlap to 5 % (damped settling)
+    EXPECT_NEAR(w.particles.pos[0].y, r - d0, 0.05 * d0);
+    EXPECT_EQ(w.wall_contact_count(), 1u); // one contact where the smooth floor has one
+}
+
 } // namespace
 } // namespace ms::dem::verify

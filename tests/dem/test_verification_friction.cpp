@@ -204,6 +204,7 @@ TEST(VerificationFriction, StaticOnsetAndDynamicFriction) {
 // oscillation left from the start (the sphere starts at its static overlap).
 struct RollingRun {
     std::vector<double> t, v, omega_z;
+    double mechanical_lost_j = 0, dissipated_j = 0; // over the run
 };
 RollingRun run_rolling(RollingModel model, double mu_r, double v0, double duration_s) {
     World w;
@@ -219,12 +220,16 @@ RollingRun run_rolling(RollingModel model, double mu_r, double v0, double durati
     es.rolling = model;
     w.setup(es);
     RollingRun run;
+    const EnergyReport e0 = w.energy();
     while (w.time() < duration_s) {
         w.step();
         run.t.push_back(w.time());
         run.v.push_back(w.particles.vel[0].x);
         run.omega_z.push_back(w.particles.omega[0].z);
     }
+    const EnergyReport e1 = w.energy();
+    run.mechanical_lost_j = (e0.kinetic_j + e0.potential_j) - (e1.kinetic_j + e1.potential_j);
+    run.dissipated_j = e1.dissipated_j - e0.dissipated_j;
     return run;
 }
 
@@ -278,7 +283,8 @@ TEST(VerificationRolling, ConstantTorqueDeceleratesAtFiveSeventhsMuRG) {
 // mu_r R* Fn, so the deceleration is the same 5/7 mu_r g. At rest, the spring
 // holds the sphere at an elastic angle ~ mu_r R* Fn / k_r and the dashpot
 // damps the oscillation: the rotation angle after the stop must stay within a
-// few times that elastic angle, and the angular velocity must decay.
+// few times that elastic angle, and the angular velocity must decay. The
+// energy booked as dissipated equals the mechanical energy lost.
 TEST(VerificationRolling, EpsdDeceleratesAndComesToRest) {
     const SingleThread one_thread;
     const double mu_r = 0.05, v0 = 0.2, r = 0.005;
@@ -301,6 +307,12 @@ TEST(VerificationRolling, EpsdDeceleratesAndComesToRest) {
     RecordProperty("angle_range_over_elastic", sci((angle_max - angle_min) / angle_elastic));
     EXPECT_LT(angle_max - angle_min, 4 * angle_elastic) << "elastic angle " << angle_elastic;
     EXPECT_LT(w_late, 1e-3 * v0 / r) << "sustained rolling oscillation";
+    // All the kinetic energy goes into rolling resistance (the contact sticks):
+    // what is booked as dissipated must be what was lost. Measured 0.38 % (the
+    // stop and the elastic rest oscillation are resolved step by step); 1 %.
+    // Booking (|M_trial|^2 - M_lim^2) / 2 k_r at the limit gave +16 %.
+    RecordProperty("energy_rel_err", sci(rel_err(run.dissipated_j, run.mechanical_lost_j)));
+    EXPECT_LT(rel_err(run.dissipated_j, run.mechanical_lost_j), 0.01);
 }
 
 } // namespace
