@@ -7,6 +7,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <list>
 #include <thread>
 
@@ -15,6 +16,7 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
@@ -122,6 +124,24 @@ std::vector<std::string> simulate_args(const SweepSpec& s, const SweepCase& c, c
         a.push_back(kv);
     }
     return a;
+}
+
+/// simulate's exit code for a run stopped by a failed health check (sensors/mill_run.cpp).
+constexpr int kExitUnstable = 2;
+
+/// The case's simulate finished: its summary.json says "completed". (It is
+/// written last, atomically, after every other output of the run.)
+bool simulation_completed(const std::string& cdir) {
+    const fs::path p = fs::path(cdir) / "summary.json";
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) return false;
+    try {
+        std::ifstream in(p);
+        const nlohmann::json j = nlohmann::json::parse(in);
+        return j.value("status", std::string()) == "completed";
+    } catch (const std::exception&) {
+        return false; // unreadable: not a finished run
+    }
 }
 
 std::vector<std::string> resume_args(const std::string& dir, int threads) {
@@ -298,8 +318,14 @@ class CasePool {
             fs::remove(failed_path(dir_, c.name));
             RunningCase r{c, std::move(lock), {}, "simulate", Clock::now(), Clock::now(),
                           0, expected_cost,   0};
-            // an interrupted run with a checkpoint continues from it; anything else starts afresh
-            if (fs::exists(sensors::checkpoint_path(cdir))) {
+            // A completed simulation whose analyze did not finish (the sweep was
+            // stopped during it, or it failed) is only analysed again: its
+            // checkpoint is gone, and "simulate --force" would redo hours.
+            // An interrupted run with a checkpoint continues from it; anything
+            // else starts afresh.
+            if (simulation_completed(cdir)) {
+                launch(r, analyze_args(spec_, cdir));
+            } else if (fs::exists(sensors::checkpoint_path(cdir))) {
                 r.earlier_wall_s = sensors::checkpoint_wall_s(cdir);
                 launch(r, resume_args(cdir, threads_));
             } else {
@@ -329,7 +355,9 @@ class CasePool {
             return true;
         }
         try {
-            if (!e.ok() && r.step == "resume") {
+            // a resume that stopped on an instability would stop there again
+            // from the start (the physics is deterministic): that is a failure
+            if (!e.ok() && r.step == "resume" && e.exit_code != kExitUnstable) {
                 log_.line(fmt::format("{}: resume failed ({}), running the case again from the start; log {}",
                                       r.c.name, e.describe(), log_path));
                 launch(r, simulate_args(spec_, r.c, case_dir(dir_, r.c.name), threads_));

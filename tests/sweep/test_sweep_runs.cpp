@@ -172,6 +172,32 @@ TEST(SweepRuns, ResumesAfterKill) {
     EXPECT_EQ(mtime(slow / "DONE"), slow_done_time);
 }
 
+// A case whose simulate completed but whose analyze did not (the sweep was
+// stopped during it, or it failed) is only analysed on the next run: a
+// completed run has no checkpoint, and simulating it again would redo hours.
+TEST(SweepRuns, CompletedSimulationIsOnlyAnalysedAgain) {
+    TempDir t;
+    const std::string file = write_sweep_file(t.path, "[0.95]", "[0.25]");
+    const fs::path out = t.path / "out", c = out / "cases/c95-j25";
+    ASSERT_EQ(run(sweep_args(file, out, {}), t.path / "first.log"), 0) << slurp(t.path / "first.log");
+    const auto summary_time = mtime(c / "summary.json");
+    fs::remove(c / "DONE");
+    fs::remove_all(c / "analysis");
+    ASSERT_EQ(run(sweep_args(file, out, {}), t.path / "second.log"), 0) << slurp(t.path / "second.log");
+    EXPECT_TRUE(fs::exists(c / "DONE"));
+    EXPECT_TRUE(fs::exists(c / "analysis/analysis.json"));
+    EXPECT_EQ(mtime(c / "summary.json"), summary_time) << "the simulation ran again";
+    const std::string log = slurp(c / "sweep.log");
+    auto count = [&](const std::string& what) {
+        int n = 0;
+        for (auto at = log.find(what); at != std::string::npos; at = log.find(what, at + 1))
+            ++n;
+        return n;
+    };
+    EXPECT_EQ(count("== millsense sweep: millsense simulate"), 1) << log;
+    EXPECT_EQ(count("== millsense sweep: millsense analyze"), 2) << log;
+}
+
 // A case whose simulate fails is recorded (FAILED with the log tail), listed
 // in summary.json, and makes the sweep exit non-zero; it is retried on rerun.
 TEST(SweepRuns, RecordsFailures) {
