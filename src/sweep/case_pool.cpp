@@ -333,7 +333,8 @@ class CasePool {
                 launch(r, simulate_args(spec_, c, cdir, threads_));
             }
             running_.push_back(std::move(r));
-        } catch (const Error& e) {
+        } catch (const std::exception&
+                     e) { // ms::Error, and filesystem or JSON errors: this case fails, not the sweep
             fail({c.name, "start", "could not start", e.what()});
         }
     }
@@ -373,7 +374,7 @@ class CasePool {
                 return false;
             }
             record_done(dir_, r.c, r.simulate_wall_s, seconds_since(r.step_start));
-        } catch (const Error& ex) {
+        } catch (const std::exception& ex) {
             fail({r.c.name, r.step, "could not continue", ex.what()});
             return true;
         }
@@ -389,7 +390,7 @@ class CasePool {
         ++failed_;
         try {
             record_failure(dir_, f);
-        } catch (const Error& e) {
+        } catch (const std::exception& e) {
             log_.line(fmt::format("cannot record the failure of {}: {}", f.name, e.what()));
         }
         std::string tail;

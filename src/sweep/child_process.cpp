@@ -1,10 +1,12 @@
 #include "sweep/child_process.hpp"
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <fcntl.h>
 #include <sys/prctl.h>
@@ -84,10 +86,23 @@ ChildProcess& ChildProcess::operator=(ChildProcess&& o) noexcept {
     return *this;
 }
 
+// A child still running when its owner goes (the sweep unwinding from an
+// error) gets SIGTERM first: a simulate then writes its checkpoint and exits,
+// so the next sweep continues it. SIGKILL only if it has not exited after a
+// minute (a checkpoint of the largest SetupD100 case takes about a second).
 ChildProcess::~ChildProcess() {
     if (pid_ <= 0) return;
-    ::kill(pid_, SIGKILL);
+    ::kill(pid_, SIGTERM);
     int status = 0;
+    for (int k = 0; k < 600; ++k) {
+        const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+        if (r == pid_ || (r < 0 && errno != EINTR)) {
+            pid_ = -1;
+            return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    ::kill(pid_, SIGKILL);
     while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
     }
     pid_ = -1;

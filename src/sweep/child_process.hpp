@@ -37,7 +37,7 @@ class ChildProcess {
     ChildProcess& operator=(ChildProcess&& o) noexcept;
     ChildProcess(const ChildProcess&) = delete;
     ChildProcess& operator=(const ChildProcess&) = delete;
-    ~ChildProcess(); // kills and reaps a child still running
+    ~ChildProcess(); // a child still running: SIGTERM (it checkpoints), SIGKILL after a minute; reaped
 
     /// Non-blocking: the exit status once the child has ended, else nullopt.
     std::optional<ChildExit> poll();
