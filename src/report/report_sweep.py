@@ -63,6 +63,10 @@ class SweepContext:
             return out
         for name in sorted(os.listdir(root)):
             path = os.path.join(root, name)
+            # DONE is the sweep's only proof that a case finished (simulate and
+            # analyze): a running, interrupted or failed case must not feed a figure
+            if not os.path.isfile(os.path.join(path, "DONE")):
+                continue
             try:
                 s = rio.read_json(os.path.join(path, "summary.json"))
                 c = Case(name, path, s)

@@ -119,6 +119,8 @@ class ReportTest(unittest.TestCase):
                     s.update(speed_frac=speed, fill_frac=fill, omega_rad_s=speed * omega_c)
                     with open(os.path.join(case, "summary.json"), "w") as f:
                         json.dump(s, f)
+                    with open(os.path.join(case, "DONE"), "w") as f:  # finished, as the sweep marks it
+                        f.write("{}")
                     # Scale the average forces so the curves differ from case to case.
                     path = os.path.join(case, "analysis", "average_forces.csv")
                     with open(path) as f:
