@@ -90,9 +90,14 @@ MillRunFolder::MillRunFolder(const std::string& dir, bool force, bool resume) : 
             if (fs::exists(fs::path(dir) / f) && !force)
                 throw Error(fmt::format(
                     "{} already holds a run ({} exists): choose another --out or pass --force", dir, f));
-        // a forced new run must not leave the old run's checkpoint behind to be resumed
-        for (const char* f : {"checkpoint.bin", "summary.json"})
+        // A forced new run removes what the old run wrote and this one writes
+        // only later (its checkpoint, which could be resumed; its results,
+        // which a crash of this run would leave beside the new signals).
+        // Other files (a sweep's sweep.log and lock) are not the run's.
+        for (const char* f : {"checkpoint.bin", "summary.json", "progress.json", "front_view.csv"})
             fs::remove(fs::path(dir) / f);
+        for (const char* d : {"analysis", "vtk", "report"})
+            fs::remove_all(fs::path(dir) / d);
     }
     fs::create_directories(fs::path(dir) / "vtk");
     log_.open(fs::path(dir) / "log.txt",

@@ -227,7 +227,16 @@ TEST(MillHealth, TooLargeTimeStepStopsWithDiagnosticExitTwoAndKeepsTheGoodCheckp
     const Scratch& s = scratch();
     const std::string dir = s.dir("unstable");
     const std::vector<std::string> bad{"--set", "simulation.dt_s=5e-4", "--set", "operating.mass_scale=0.05"};
+    // an older run's results in the folder: --force removes them (a crash of
+    // the new run must not leave them beside its signals), a sweep's file stays
+    fs::create_directories(dir + "/analysis");
+    io::write_file_atomic(dir + "/analysis/analysis.json", "{}");
+    io::write_file_atomic(dir + "/front_view.csv", "x\n");
+    io::write_file_atomic(dir + "/summary.json", R"({"status": "completed"})");
+    io::write_file_atomic(dir + "/sweep.log", "kept\n");
     ASSERT_EQ(run_to_end(simulate_args(dir, bad), dir + ".log"), 2) << text_of(dir + ".log");
+    EXPECT_FALSE(fs::exists(dir + "/analysis"));
+    EXPECT_EQ(text_of(dir + "/sweep.log"), "kept\n");
     const nlohmann::json j = e2e::read_json(dir + "/summary.json");
     EXPECT_EQ(j["status"], "failed");
     const nlohmann::json& d = j["diagnostic"];
