@@ -83,9 +83,7 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
         m.ring_material = mill_material(c, r, "ring_material", m.ring_material);
         m.cover_material = mill_material(c, r, "cover_material", m.cover_material);
 
-        const toml::table* lt = r.table().get_as<toml::table>("lifter");
-        static const toml::table empty;
-        const TomlReader lr(lt ? *lt : empty, r.file(), "mill.lifter");
+        const TomlReader lr = r.sub("lifter");
         mill::LifterProfile& l = g.lifter;
         l.height_m = lr.number("height_m", l.height_m);
         positive(lr, "height_m", l.height_m);

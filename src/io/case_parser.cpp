@@ -360,7 +360,7 @@ CaseSpec parse_case(const std::string& toml_text, const std::string& path,
         apply_toml_override(root, key, value);
         p.overridden.push_back(key);
     }
-    check_case_schema(root, path);
+    check_case_schema(root, path, p.overridden);
     p.spec.source_path = path;
     p.spec.source_dir = p.dir;
     p.simulation();

@@ -74,6 +74,8 @@ std::string tables_with_key(const std::string& key) {
     return out;
 }
 
+const std::string kCommandLine = "command line";
+
 [[noreturn]] void unknown(const std::string& file, long line, const std::string& shown_key,
                           const std::string& key, const std::vector<std::string>& candidates,
                           const std::string& table_desc) {
@@ -90,8 +92,20 @@ std::string tables_with_key(const std::string& key) {
     throw input_error(file, line, shown_key, msg);
 }
 
+/// Where a key came from: "command line" when --set gave it (or a table it
+/// created), else the case file; the line only for the file.
+struct KeySource {
+    const std::string& file;
+    const std::vector<std::string>& overridden;
+    bool from_command_line(const std::string& shown) const {
+        for (const auto& o : overridden)
+            if (o == shown || o.rfind(shown + ".", 0) == 0) return true;
+        return false;
+    }
+};
+
 void check_table(const toml::table& tbl, const std::string& schema_path, const std::string& shown_prefix,
-                 const std::string& file) {
+                 const KeySource& src) {
     const TableSchema* sch = find_schema(schema_path);
     const std::vector<std::string> children = child_tables(schema_path);
     std::vector<std::string> candidates = sch ? sch->keys : std::vector<std::string>{};
@@ -99,7 +113,9 @@ void check_table(const toml::table& tbl, const std::string& schema_path, const s
     for (auto&& [k, node] : tbl) {
         const std::string key(k.str());
         const std::string shown = shown_prefix.empty() ? key : shown_prefix + "." + key;
-        const long line = static_cast<long>(k.source().begin.line);
+        const bool cli = src.from_command_line(shown);
+        const std::string& file = cli ? kCommandLine : src.file;
+        const long line = cli ? 0 : static_cast<long>(k.source().begin.line);
         const std::string child_path = schema_path.empty() ? key : schema_path + "." + key;
         const TableSchema* child = find_schema(child_path);
         if (child) {
@@ -111,13 +127,13 @@ void check_table(const toml::table& tbl, const std::string& schema_path, const s
                                           toml_type_name(node));
                 std::size_t idx = 0;
                 for (const auto& e : *arr)
-                    check_table(*e.as_table(), child_path, shown + "[" + std::to_string(idx++) + "]", file);
+                    check_table(*e.as_table(), child_path, shown + "[" + std::to_string(idx++) + "]", src);
             } else {
                 const toml::table* sub = node.as_table();
                 if (!sub)
                     throw input_error(file, line, shown,
                                       "expected a table [" + child_path + "], got " + toml_type_name(node));
-                check_table(*sub, child_path, shown, file);
+                check_table(*sub, child_path, shown, src);
             }
             continue;
         }
@@ -132,8 +148,9 @@ void check_table(const toml::table& tbl, const std::string& schema_path, const s
 
 } // namespace
 
-void check_case_schema(const toml::table& root, const std::string& file) {
-    check_table(root, "", "", file);
+void check_case_schema(const toml::table& root, const std::string& file,
+                       const std::vector<std::string>& overridden) {
+    check_table(root, "", "", KeySource{file, overridden});
 }
 
 void apply_toml_override(toml::table& root, const std::string& key, const std::string& value) {

@@ -19,7 +19,10 @@ const std::vector<TableSchema>& case_schema();
 
 /// Throws ms::input_error for unknown tables or keys (with a suggestion) and
 /// for a [table] written where [[table]] is expected (or the reverse).
-void check_case_schema(const toml::table& root, const std::string& file);
+/// Keys in `overridden` (and tables they created) are reported as "command
+/// line" rather than as a line of the file.
+void check_case_schema(const toml::table& root, const std::string& file,
+                       const std::vector<std::string>& overridden = {});
 
 /// Set a dotted key ("operating.speed_frac") to a TOML value given as text.
 void apply_toml_override(toml::table& root, const std::string& key, const std::string& value);

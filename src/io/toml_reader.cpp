@@ -69,6 +69,12 @@ long TomlReader::line(std::string_view key) const {
     return table_line();
 }
 
+TomlReader TomlReader::sub(std::string_view key) const {
+    static const toml::table empty;
+    const toml::table* t = table_.get_as<toml::table>(key);
+    return TomlReader(t ? *t : empty, file_, full_key(key), overridden_);
+}
+
 std::string TomlReader::where(std::string_view key) const {
     if (overridden_ &&
         std::find(overridden_->begin(), overridden_->end(), full_key(key)) != overridden_->end())

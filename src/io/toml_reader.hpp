@@ -52,6 +52,9 @@ class TomlReader {
     const toml::table& table() const { return table_; }
     const std::string& file() const { return file_; }
     const std::string& prefix() const { return prefix_; }
+    /// A reader of the sub-table `key` (an empty table when absent), with the
+    /// same file and command-line keys.
+    TomlReader sub(std::string_view key) const;
 
   private:
     const toml::table& table_;

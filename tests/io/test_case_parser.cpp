@@ -261,6 +261,10 @@ TEST(CaseParser, OverridesAreValidatedAndReportedAsCommandLine) {
     EXPECT_NE(msg.find("command line: key 'simulation.end_time_s': must be > 0"), std::string::npos) << msg;
     const std::string m2 = error_of(valid_case(), {{"simulation.end_tim_s", "1"}});
     EXPECT_NE(m2.find("did you mean 'end_time_s'?"), std::string::npos) << m2;
+    // an unknown key or table given with --set is the command line's, not the file's
+    EXPECT_EQ(m2.rfind("command line: key 'simulation.end_tim_s'", 0), 0u) << m2;
+    const std::string m3 = error_of(valid_case(), {{"simulaton.end_time_s", "1"}});
+    EXPECT_EQ(m3.rfind("command line: key 'simulaton'", 0), 0u) << m3;
     // a bare word is taken as a string
     const CaseSpec c2 =
         parse_case(valid_case(), "case.toml", {{"simulation.normal_model", "linear_hysteretic"}});
