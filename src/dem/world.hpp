@@ -151,6 +151,7 @@ class World {
     struct Impl;
 
   private:
+    void check_loaded_sizes() const; // after load_state (world_state.cpp)
     EngineSettings settings_;
     double dt_ = 0, time_ = 0;
     std::uint64_t step_ = 0, rebuilds_ = 0;

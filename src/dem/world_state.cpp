@@ -2,6 +2,7 @@
 // influences the next step is written: particle arrays, contact histories and
 // lists (so the rebuild and sort schedule continue unchanged), wall slots,
 // counters. Static set-up (materials, walls, settings) is rebuilt from the case.
+#include <algorithm>
 #include <cstring>
 #include <istream>
 #include <ostream>
@@ -13,6 +14,10 @@ namespace ms::dem {
 
 namespace {
 constexpr std::uint64_t kMagic = 0x4d494c4c53454e53ull; // "MILLSENS"
+// Bump with every change of what save_state writes or of a raw-copied
+// struct's layout (WallSlot, ContactHistory, PairResult, WallCandidate,
+// GroupLoad): an old checkpoint is then refused by name instead of being
+// misread. load_state also checks every array's size against the case.
 constexpr std::uint32_t kStateVersion = 1;
 
 template <class T> void put(std::ostream& o, const T& v) {
@@ -166,8 +171,41 @@ void World::load_state(std::istream& in) {
     for (auto& t : tri_force_sum_)
         get_vec(in, t);
     get_vec(in, group_loads_);
+    check_loaded_sizes();
     for (std::size_t w = 0; w < walls.size(); ++w)
         im.poses[w] = walls[w].pose_at(time_);
+}
+
+// Every array read back against the particle, pair, wall and group counts:
+// a checkpoint of another layout or case fails here, by name, instead of
+// indexing past an array in the next step.
+void World::check_loaded_sizes() const {
+    const Impl& im = *impl_;
+    const std::size_t n = particles.size(), np = im.partner.size();
+    auto need = [](bool ok, const char* what) {
+        if (!ok)
+            throw Error(fmt::format("checkpoint state is inconsistent ({}): it was written by another "
+                                    "layout of millsense or for another case",
+                                    what));
+    };
+    need(wall_slots_.size() == n * kWallSlots, "wall slots");
+    need(im.row_start.size() == n + 1 && im.row_start.back() == np, "pair list rows");
+    need(im.pair_hist.size() == np && im.pair_active.size() == np, "pair histories");
+    need(im.slot_mask.size() == n, "wall slot masks");
+    need(im.rev_start.size() == n + 1, "reverse pair index");
+    need(std::all_of(im.partner.begin(), im.partner.end(), [&](std::uint32_t j) { return j < n; }),
+         "pair partners");
+    need(im.wall_start.size() == n + 1 && im.wall_start.back() == im.wall_cand.size(), "wall candidate rows");
+    for (const WallCandidate& c : im.wall_cand)
+        need(c.wall < walls.size() && c.triangle < walls[c.wall].mesh.n_triangles(), "wall candidates");
+    need(im.ref_pos.size() == n, "reference positions");
+    for (const auto& rb : im.ref_body)
+        need(rb.empty() || rb.size() == n, "body-frame reference positions");
+    need(tri_force_sum_.size() == walls.size(), "triangle force sums");
+    for (std::size_t w = 0; w < walls.size(); ++w)
+        need(tri_force_sum_[w].empty() || tri_force_sum_[w].size() == walls[w].mesh.n_triangles(),
+             "triangle force sums");
+    need(group_loads_.size() == groups.size(), "wall group loads");
 }
 
 double World::max_overlap_ratio() const {
