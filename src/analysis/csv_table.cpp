@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "common/atomic_write.hpp"
 #include "common/error.hpp"
 
 namespace ms::analysis {
@@ -136,19 +137,7 @@ CsvTable read_csv(const std::filesystem::path& path) {
 }
 
 void write_text_atomic(const std::filesystem::path& path, const std::string& text) {
-    std::filesystem::path tmp = path;
-    tmp += ".tmp";
-    {
-        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-        if (!f) throw Error(fmt::format("{}: cannot write file", tmp.string()));
-        f << text;
-        f.flush();
-        if (!f) throw Error(fmt::format("{}: write failed", tmp.string()));
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec)
-        throw Error(fmt::format("{}: cannot rename to {}: {}", tmp.string(), path.string(), ec.message()));
+    ms::write_file_atomic(path.string(), text); // fsynced, a temporary per process
 }
 
 std::string format_csv(const std::vector<std::string>& header,
@@ -165,7 +154,7 @@ std::string format_csv(const std::vector<std::string>& header,
         for (std::size_t i = 0; i < columns.size(); ++i) {
             const double v = (*columns[i])[r];
             if (i) out += ',';
-            out += std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string("nan");
+            out += std::isfinite(v) ? fmt::format("{}", v) : std::string("nan");
         }
         out += '\n';
     }
