@@ -144,6 +144,11 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
         return 0;
     }
     if (dir.empty()) throw Error("simulate: --out DIR is required (or --dry-run)");
+    // summary.json is written when a run completes, and only then: resuming it
+    // would append a second last row to groups.csv and overwrite the summary
+    if (resume && fs::exists(fs::path(dir) / "summary.json"))
+        throw Error(fmt::format(
+            "--resume {}: the run is complete (summary.json); there is nothing to continue", dir));
     if (!resume) {
         prepare_run_folder(dir, opts.force);
         write_file_atomic((fs::path(dir) / "case.resolved.toml").string(), resolved_toml(c));
@@ -259,6 +264,7 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
 
     nlohmann::json j = world_summary(c, w);
     const dem::EnergyReport e = w.energy();
+    j["status"] = "completed";
     j["steps"] = w.step_count();
     j["steps_this_session"] = steps_run;
     j["time_s"] = w.time();

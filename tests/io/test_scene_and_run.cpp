@@ -241,4 +241,12 @@ TEST(GenericRun, InterruptedRunResumesToTheSameSignals) {
     EXPECT_EQ(read_file(groups), read_file((d / "whole" / "groups.csv").string()));
     EXPECT_EQ(read_file((d / "cut" / "particles" / "particles_000003.csv").string()),
               read_file((d / "whole" / "particles" / "particles_000003.csv").string()));
+    // a completed run is not resumed again (it would add a second last row)
+    try {
+        run_generic_case(again, r);
+        ADD_FAILURE() << "a completed run was resumed";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("the run is complete"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(read_file(groups), read_file((d / "whole" / "groups.csv").string()));
 }
