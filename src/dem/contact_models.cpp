@@ -7,10 +7,6 @@
 
 namespace ms::dem {
 
-namespace {
-constexpr double kHertzDampingCoeff = 1.8257418583505538; // 2 sqrt(5/6)
-} // namespace
-
 double linear_damping_ratio(double e) {
     if (e >= 1) return 0;
     const double l = std::log(e);
@@ -23,7 +19,7 @@ double linear_damping_ratio(double e) {
 // restitution depends on beta alone. The force is clipped at zero, as in the
 // engine, so the calibration sees exactly the engine's law.
 static double hertz_restitution(double beta) {
-    const double c = kHertzDampingCoeff * beta * std::sqrt(1.5);
+    const double c = detail::kHertzDampingCoeff * beta * std::sqrt(1.5);
     auto acc = [c](double d, double ddot) {
         if (d <= 0) return 0.0;
         const double sd = std::sqrt(d);

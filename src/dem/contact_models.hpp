@@ -97,8 +97,9 @@ struct RollingNone {
 
 /// EDEM type A: constant torque mu_r R* Fn opposing the relative rolling.
 /// Known to flip sign every step near omega_rel = 0; here the torque is capped
-/// at what stops the relative rotation within one step (I_r |omega_rel| / dt),
-/// so it brings the rolling to rest and never reverses it.
+/// at what stops the relative rotation within one step (i_spin |omega_rel| / dt,
+/// i_spin = 1 / (1/I_i + 1/I_j), the inertia of the relative spin), so it
+/// brings the rolling to rest and never reverses it.
 struct RollingConstantTorque {
     static constexpr const char* name = "constant_torque";
     static Vec3 torque(const PairConstants& p, const ContactState& c, const NormalForce& nf,

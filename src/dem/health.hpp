@@ -2,9 +2,10 @@
 // Instability checks on a World. A DEM run that goes unstable (time step too
 // large for the contact stiffness, a particle through a wall) does not stop by
 // itself: it turns into noise, then NaN, and every later output is garbage.
-// These checks are cheap (one pass over particles and contacts) so a run can
-// call them every few hundred steps and stop at the first bad state, naming
-// the particle, the step and the likely cause.
+// These checks are cheap (one pass over particles and contacts): a mill run
+// checks speed and finiteness every step and the container and overlaps every
+// few hundred steps, and stops at the first bad state, naming the particle,
+// the step and the likely cause.
 #include <cstdint>
 #include <string>
 

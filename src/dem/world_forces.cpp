@@ -48,6 +48,7 @@ struct LocalContact {
 
 constexpr int kMaxLocal = 16;
 constexpr std::size_t kSlotPrefetchAhead = 4; // particles ahead: a few hundred ns of work each
+constexpr std::size_t kPassChunk = 128;       // particles per dynamic chunk of the per-particle pass
 
 // Find the slot that continues this contact: same primitive first, else the
 // closest normal on the same wall (a sphere rolling across facets of a
@@ -146,14 +147,16 @@ template <class N, class R> void World::force_pass() {
         // on a finely triangulated STL could lose every triangle it touched)
         std::vector<std::uint32_t> tri;
         tri.reserve(64);
-#pragma omp for schedule(dynamic, 128)
+#pragma omp for schedule(dynamic, kPassChunk)
         for (long ii = 0; ii < ni; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
             // A particle's wall slots are 1.1 kB apart from the next one's and
             // only particles at a wall touch theirs: the hardware prefetcher
             // cannot guess them, and the first read of a slot stalled on memory
             // (16 % of this pass). Ask for a later particle's active slots now.
-            if (const auto ip = i + kSlotPrefetchAhead; ip < p.size())
+            // Only within this thread's chunk of 128: the mask of a particle
+            // in another chunk may be being written by another thread.
+            if (const auto ip = i + kSlotPrefetchAhead; ip < p.size() && ip / kPassChunk == i / kPassChunk)
                 for (unsigned m = im.slot_mask[ip]; m; m &= m - 1) {
                     const char* sp =
                         reinterpret_cast<const char*>(&wall_slots_[ip * kWallSlots + __builtin_ctz(m)]);
