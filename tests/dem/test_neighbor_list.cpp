@@ -160,17 +160,7 @@ TEST(NeighborList, SpatialSortLeavesThePhysicsAlone) {
     const SingleThread one_thread;
     auto run = [](int sort_every) {
         World w;
-        const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
-        w.materials.set_interaction(ball, ball, interaction(0.5, 0.5, 0.4, 0.05));
-        w.materials.set_interaction(ball, liner, interaction(0.5, 0.5, 0.4, 0.05));
-        Kinematics spin;
-        spin.axis_dir = {0, 0, 1};
-        spin.omega_rad_s = 4;
-        spin.ramp_end_s = 0.02;
-        add_box(w, "drum", liner, {-0.05, -0.05, -0.02}, {0.05, 0.05, 0.02}, true, spin);
-        Rng rng{2024};
-        fill_lattice(w, ball, kBall.rho, {-0.05, -0.034, -0.02}, {0.05, 0.045, 0.02}, 0.0095, 0.0042, 0.08,
-                     0.3, 400, rng);
+        build_dense_scene(w, false);
         EngineSettings es;
         es.gravity = {0, -9.81, 0};
         es.rolling = RollingModel::EPSD;

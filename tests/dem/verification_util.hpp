@@ -372,4 +372,36 @@ inline ImpactResult run_pair_impact(const ImpactSpec& s) {
     return out;
 }
 
+// ---------------------------------------------------------------- shared scenes
+
+/// Dense granular scene: ~400 polydisperse spheres in a box of planes turning
+/// about z, friction, EPSD rolling; optionally a fixed triangulated floor.
+/// large: a box 2 x wider and taller with 2400 spheres, no floor mesh, above kParallelMin, so
+/// the passes really run on 2 threads (below it they run serially).
+inline void build_dense_scene(World& w, bool with_mesh, bool large = false) {
+    const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
+    w.materials.set_interaction(ball, ball, interaction(0.5, 0.5, 0.4, 0.05));
+    w.materials.set_interaction(ball, liner, interaction(0.5, 0.5, 0.4, 0.05));
+    Kinematics spin;
+    spin.axis_point = {0, 0, 0};
+    spin.axis_dir = {0, 0, 1};
+    spin.omega_rad_s = 4;
+    spin.ramp_end_s = 0.02;
+    const double half_xy = large ? 0.1 : 0.05, half_z = large ? 0.03 : 0.02;
+    add_box(w, "drum", liner, {-half_xy, -half_xy, -half_z}, {half_xy, half_xy, half_z}, true, spin);
+    if (with_mesh) {
+        // a raised inner floor that the turning box never reaches (corner distance < 0.05)
+        TriangleMesh floor = triangulated_square(0.03, 6, -0.035, 0);
+        add_mesh_wall(w, "floor", liner, std::move(floor));
+    }
+    Rng rng{2024};
+    if (large) {
+        fill_lattice(w, ball, kBall.rho, {-0.1, -0.095, -0.03}, {0.1, 0.095, 0.03}, 0.0095, 0.0042, 0.08, 0.3,
+                     2400, rng);
+    } else {
+        fill_lattice(w, ball, kBall.rho, {-0.05, -0.034, -0.02}, {0.05, 0.045, 0.02}, 0.0095, 0.0042, 0.08,
+                     0.3, 400, rng);
+    }
+}
+
 } // namespace ms::dem::verify
