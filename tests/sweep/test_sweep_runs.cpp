@@ -216,6 +216,13 @@ TEST(SweepRuns, RecordsFailures) {
     EXPECT_EQ(summary["failed"][0]["name"], "c95-j25");
     EXPECT_EQ(csv_lines(out / "summary.csv").size(), 1u); // header only
 
+    // with the cause gone, the next sweep retries the failed case
+    fs::remove_all(out / "cases/c95-j25/log.txt");
+    EXPECT_EQ(run(sweep_args(file, out, {}), t.path / "retry.log"), 0) << slurp(t.path / "retry.log");
+    EXPECT_TRUE(fs::exists(out / "cases/c95-j25/DONE"));
+    EXPECT_FALSE(fs::exists(out / "cases/c95-j25/FAILED"));
+    EXPECT_EQ(csv_lines(out / "summary.csv").size(), 2u);
+
     // bad input is refused before anything runs, naming the condition
     const std::string bad = write_sweep_file(t.path, "[0.95]", "[0.60]");
     EXPECT_EQ(run(sweep_args(bad, t.path / "bad", {}), t.path / "bad.log"), 1);
