@@ -172,6 +172,29 @@ TEST(SweepRuns, ResumesAfterKill) {
     EXPECT_EQ(mtime(slow / "DONE"), slow_done_time);
 }
 
+// SIGTERM (Slurm's time limit, or ending a sitting) stops the sweep cleanly:
+// the running case checkpoints, nothing is marked failed, the exit code is
+// 128 + 15, and the next sweep resumes the case from its checkpoint.
+TEST(SweepRuns, SigtermStopsCleanlyAndTheNextSweepResumes) {
+    TempDir t;
+    const std::string file = write_sweep_file(t.path, "[0.70]", "[0.25]");
+    const fs::path out = t.path / "out", c = out / "cases/c70-j25";
+    const pid_t sweep = start(sweep_args(file, out, {}), t.path / "first.log");
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!fs::exists(c / "progress.json") &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(240))
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ::kill(sweep, SIGTERM);
+    EXPECT_EQ(wait_exit(sweep), 128 + SIGTERM) << slurp(t.path / "first.log");
+    EXPECT_TRUE(fs::exists(c / "checkpoint.bin")) << slurp(c / "sweep.log");
+    EXPECT_FALSE(fs::exists(c / "FAILED"));
+    EXPECT_FALSE(fs::exists(c / "DONE"));
+    EXPECT_NE(slurp(t.path / "first.log").find("interrupted in simulate"), std::string::npos);
+    ASSERT_EQ(run(sweep_args(file, out, {}), t.path / "second.log"), 0) << slurp(t.path / "second.log");
+    EXPECT_TRUE(fs::exists(c / "DONE"));
+    EXPECT_NE(slurp(c / "sweep.log").find("simulate --resume"), std::string::npos) << slurp(c / "sweep.log");
+}
+
 // A case whose simulate completed but whose analyze did not (the sweep was
 // stopped during it, or it failed) is only analysed on the next run: a
 // completed run has no checkpoint, and simulating it again would redo hours.
