@@ -17,7 +17,9 @@ if(MILLSENSE_NATIVE AND NOT MILLSENSE_SANITIZE)
   add_compile_options(-march=native)
 endif()
 if(MILLSENSE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -O1 -g)
+  # -Wmaybe-uninitialized: GCC 12 at -O1 with ASan reports std::function
+  # inside libstdc++'s <regex> (tests/io/test_writers.cpp), a known false positive
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -O1 -g -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
