@@ -142,11 +142,13 @@ template <class N, class R> void World::force_pass() {
         // particle and wall cost 7 % of the step
         LocalContact local[kMaxLocal];
         WallContact mc[kMaxLocal];
-        // a wall's candidate triangles, all of them: sphere_mesh_contacts keeps
+        // A wall's candidate triangles, all of them: sphere_mesh_contacts keeps
         // the 64 nearest (a cap here kept the 64 lowest indices, and a sphere
-        // on a finely triangulated STL could lose every triangle it touched)
-        std::vector<std::uint32_t> tri;
-        tri.reserve(64);
+        // on a finely triangulated STL could lose every triangle it touched).
+        // On the stack up to 64; more (fine STL meshes only) go to tri_large,
+        // which allocates only then: this region runs every step.
+        std::uint32_t tri_small[64];
+        std::vector<std::uint32_t> tri_large;
 #pragma omp for schedule(dynamic, kPassChunk)
         for (long ii = 0; ii < ni; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
@@ -185,10 +187,14 @@ template <class N, class R> void World::force_pass() {
                 const Wall& wall = walls[w];
                 const WallPose& pose = im.poses[w];
                 // candidates of this wall are contiguous (the list is built wall by wall)
-                tri.clear();
+                const std::uint32_t cand0 = cand_k;
                 while (cand_k < cand_end && im.wall_cand[cand_k].wall == w)
-                    tri.push_back(im.wall_cand[cand_k++].triangle);
-                const int ntri = static_cast<int>(tri.size());
+                    ++cand_k;
+                const int ntri = static_cast<int>(cand_k - cand0);
+                if (ntri > 64) tri_large.resize(static_cast<std::size_t>(ntri));
+                std::uint32_t* tri = ntri > 64 ? tri_large.data() : tri_small;
+                for (int q = 0; q < ntri; ++q)
+                    tri[q] = im.wall_cand[cand0 + static_cast<std::uint32_t>(q)].triangle;
                 if (ntri == 0 && wall.planes.empty()) continue;
                 const Vec3 pb = pose.to_body(xi);
                 int nl = 0;
@@ -201,8 +207,7 @@ template <class N, class R> void World::force_pass() {
                                    true};
                 }
                 if (ntri > 0) {
-                    const int nmc =
-                        sphere_mesh_contacts(wall.mesh, tri.data(), ntri, pb, ri, mc, kMaxLocal - nl);
+                    const int nmc = sphere_mesh_contacts(wall.mesh, tri, ntri, pb, ri, mc, kMaxLocal - nl);
                     for (int q = 0; q < nmc; ++q)
                         local[nl++] = {mc[q], false};
                 }

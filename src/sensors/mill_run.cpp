@@ -92,7 +92,6 @@ int dry_run(const io::CaseSpec& spec, const SimulateOptions& opt) {
     return 0;
 }
 
-constexpr int kExitUnstable = 2;    // the run stopped on an instability (summary.json says why)
 constexpr int kHealthEvery = 100;   // steps between full health checks (particles and contacts)
 constexpr double kSpeedFactor = 10; // speed bound: 10 x (drum tip speed + free-fall speed over D)
 constexpr double kOverlapFloor = 0.05;

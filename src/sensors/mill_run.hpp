@@ -10,6 +10,9 @@ namespace ms::sensors {
 
 using SimulateOptions = ms::io::SimulateOptions;
 
+/// Exit code of a run stopped by a failed health check (summary.json says why).
+inline constexpr int kExitUnstable = 2;
+
 /// Run (or with opts.dry_run only resolve and build) one mill condition.
 /// Returns the process exit code; throws ms::Error for user errors.
 int run_mill_case(const ms::io::CaseSpec& c, const SimulateOptions& opts);

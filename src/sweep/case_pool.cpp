@@ -7,7 +7,6 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <list>
 #include <thread>
 
@@ -24,6 +23,7 @@
 #include "io/progress.hpp"
 #include "sensors/mill_checkpoint.hpp"
 #include "sensors/mill_output.hpp"
+#include "sensors/mill_run.hpp"
 #include "sweep/child_process.hpp"
 #include "sweep/sweep_eta.hpp"
 #include "sweep/sweep_state.hpp"
@@ -126,9 +126,6 @@ std::vector<std::string> simulate_args(const SweepSpec& s, const SweepCase& c, c
     return a;
 }
 
-/// simulate's exit code for a run stopped by a failed health check (sensors/mill_run.cpp).
-constexpr int kExitUnstable = 2;
-
 /// The case's simulate finished: its summary.json says "completed". (It is
 /// written last, atomically, after every other output of the run.)
 bool simulation_completed(const std::string& cdir) {
@@ -136,8 +133,7 @@ bool simulation_completed(const std::string& cdir) {
     std::error_code ec;
     if (!fs::is_regular_file(p, ec)) return false;
     try {
-        std::ifstream in(p);
-        const nlohmann::json j = nlohmann::json::parse(in);
+        const nlohmann::json j = nlohmann::json::parse(io::read_file(p.string()));
         return j.value("status", std::string()) == "completed";
     } catch (const std::exception&) {
         return false; // unreadable: not a finished run
@@ -358,7 +354,7 @@ class CasePool {
         try {
             // a resume that stopped on an instability would stop there again
             // from the start (the physics is deterministic): that is a failure
-            if (!e.ok() && r.step == "resume" && e.exit_code != kExitUnstable) {
+            if (!e.ok() && r.step == "resume" && e.exit_code != sensors::kExitUnstable) {
                 log_.line(fmt::format("{}: resume failed ({}), running the case again from the start; log {}",
                                       r.c.name, e.describe(), log_path));
                 launch(r, simulate_args(spec_, r.c, case_dir(dir_, r.c.name), threads_));

@@ -113,6 +113,14 @@ int processes_mentioning(const std::string& text) {
     return n;
 }
 
+/// Wait until path exists (a case's progress.json: a second into its
+/// simulate), at most 240 s.
+void wait_for_file(const fs::path& path) {
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!fs::exists(path) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(240))
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+}
+
 } // namespace
 
 // Kill -9 the sweep after its first case finished: the finished case keeps
@@ -129,10 +137,7 @@ TEST(SweepRuns, ResumesAfterKill) {
     const fs::path out = t.path / "out";
     const fs::path fast = out / "cases/c95-j25", slow = out / "cases/c70-j25";
     const pid_t sweep = start(sweep_args(file, out, {"--jobs", "1"}), t.path / "first.log");
-    const auto t0 = std::chrono::steady_clock::now();
-    while (!fs::exists(slow / "progress.json") &&
-           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(240))
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    wait_for_file(slow / "progress.json");
     ::kill(sweep, SIGKILL);
     wait_exit(sweep);
     ASSERT_TRUE(fs::exists(fast / "DONE")) << slurp(t.path / "first.log");
@@ -180,10 +185,7 @@ TEST(SweepRuns, SigtermStopsCleanlyAndTheNextSweepResumes) {
     const std::string file = write_sweep_file(t.path, "[0.70]", "[0.25]");
     const fs::path out = t.path / "out", c = out / "cases/c70-j25";
     const pid_t sweep = start(sweep_args(file, out, {}), t.path / "first.log");
-    const auto t0 = std::chrono::steady_clock::now();
-    while (!fs::exists(c / "progress.json") &&
-           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(240))
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    wait_for_file(c / "progress.json");
     ::kill(sweep, SIGTERM);
     EXPECT_EQ(wait_exit(sweep), 128 + SIGTERM) << slurp(t.path / "first.log");
     EXPECT_TRUE(fs::exists(c / "checkpoint.bin")) << slurp(c / "sweep.log");
