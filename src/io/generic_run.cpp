@@ -1,11 +1,11 @@
 #include "io/generic_run.hpp"
 
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <omp.h>
@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "common/stop_signals.hpp"
 #include "dem/world.hpp"
 #include "io/csv_writer.hpp"
 #include "io/file_util.hpp"
@@ -27,11 +28,6 @@ namespace fs = std::filesystem;
 
 namespace ms::io {
 namespace {
-
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void on_stop_signal(int sig) {
-    g_stop_signal = sig;
-}
 
 constexpr const char* kCheckpointMagic = "millsense-generic-checkpoint 1";
 
@@ -212,11 +208,10 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
     };
     if (!resume) frame_outputs();
 
-    g_stop_signal = 0;
-    auto old_int = std::signal(SIGINT, on_stop_signal);
-    auto old_term = std::signal(SIGTERM, on_stop_signal);
+    std::optional<StopSignals> stop_signals(std::in_place);
     const std::uint64_t n = w.particles.size(), first_step = w.step_count();
-    Progress progress(w.time(), c.simulation.end_time_s, &log);
+    Progress progress(w.time(), c.simulation.end_time_s, &log,
+                      {.quiet = opts.quiet, .json_path = progress_path(dir)});
     const auto wall_start = std::chrono::steady_clock::now();
     auto last_wall_ckpt = wall_start;
     int stopped_by = 0;
@@ -231,7 +226,7 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
             if (at_row) groups->write_row(w.time());
         }
         frame_outputs();
-        if (!opts.quiet) progress.update(w.time(), (s - first_step) * n);
+        progress.update(w.time(), (s - first_step) * n);
         // Checkpoints wait for a group-row boundary, so no partial mean is lost.
         ckpt_pending = ckpt_pending || k_ckpt.due(s);
         if (!at_row) continue;
@@ -242,12 +237,11 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
             if (std::chrono::duration<double>(now - last_wall_ckpt).count() >= o.checkpoint_interval_wall_s)
                 ckpt = true, last_wall_ckpt = now;
         }
-        if (g_stop_signal) ckpt = true, stopped_by = g_stop_signal;
+        if (const int sig = StopSignals::received()) ckpt = true, stopped_by = sig;
         if (ckpt) write_checkpoint(dir, c, w, st);
         if (stopped_by) break;
     }
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
+    stop_signals.reset();
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     const std::uint64_t steps_run = w.step_count() - first_step;
@@ -281,6 +275,8 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
     j["drive_work_j"] = e.drive_work_j;
     j["resumed"] = resume;
     write_file_atomic((fs::path(dir) / "summary.json").string(), j.dump(2) + "\n");
+    std::error_code ec;
+    fs::remove(progress_path(dir), ec); // summary.json tells the rest
     log.info(fmt::format("done: {} steps in {}, {:.2f} M particle-steps/s; summary.json written", steps_run,
                          format_duration(wall_s), j["particle_steps_per_s"].get<double>() * 1e-6));
     return 0;

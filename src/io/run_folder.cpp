@@ -46,14 +46,15 @@ void prepare_run_folder(const std::string& dir, bool force) {
     if (!markers.empty()) {
         for (const auto& m : markers)
             fs::remove_all(fs::path(dir) / m, ec);
-        for (const char* extra : {"log.txt", "vtk", "particles"})
+        for (const char* extra : {"log.txt", "progress.json", "vtk", "particles"})
             fs::remove_all(fs::path(dir) / extra, ec);
     }
     fs::create_directories(dir, ec);
     if (ec) throw Error(fmt::format("--out {}: cannot create the folder: {}", dir, ec.message()));
 }
 
-RunLog::RunLog(const std::string& path, bool append) {
+void RunLog::open(const std::string& path, bool append) {
+    if (file_) std::fclose(file_);
     file_ = std::fopen(path.c_str(), append ? "a" : "w");
     if (!file_) throw Error(fmt::format("{}: cannot open the log for writing", path));
 }

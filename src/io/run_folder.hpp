@@ -21,7 +21,9 @@ class RunLog {
   public:
     RunLog() = default;
     /// append: keep an existing log (resume).
-    explicit RunLog(const std::string& path, bool append = false);
+    explicit RunLog(const std::string& path, bool append = false) { open(path, append); }
+    /// (Re)open on a file; append: keep an existing log (resume). Throws ms::Error naming the file.
+    void open(const std::string& path, bool append = false);
     ~RunLog();
     RunLog(const RunLog&) = delete;
     RunLog& operator=(const RunLog&) = delete;

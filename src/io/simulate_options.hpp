@@ -15,7 +15,7 @@ struct SimulateOptions {
     int threads = 0;                 // --threads; 0: the case's simulation.threads (0 there: all cores)
     bool dry_run = false;            // resolve and build, run nothing, write nothing
     bool json = false;               // dry run: print one JSON object on stdout
-    bool quiet = false;              // no progress line or periodic progress log lines
+    bool quiet = false;              // no live progress line: a progress log line a minute
     std::string resume_dir;          // --resume: continue the run in this folder from its checkpoint
     std::vector<Override> overrides; // --speed, --fill, --set key=value (already applied to the case)
 };

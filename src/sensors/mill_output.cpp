@@ -100,15 +100,11 @@ MillRunFolder::MillRunFolder(const std::string& dir, bool force, bool resume) : 
             fs::remove_all(fs::path(dir) / d);
     }
     fs::create_directories(fs::path(dir) / "vtk");
-    log_.open(fs::path(dir) / "log.txt",
-              resume ? std::ios::out | std::ios::app : std::ios::out | std::ios::trunc);
-    if (!log_) throw Error(fmt::format("cannot write {}/log.txt", dir));
+    log_.open((fs::path(dir) / "log.txt").string(), resume);
 }
 
 void MillRunFolder::log(const std::string& line) {
-    log_ << line << '\n';
-    log_.flush();
-    fmt::print(stderr, "{}\n", line);
+    log_.info(line);
 }
 
 void MillRunFolder::write_case(const std::string& toml) {
@@ -232,70 +228,6 @@ void MillRunFolder::write_particles_frame(const dem::World& w, std::uint64_t ind
 
 void MillRunFolder::write_summary(const std::string& json) {
     io::write_file_atomic((fs::path(dir_) / "summary.json").string(), json + "\n");
-}
-
-Progress::Progress(bool quiet, double t_start_s)
-    : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0), t_start_(t_start_s) {
-    start_ = last_line_ = std::chrono::steady_clock::now();
-    last_file_ = start_ - std::chrono::seconds(9); // the first progress.json after a second
-}
-
-void Progress::update(double t, double t_end, std::uint64_t steps, std::size_t particles,
-                      MillRunFolder& out) {
-    // quiet (sweep children): no live line, but a log line a minute, so
-    // `tail DIR/cases/NAME/log.txt` shows how far a case is
-    const auto now = std::chrono::steady_clock::now();
-    const double since_line = std::chrono::duration<double>(now - last_line_).count();
-    const double since_file = std::chrono::duration<double>(now - last_file_).count();
-    const bool line_due = since_line >= (quiet_ ? 60.0 : tty_ ? 0.5 : 10.0), file_due = since_file >= 10.0;
-    if (!line_due && !file_due) return;
-    const double el = std::chrono::duration<double>(now - start_).count();
-    const double frac = std::clamp(t / t_end, 0.0, 1.0);
-    // this sitting's pace: a resumed run has done t - t_start in el seconds
-    const double done_here = std::max(t - t_start_, 1e-12), left = std::max(t_end - t, 0.0);
-    const double eta = el * left / done_here;
-    const double rate = static_cast<double>(steps) * static_cast<double>(particles) / std::max(el, 1e-9);
-    if (file_due) {
-        last_file_ = now;
-        const nlohmann::json j{{"t_s", t},
-                               {"t_end_estimate_s", t_end},
-                               {"fraction", frac},
-                               {"eta_s", eta},
-                               {"particle_steps_per_s", rate},
-                               {"elapsed_this_sitting_s", el},
-                               {"updated_unix_s", static_cast<double>(std::time(nullptr))}};
-        try {
-            io::write_file_atomic(progress_path(out.dir()), j.dump(2) + "\n");
-        } catch (const Error&) {
-            // progress is a courtesy: a full disk shows up where it matters (signals, checkpoints)
-        }
-    }
-    if (!line_due) return;
-    last_line_ = now;
-    const std::string line = fmt::format("t = {:.3f}/{:.3f} s  {:3.0f} %  ETA {}  {:.2f} M particle-steps/s",
-                                         t, t_end, 100 * frac, io::format_duration(eta), rate / 1e6);
-    if (tty_ && !quiet_)
-        fmt::print(stderr, "\r{}   ", line);
-    else
-        out.log(line);
-}
-
-void Progress::finish() {
-    if (tty_ && !quiet_) fmt::print(stderr, "\n");
-}
-
-std::string progress_path(const std::string& run_dir) {
-    return (std::filesystem::path(run_dir) / "progress.json").string();
-}
-
-double progress_fraction(const std::string& run_dir) {
-    try {
-        const auto j = nlohmann::json::parse(io::read_file(progress_path(run_dir)));
-        const double f = j.at("fraction").get<double>();
-        return std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : -1;
-    } catch (const std::exception&) {
-        return -1;
-    }
 }
 
 } // namespace ms::sensors

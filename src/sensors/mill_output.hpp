@@ -8,6 +8,7 @@
 
 #include "dem/world.hpp"
 #include "io/csv_writer.hpp"
+#include "io/run_folder.hpp"
 #include "io/vtk_writer.hpp"
 #include "mill/mill_mesh.hpp"
 #include "sensors/virtual_sensors.hpp"
@@ -49,6 +50,8 @@ class MillRunFolder {
     MillRunFolder(const std::string& dir, bool force, bool resume = false);
     const std::string& dir() const { return dir_; }
     void log(const std::string& line);
+    /// The log itself (timestamped lines in log.txt, echoed to stderr; the progress line clears first).
+    io::RunLog& run_log() { return log_; }
     void write_case(const std::string& toml);
     void write_geometry(const mill::MillMesh& mesh);
     void open_signals(const std::vector<std::string>& columns);
@@ -79,7 +82,7 @@ class MillRunFolder {
 
   private:
     std::string dir_;
-    std::ofstream log_;
+    io::RunLog log_;
     std::unique_ptr<io::CsvAppender> signals_;
     std::unique_ptr<io::PvdSeries> pvd_particles_;
     std::vector<double> held_; // rows not yet committed, flattened
@@ -91,29 +94,5 @@ class MillRunFolder {
 /// (comment lines and the column header are kept). Throws ms::Error when it
 /// has fewer complete rows.
 void truncate_csv_rows(const std::string& path, std::uint64_t rows);
-
-/// One updating line on a terminal, periodic log lines otherwise.
-/// Progress of a mill run: a live line on a terminal, a log line every 10 s
-/// otherwise (every minute with --quiet), and RUN_DIR/progress.json (written
-/// atomically at most every 10 s) for scripts and the sweep's status line.
-/// The ETA and rate count this sitting only: a resumed run started at t_start.
-class Progress {
-  public:
-    Progress(bool quiet, double t_start_s);
-    void update(double t, double t_end, std::uint64_t steps, std::size_t particles, MillRunFolder& out);
-    void finish();
-
-  private:
-    bool quiet_, tty_;
-    double t_start_;
-    std::chrono::steady_clock::time_point start_, last_line_, last_file_;
-};
-
-/// RUN_DIR/progress.json of a running (or interrupted) mill run.
-std::string progress_path(const std::string& run_dir);
-
-/// Fraction of the run's simulated time done, from RUN_DIR/progress.json;
-/// -1 when there is none or it does not parse.
-double progress_fraction(const std::string& run_dir);
 
 } // namespace ms::sensors

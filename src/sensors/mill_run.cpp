@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -14,10 +13,12 @@
 #include <omp.h>
 
 #include "common/error.hpp"
+#include "common/stop_signals.hpp"
 #include "dem/contact_models.hpp"
 #include "dem/health.hpp"
 #include "io/file_util.hpp"
 #include "io/generic_run.hpp"
+#include "io/progress.hpp"
 #include "mill/mill_measure.hpp"
 #include "sensors/front_view.hpp"
 #include "sensors/mill_checkpoint.hpp"
@@ -97,33 +98,6 @@ constexpr double kSpeedFactor = 10; // speed bound: 10 x (drum tip speed + free-
 constexpr double kOverlapFloor = 0.05;
 constexpr double kOverlapFactor = 2; // overlap bound: 2 x the Hertz overlap of a head-on impact at the
                                      // fastest healthy speed (soft reduced moduli reach ~0.15 normally)
-
-volatile std::sig_atomic_t g_mill_stop_signal = 0;
-extern "C" void on_mill_stop_signal(int sig) {
-    g_mill_stop_signal = sig;
-}
-
-/// SIGINT/SIGTERM set a flag the loop reads after each step (checkpoint, exit
-/// 128 + signal); the previous handlers come back when the run ends.
-class StopSignals {
-  public:
-    StopSignals() {
-        g_mill_stop_signal = 0;
-        old_int_ = std::signal(SIGINT, on_mill_stop_signal);
-        old_term_ = std::signal(SIGTERM, on_mill_stop_signal);
-    }
-    ~StopSignals() {
-        std::signal(SIGINT, old_int_);
-        std::signal(SIGTERM, old_term_);
-    }
-    StopSignals(const StopSignals&) = delete;
-    StopSignals& operator=(const StopSignals&) = delete;
-    static int received() { return g_mill_stop_signal; }
-
-  private:
-    void (*old_int_)(int) = SIG_DFL;
-    void (*old_term_)(int) = SIG_DFL;
-};
 
 dem::HealthLimits mill_health_limits(const dem::World& w, const MillScene& sc, const io::MillCaseSpec& m) {
     const double d = m.geometry.diameter_m;
@@ -315,7 +289,9 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     auto last_ckpt_wall = wall0;
     double last_ckpt_t = resume ? w.time() : -1;
     const std::uint64_t step0 = w.step_count();
-    Progress progress(opt.quiet, w.time());
+    io::Progress progress(w.time(), loop.end_estimate_s(), &out.run_log(),
+                          {.quiet = opt.quiet, .json_path = io::progress_path(dir)});
+    auto particle_steps = [&] { return (w.step_count() - step0) * w.particles.size(); };
     auto checkpoint = [&] {
         out.commit_signals();
         MillLoopState snap = loop.snapshot(out.signal_rows());
@@ -326,7 +302,7 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     };
     std::uint64_t last_good_step = w.step_count();
     auto fail = [&](const dem::HealthReport& r) {
-        progress.finish();
+        progress.stop();
         const std::size_t dropped = out.discard_signals();
         out.close_signals();
         out.log("error: " + r.message());
@@ -390,7 +366,7 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
         }
         if (ckpt) checkpoint();
         if (stop_sig) {
-            progress.finish();
+            progress.stop();
             out.close_signals();
             out.log(
                 fmt::format("stopped by signal {} at t = {:.6g} s (step {}); checkpoint written, continue "
@@ -398,9 +374,10 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
                             stop_sig, w.time(), w.step_count(), dir));
             return 128 + stop_sig;
         }
-        progress.update(w.time(), loop.end_estimate_s(), w.step_count() - step0, w.particles.size(), out);
+        progress.set_end(loop.end_estimate_s());
+        progress.update(w.time(), particle_steps());
     }
-    progress.finish();
+    progress.finish(w.time(), particle_steps());
     if (const dem::HealthReport r = dem::check_health(w, limits); !r.ok()) return fail(r);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     out.close_signals();
@@ -417,7 +394,7 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     std::error_code ec;
     if (std::filesystem::remove(checkpoint_path(dir), ec))
         out.log("checkpoint.bin removed: the run is complete");
-    std::filesystem::remove(progress_path(dir), ec); // summary.json tells the rest
+    std::filesystem::remove(io::progress_path(dir), ec); // summary.json tells the rest
     out.log(fmt::format(
         "done: P_DEM,Ring = {:.2f} W, P_DEM,Mill = {:.2f} W, energy balance {:+.2f} %, {:.1f} s wall, "
         "{:.3g} particle-steps/s",

@@ -52,13 +52,6 @@ void SweepLog::line(const std::string& msg) {
 
 namespace {
 
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void on_sweep_stop_signal(int sig) {
-    g_stop_signal = sig;
-}
-void (*g_old_int)(int) = SIG_DFL;
-void (*g_old_term)(int) = SIG_DFL;
-
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) {
@@ -158,19 +151,6 @@ void append_to(const std::string& path, const std::string& text) {
 }
 
 } // namespace
-
-StopSignals::StopSignals() {
-    g_stop_signal = 0;
-    g_old_int = std::signal(SIGINT, on_sweep_stop_signal);
-    g_old_term = std::signal(SIGTERM, on_sweep_stop_signal);
-}
-StopSignals::~StopSignals() {
-    std::signal(SIGINT, g_old_int);
-    std::signal(SIGTERM, g_old_term);
-}
-int StopSignals::received() {
-    return g_stop_signal;
-}
 
 /// Every condition must be a valid case before anything starts: a fill
 /// outside the mass table fails here in a second, not after hours.
@@ -412,7 +392,7 @@ class CasePool {
     /// Fraction of a running case's simulation done (its progress.json; -1
     /// before the first report); 1 once it has reached analyze.
     double fraction_done(const RunningCase& r) const {
-        return r.step == "analyze" ? 1.0 : sensors::progress_fraction(case_dir(dir_, r.c.name));
+        return r.step == "analyze" ? 1.0 : io::progress_fraction(case_dir(dir_, r.c.name));
     }
 
     double eta_s() const {

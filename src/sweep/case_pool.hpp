@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/stop_signals.hpp"
 #include "sweep/sweep_spec.hpp"
 
 namespace ms::sweep {
@@ -25,17 +26,11 @@ class SweepLog {
     int fd_ = -1;
 };
 
-/// SIGINT and SIGTERM while alive: the pool stops starting cases, passes
+/// The pool reads ms::StopSignals (common/stop_signals.hpp), which the sweep
+/// installs around it: on SIGINT or SIGTERM it stops starting cases, passes
 /// SIGTERM on to the running ones (a mill run checkpoints and exits) and
-/// returns once they have ended. The previous handlers come back afterwards.
-class StopSignals {
-  public:
-    StopSignals();
-    ~StopSignals();
-    StopSignals(const StopSignals&) = delete;
-    StopSignals& operator=(const StopSignals&) = delete;
-    static int received(); // the signal, 0 if none
-};
+/// returns once they have ended.
+using ms::StopSignals;
 
 struct PoolResult {
     int done = 0, failed = 0, skipped = 0;
