@@ -42,9 +42,10 @@ function(millsense_module name)
 endfunction()
 
 configure_file(${CMAKE_SOURCE_DIR}/src/common/version.hpp.in ${CMAKE_BINARY_DIR}/generated/common/version.hpp @ONLY)
-add_library(ms_common INTERFACE)
-target_include_directories(ms_common INTERFACE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(ms_common INTERFACE fmt::fmt)
+file(GLOB common_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/common/*.cpp)
+add_library(ms_common STATIC ${common_srcs})
+target_include_directories(ms_common PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(ms_common PUBLIC fmt::fmt)
 
 millsense_module(dem ms_common OpenMP::OpenMP_CXX)
 millsense_module(mill ms_dem)
@@ -125,7 +126,7 @@ if(MILLSENSE_FUZZ)
   # fuzz executables link libFuzzer's main.
   set(fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                  -fno-omit-frame-pointer -g -O1)
-  foreach(lib ms_dem ms_mill ms_analysis ms_io ms_sensors)
+  foreach(lib ms_common ms_dem ms_mill ms_analysis ms_io ms_sensors)
     target_compile_options(${lib} PRIVATE ${fuzz_flags})
   endforeach()
   target_link_options(millsense PRIVATE -fsanitize=address,undefined) # so `all` links too

@@ -8,10 +8,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ms::fuzz::write_bytes(path, data, size);
     ms::fuzz::expect_only_ms_errors([&] {
         const ms::io::CsvTable t = ms::io::read_csv(path);
-        for (const auto& row : t.rows)
-            if (row.size() != t.columns.size()) std::abort();
+        for (const auto& col : t.data)
+            if (col.size() != t.rows()) std::abort();
         const std::size_t kept = ms::io::truncate_csv_after(path, 0.5);
-        if (kept > t.rows.size()) std::abort();
+        if (kept > t.rows()) std::abort();
+        if (ms::io::read_csv(path).rows() != kept) std::abort(); // the cut keeps exactly those rows
     });
     return 0;
 }

@@ -26,17 +26,6 @@ std::string join(const std::vector<std::string>& v) {
     return s;
 }
 
-std::vector<std::string> split(const std::string& line) {
-    std::vector<std::string> out;
-    std::size_t start = 0;
-    for (;;) {
-        const std::size_t comma = line.find(',', start);
-        out.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-        if (comma == std::string::npos) return out;
-        start = comma + 1;
-    }
-}
-
 void write_all(int fd, const std::string& data, const std::string& path) {
     std::size_t done = 0;
     while (done < data.size()) {
@@ -104,77 +93,38 @@ void CsvAppender::flush() {
 }
 
 CsvTable read_csv(const std::string& path) {
+    return ms::read_csv(path, kOwnCsv);
+}
+
+namespace {
+void truncate_file(const std::string& path, std::size_t size) {
+    if (::truncate(path.c_str(), static_cast<off_t>(size)) != 0)
+        throw Error(fmt::format("{}: cannot truncate: {}", path, std::strerror(errno)));
+}
+} // namespace
+
+// Both cuts go through parse_csv, so what they keep as rows is what
+// read_csv reads as rows (comments, blank and CRLF lines alike).
+void truncate_csv_rows(const std::string& path, std::uint64_t rows) {
     const std::string text = read_file(path);
-    CsvTable t;
-    std::size_t pos = 0;
-    long line_no = 0;
-    bool have_header = false;
-    while (pos < text.size()) {
-        const std::size_t nl = text.find('\n', pos);
-        if (nl == std::string::npos) {
-            t.had_partial_line = true; // killed mid-write: not a row
-            break;
-        }
-        std::string line = text.substr(pos, nl - pos);
-        pos = nl + 1;
-        ++line_no;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (line.empty()) continue;
-        if (line[0] == '#') {
-            t.comments.push_back(line.size() > 2 ? line.substr(2) : "");
-            continue;
-        }
-        if (!have_header) {
-            t.columns = split(line);
-            have_header = true;
-            continue;
-        }
-        const auto cells = split(line);
-        if (cells.size() != t.columns.size())
-            throw Error(fmt::format("{}:{}: row has {} values, header has {}", path, line_no, cells.size(),
-                                    t.columns.size()));
-        std::vector<double> row(cells.size());
-        for (std::size_t i = 0; i < cells.size(); ++i) {
-            const char* b = cells[i].data();
-            const char* e = b + cells[i].size();
-            const auto r = std::from_chars(b, e, row[i]);
-            if (r.ec != std::errc{} || r.ptr != e)
-                throw Error(fmt::format("{}:{}: column '{}': '{}' is not a number", path, line_no,
-                                        t.columns[i], cells[i]));
-        }
-        t.rows.push_back(std::move(row));
-    }
-    if (!have_header) throw Error(fmt::format("{}: no header line", path));
-    return t;
+    CsvOptions opt = kOwnCsv;
+    opt.max_rows = rows;
+    const CsvTable t = parse_csv(text, path, opt);
+    if (t.rows() < rows)
+        throw Error(
+            fmt::format("{}: {} complete rows, the checkpoint was taken after {}: the file was changed "
+                        "or cut; start the run again with --force",
+                        path, t.rows(), rows));
+    truncate_file(path, end_of_line(text, rows == 0 ? t.header_line : t.row_line.back()));
 }
 
 std::size_t truncate_csv_after(const std::string& path, double t_max) {
     const std::string text = read_file(path);
-    std::size_t pos = 0, keep_end = 0, kept = 0;
-    bool have_header = false;
-    while (pos < text.size()) {
-        const std::size_t nl = text.find('\n', pos);
-        if (nl == std::string::npos) break;
-        std::string line = text.substr(pos, nl - pos);
-        const std::size_t next = nl + 1;
-        if (!line.empty() && line.back() == '\r')
-            line.pop_back(); // as read_csv: a blank CRLF line is no header
-        if (line.empty() || line[0] == '#' || !have_header) {
-            have_header = have_header || (!line.empty() && line[0] != '#');
-            keep_end = next;
-        } else {
-            double t = 0;
-            const std::size_t comma = line.find(',');
-            const std::string first = line.substr(0, comma);
-            const auto r = std::from_chars(first.data(), first.data() + first.size(), t);
-            if (r.ec != std::errc{} || t > t_max) break;
-            keep_end = next;
-            ++kept;
-        }
-        pos = next;
-    }
-    if (::truncate(path.c_str(), static_cast<off_t>(keep_end)) != 0)
-        throw Error(fmt::format("{}: cannot truncate: {}", path, std::strerror(errno)));
+    const CsvTable t = parse_csv(text, path, kOwnCsv);
+    std::size_t kept = 0;
+    while (kept < t.rows() && !t.data.empty() && t.data[0][kept] <= t_max)
+        ++kept;
+    truncate_file(path, end_of_line(text, kept == 0 ? t.header_line : t.row_line[kept - 1]));
     return kept;
 }
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "common/csv_table.hpp"
+
 #include "dem/particles.hpp"
 #include "dem/world.hpp"
 
@@ -38,16 +40,16 @@ class CsvAppender {
     std::string buffer_;
 };
 
-struct CsvTable {
-    std::vector<std::string> comments; // without the leading "# "
-    std::vector<std::string> columns;
-    std::vector<std::vector<double>> rows;
-    bool had_partial_line = false;
-};
-/// Read a numeric CSV written by CsvAppender; a trailing line without '\n' is
-/// ignored (had_partial_line); a malformed complete row throws ms::Error with its line.
+using ms::CsvTable;
+/// How this program reads back a CSV it wrote (CsvAppender): an empty field is
+/// an error, and a last line without '\n' (a run killed mid-write) is not a row.
+inline constexpr CsvOptions kOwnCsv{.last_line_needs_newline = true, .empty_is_nan = false};
+/// Read a CSV written by CsvAppender (kOwnCsv); errors name the file, line and column.
 CsvTable read_csv(const std::string& path);
-/// Keep the header and the rows whose first column is <= t_max (resume). Returns rows kept.
+/// Cut a CSV after its first `rows` data rows (the comments and the header
+/// before them are kept). Throws ms::Error when it has fewer complete rows.
+void truncate_csv_rows(const std::string& path, std::uint64_t rows);
+/// Keep the rows before the first whose first column exceeds t_max (resume). Returns rows kept.
 std::size_t truncate_csv_after(const std::string& path, double t_max);
 
 /// One file of particle states, in id order:

@@ -1,12 +1,9 @@
 #include "io/file_util.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include <fmt/format.h>
 
 #include "common/atomic_write.hpp"
-#include "common/error.hpp"
+#include "common/csv_table.hpp"
 
 namespace ms::io {
 
@@ -15,11 +12,7 @@ void write_file_atomic(const std::string& path, std::string_view content) {
 }
 
 std::string read_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(fmt::format("{}: cannot open", path));
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    return ms::read_file(path);
 }
 
 std::string format_double(double v) {

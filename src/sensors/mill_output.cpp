@@ -129,7 +129,7 @@ void MillRunFolder::open_signals(const std::vector<std::string>& columns) {
 
 void MillRunFolder::reopen_signals(const std::vector<std::string>& columns, std::uint64_t rows) {
     const std::string path = (fs::path(dir_) / "signals.csv").string();
-    truncate_csv_rows(path, rows);
+    io::truncate_csv_rows(path, rows);
     signals_ = std::make_unique<io::CsvAppender>(path, std::vector<std::string>{}, columns,
                                                  io::CsvAppender::Mode::Append);
     signal_rows_ = rows;
@@ -151,28 +151,6 @@ std::size_t MillRunFolder::discard_signals() {
     held_.clear();
     held_rows_ = 0;
     return n;
-}
-
-void truncate_csv_rows(const std::string& path, std::uint64_t rows) {
-    const std::string text = io::read_file(path);
-    std::size_t pos = 0, keep_end = 0;
-    std::uint64_t kept = 0;
-    bool have_header = false;
-    while (kept < rows || !have_header) {
-        const std::size_t nl = text.find('\n', pos);
-        if (nl == std::string::npos) break;
-        const bool comment = nl > pos && text[pos] == '#';
-        if (!comment && have_header) ++kept;
-        have_header = have_header || !comment;
-        keep_end = pos = nl + 1;
-    }
-    if (kept < rows)
-        throw Error(
-            fmt::format("{}: {} complete rows, the checkpoint was taken after {}: the file was changed "
-                        "or cut; start the run again with --force",
-                        path, kept, rows));
-    if (::truncate(path.c_str(), static_cast<off_t>(keep_end)) != 0)
-        throw Error(fmt::format("{}: cannot truncate: {}", path, std::strerror(errno)));
 }
 
 void MillRunFolder::append_signal(const SensorSample& s) {

@@ -90,9 +90,4 @@ class MillRunFolder {
     std::uint64_t signal_rows_ = 0;
 };
 
-/// Cut a CSV written by io::CsvAppender after its first `rows` data rows
-/// (comment lines and the column header are kept). Throws ms::Error when it
-/// has fewer complete rows.
-void truncate_csv_rows(const std::string& path, std::uint64_t rows);
-
 } // namespace ms::sensors

@@ -48,3 +48,33 @@ TEST(CsvTable, AtomicWriteLeavesNoTemporary) {
     EXPECT_DOUBLE_EQ(t.col("x")[1], 2.5);
     EXPECT_TRUE(std::isnan(t.col("x")[2]));
 }
+
+// One reader serves both kinds of file; the options say where they differ.
+TEST(CsvTable, HandSavedAndOwnFilesDifferOnlyInTheLastLineAndEmptyFields) {
+    const std::string text = "# c1\n#c2 = 3\nt_s,a\n0,1\n0.1,\n0.2,3";
+    const CsvTable hand = parse_csv(text, "h.csv");
+    EXPECT_EQ(hand.rows(), 3u); // a last line without '\n' is a row
+    EXPECT_FALSE(hand.had_partial_line);
+    EXPECT_TRUE(std::isnan(hand.col("a")[1]));
+    EXPECT_EQ(hand.comments, (std::vector<std::string>{"c1", "c2 = 3"}));
+    EXPECT_DOUBLE_EQ(hand.meta_number("c2", 0), 3);
+    EXPECT_EQ(hand.header_line, 3);
+
+    const ms::CsvOptions own{.last_line_needs_newline = true, .empty_is_nan = false};
+    try {
+        parse_csv(text, "o.csv", own);
+        FAIL() << "an empty field in an own file is an error";
+    } catch (const ms::Error& e) {
+        EXPECT_STREQ(e.what(), "o.csv:5: key 'a': not a number: ''");
+    }
+    const CsvTable cut = parse_csv("t_s,a\n0,1\n0.1,2\n0.2,3", "o.csv", own);
+    EXPECT_EQ(cut.rows(), 2u); // killed mid-write: the last line is not a row
+    EXPECT_TRUE(cut.had_partial_line);
+    EXPECT_EQ(cut.row(1), (std::vector<double>{0.1, 2}));
+
+    ms::CsvOptions first = own;
+    first.max_rows = 1; // a resume reads no further than it keeps
+    const CsvTable one = parse_csv("t_s,a\n0,1\n0.1,x\n", "o.csv", first);
+    EXPECT_EQ(one.rows(), 1u);
+    EXPECT_EQ(ms::end_of_line("t_s,a\n0,1\n0.1,x\n", one.row_line.back()), 10u);
+}

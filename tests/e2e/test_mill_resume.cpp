@@ -197,9 +197,9 @@ TEST(MillResume, KillNineLeavesParsableFilesAndResumeCompletesIt) {
 
     // everything on disk parses
     const io::CsvTable sig = io::read_csv(dir + "/signals.csv"); // throws on a malformed complete row
-    EXPECT_GE(static_cast<double>(sig.rows.size()), checkpoint_value(dir, "signal_rows"));
-    for (const auto& row : sig.rows)
-        ASSERT_EQ(row.size(), sig.columns.size());
+    EXPECT_GE(static_cast<double>(sig.rows()), checkpoint_value(dir, "signal_rows"));
+    for (const auto& col : sig.data)
+        ASSERT_EQ(col.size(), sig.rows());
     const std::string log = text_of(dir + "/log.txt");
     EXPECT_NE(log.find("millsense mill run"), std::string::npos);
     EXPECT_EQ(log.back(), '\n'); // whole lines only
@@ -253,9 +253,9 @@ TEST(MillHealth, TooLargeTimeStepStopsWithDiagnosticExitTwoAndKeepsTheGoodCheckp
     EXPECT_LT(j["last_checkpoint_s"].get<double>(), d["time_s"].get<double>());
     EXPECT_DOUBLE_EQ(checkpoint_value(dir, "time_s"), j["last_checkpoint_s"].get<double>());
     const io::CsvTable sig = io::read_csv(dir + "/signals.csv");
-    EXPECT_EQ(sig.rows.size(), j["signal_rows"].get<std::size_t>());
-    for (const auto& row : sig.rows)
-        for (double v : row)
+    EXPECT_EQ(sig.rows(), j["signal_rows"].get<std::size_t>());
+    for (const auto& col : sig.data)
+        for (double v : col)
             ASSERT_TRUE(std::isfinite(v));
     EXPECT_FALSE(fs::exists(dir + "/front_view.csv"));
 

@@ -188,7 +188,7 @@ TEST(GenericRun, WritesOutputsAndRefusesASecondRun) {
     const CsvTable g = read_csv((d / "out" / "groups.csv").string());
     EXPECT_EQ(g.columns.at(1), "floor_fx_N");
     EXPECT_NE(g.comments.at(0).find("force exerted by the particles on the wall, N"), std::string::npos);
-    EXPECT_NEAR(g.rows.back()[0], 0.02, 1e-4); // the last step ends within one dt (~9e-5 s) past end_time
+    EXPECT_NEAR(g.data[0].back(), 0.02, 1e-4); // the last step ends within one dt (~9e-5 s) past end_time
     // the resolved case reproduces the spec
     const CaseSpec back = load_case((d / "out" / "case.resolved.toml").string());
     EXPECT_EQ(case_fingerprint(back), case_fingerprint(c));

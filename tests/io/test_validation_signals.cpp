@@ -132,19 +132,20 @@ TEST(ValidationSignals, GapsAndIrregularSamplingAreWarnings) {
 TEST(ValidationSignals, SimulationCsvReader) {
     const std::string p =
         (fs::temp_directory_path() / ("ms_vsig_" + std::to_string(::getpid()) + ".csv")).string();
-    EXPECT_EQ(io_error("# c\nt_s,a\n0,1\n0.1,x\n", p), p + ":4: column 'a': 'x' is not a number");
-    EXPECT_EQ(io_error("t_s,a\n0,1\n0.1,\n", p), p + ":3: column 'a': '' is not a number");
-    EXPECT_EQ(io_error("t_s,a\n0,1\n0.1\n", p), p + ":3: row has 1 values, header has 2");
-    EXPECT_EQ(io_error("", p), p + ": no header line");
-    EXPECT_EQ(io_error("# only comments\n", p), p + ": no header line");
+    // the same reader as the analysis' (common/csv_table.hpp), stricter: no empty field
+    EXPECT_EQ(io_error("# c\nt_s,a\n0,1\n0.1,x\n", p), p + ":4: key 'a': not a number: 'x'");
+    EXPECT_EQ(io_error("t_s,a\n0,1\n0.1,\n", p), p + ":3: key 'a': not a number: ''");
+    EXPECT_EQ(io_error("t_s,a\n0,1\n0.1\n", p), p + ":3: expected 2 fields, found 1");
+    EXPECT_EQ(io_error("", p), p + ": no header row (file is empty or only comments)");
+    EXPECT_EQ(io_error("# only comments\n", p), p + ": no header row (file is empty or only comments)");
     // A run killed mid-write leaves a partial last line: not a row, flagged.
     std::ofstream(p, std::ios::binary) << "t_s,a\n0,1\n0.1,2\n0.2,3";
     const io::CsvTable t = io::read_csv(p);
-    EXPECT_EQ(t.rows.size(), 2u);
+    EXPECT_EQ(t.rows(), 2u);
     EXPECT_TRUE(t.had_partial_line);
     fs::remove(p);
     EXPECT_EQ(io_error("", (fs::temp_directory_path() / "no/such/dir/x.csv").string()),
-              (fs::temp_directory_path() / "no/such/dir/x.csv").string() + ": cannot open");
+              (fs::temp_directory_path() / "no/such/dir/x.csv").string() + ": cannot open file");
 }
 
 // Found by fuzz_io_csv: truncate_csv_after (resume) took a blank CRLF line
@@ -155,7 +156,7 @@ TEST(ValidationSignals, TruncateAgreesWithReadCsvOnCrlf) {
     std::ofstream(p, std::ios::binary) << "\r\n# c\r\nt_s,a\r\n0.1,1\r\n0.9,2\r\n";
     EXPECT_EQ(io::truncate_csv_after(p, 0.5), 1u);
     const io::CsvTable t = io::read_csv(p);
-    ASSERT_EQ(t.rows.size(), 1u);
-    EXPECT_EQ(t.rows[0][0], 0.1);
+    ASSERT_EQ(t.rows(), 1u);
+    EXPECT_EQ(t.data[0][0], 0.1);
     fs::remove(p);
 }

@@ -172,9 +172,9 @@ TEST(CsvWriter, RowsRoundTripExactly) {
     const CsvTable t = read_csv(path);
     EXPECT_EQ(t.comments.at(0), "force exerted by the particles on the wall, N");
     EXPECT_EQ(t.columns, (std::vector<std::string>{"t_s", "a", "b"}));
-    ASSERT_EQ(t.rows.size(), 2u);
-    EXPECT_EQ(t.rows[0], r1); // shortest round-trip text reads back bit-exact
-    EXPECT_EQ(t.rows[1], r2);
+    ASSERT_EQ(t.rows(), 2u);
+    EXPECT_EQ(t.row(0), r1); // shortest round-trip text reads back bit-exact
+    EXPECT_EQ(t.row(1), r2);
 }
 
 TEST(CsvWriter, PartialLineIsIgnoredAndCutOnAppend) {
@@ -187,7 +187,7 @@ TEST(CsvWriter, PartialLineIsIgnoredAndCutOnAppend) {
     { std::ofstream(path, std::ios::app) << "0.2,4"; } // a crash mid-row
     const CsvTable t = read_csv(path);
     EXPECT_TRUE(t.had_partial_line);
-    EXPECT_EQ(t.rows.size(), 1u);
+    EXPECT_EQ(t.rows(), 1u);
     {
         CsvAppender csv(path, {}, {"t_s", "v"}, CsvAppender::Mode::Append);
         csv.row(std::vector<double>{0.2, 2});
@@ -201,7 +201,7 @@ TEST(CsvWriter, PartialLineIsIgnoredAndCutOnAppend) {
         read_csv(path);
         FAIL();
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("s.csv:3: column 'v': 'x' is not a number"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("s.csv:3: key 'v': not a number: 'x'"), std::string::npos)
             << e.what();
     }
 }
@@ -226,7 +226,7 @@ TEST(CsvWriter, KillNineLeavesCompleteRows) {
     int status = 0;
     ::waitpid(child, &status, 0);
     const CsvTable t = read_csv(path); // throws if any complete row is malformed
-    ASSERT_GT(t.rows.size(), 10u);
-    for (std::size_t i = 0; i < t.rows.size(); ++i)
-        ASSERT_EQ(t.rows[i][2], -static_cast<double>(i));
+    ASSERT_GT(t.rows(), 10u);
+    for (std::size_t i = 0; i < t.rows(); ++i)
+        ASSERT_EQ(t.data[2][i], -static_cast<double>(i));
 }

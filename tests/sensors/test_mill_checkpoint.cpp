@@ -186,10 +186,10 @@ TEST(MillCheckpoint, TruncateCsvRowsKeepsHeaderAndExactlyNRows) {
     TempDir dir;
     const std::string path = (dir.path / "s.csv").string();
     io::write_file_atomic(path, "# a comment\n# another\nt_s,x\n1,2\n3,4\n5,6\n7,");
-    truncate_csv_rows(path, 2);
+    io::truncate_csv_rows(path, 2);
     EXPECT_EQ(io::read_file(path), "# a comment\n# another\nt_s,x\n1,2\n3,4\n");
-    truncate_csv_rows(path, 0);
+    io::truncate_csv_rows(path, 0);
     EXPECT_EQ(io::read_file(path), "# a comment\n# another\nt_s,x\n");
-    const std::string msg = error_of([&] { truncate_csv_rows(path, 1); });
+    const std::string msg = error_of([&] { io::truncate_csv_rows(path, 1); });
     EXPECT_NE(msg.find("0 complete rows, the checkpoint was taken after 1"), std::string::npos) << msg;
 }
