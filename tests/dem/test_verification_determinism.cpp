@@ -56,6 +56,9 @@ void expect_bitwise_identical(bool with_mesh, bool large = false, int steps = 20
         EXPECT_TRUE(same_bits(one.loads[g].torque_axis, two.loads[g].torque_axis)) << "group " << g;
     }
     EXPECT_GT(one.drive_work_j, 0.0);
+    if (with_mesh) {
+        EXPECT_LT(one.loads.back().force.y, 0.0) << "nothing rests on the mesh floor"; // pushed down
+    }
 }
 
 TEST(VerificationDeterminism, OneAndTwoThreadsBitwiseIdenticalPlanes) {
@@ -69,6 +72,11 @@ TEST(VerificationDeterminism, OneAndTwoThreadsBitwiseIdenticalMesh) {
 // its scattered reverse-side writes, chunked accounting) on 2 threads.
 TEST(VerificationDeterminism, OneAndTwoThreadsBitwiseIdenticalParallelPasses) {
     expect_bitwise_identical(false, true, 1000);
+}
+// The same on a turning triangle-mesh floor: the wall-contact pass, the
+// wall-slot history and the per-group sums of a mill's liner, in parallel.
+TEST(VerificationDeterminism, OneAndTwoThreadsBitwiseIdenticalParallelPassesMesh) {
+    expect_bitwise_identical(true, true, 1000);
 }
 
 // Energy balance with a driven wall: the work the turning wall does on the

@@ -389,7 +389,11 @@ inline void build_dense_scene(World& w, bool with_mesh, bool large = false) {
     spin.ramp_end_s = 0.02;
     const double half_xy = large ? 0.1 : 0.05, half_z = large ? 0.03 : 0.02;
     add_box(w, "drum", liner, {-half_xy, -half_xy, -half_z}, {half_xy, half_xy, half_z}, true, spin);
-    if (with_mesh) {
+    if (with_mesh && large) {
+        // a floor sheet turning with the box, 0.5 mm above its bottom plane: the
+        // load rests on the mesh, which also exercises mesh kinematics
+        add_mesh_wall(w, "floor", liner, triangulated_square(half_xy, 10, -half_xy + 0.0005, 0), spin);
+    } else if (with_mesh) {
         // a raised inner floor that the turning box never reaches (corner distance < 0.05)
         TriangleMesh floor = triangulated_square(0.03, 6, -0.035, 0);
         add_mesh_wall(w, "floor", liner, std::move(floor));
