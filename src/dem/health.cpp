@@ -12,26 +12,6 @@ namespace ms::dem {
 
 // ---- read-only World accessors declared in world.hpp (diagnostics only) ----
 
-World::DeepestContact World::deepest_contact() const {
-    DeepestContact d;
-    const Particles& p = particles;
-    const Impl& im = *impl_;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
-            const std::uint32_t j = im.partner[k];
-            const double ov = p.radius[i] + p.radius[j] - norm(p.pos[i] - p.pos[j]);
-            const double ratio = ov / std::min(p.radius[i], p.radius[j]);
-            if (ov > 0 && ratio > d.overlap_ratio) d = {ratio, i, static_cast<std::int64_t>(j), 0};
-        }
-        for (int q = 0; q < kWallSlots; ++q) {
-            const WallSlot& s = wall_slots_[i * kWallSlots + q];
-            if (s.active && s.overlap / p.radius[i] > d.overlap_ratio)
-                d = {s.overlap / p.radius[i], i, -1, s.wall};
-        }
-    }
-    return d;
-}
-
 const PairConstants& World::pair_constants(MaterialId a, MaterialId b) const {
     return impl_->constants(a, b);
 }

@@ -128,17 +128,24 @@ class World {
     std::uint64_t rebuild_count() const { return rebuilds_; }
     /// Wall contacts dropped because a particle had more than kWallSlots at once.
     std::uint64_t slot_overflows() const { return slot_overflows_; }
-    double max_overlap_ratio() const; // max overlap / radius over current contacts
-    double mean_overlap_ratio() const;
-
-    /// The deepest current contact, for diagnostics (defined in dem/health.cpp).
+    /// The deepest current contact, for diagnostics.
     struct DeepestContact {
         double overlap_ratio = 0;  // overlap / min radius (pair) or / radius (wall)
         std::size_t particle = 0;  // slot
         std::int64_t partner = -1; // partner slot; -1: a wall contact
         std::uint16_t wall = 0;    // the wall, when partner == -1
     };
-    DeepestContact deepest_contact() const;
+    /// Overlap / radius over the current contacts (pairs and walls), in one scan.
+    struct OverlapStats {
+        DeepestContact deepest; // deepest.overlap_ratio is the maximum
+        double mean_ratio = 0;
+        std::size_t contacts = 0;
+        double max_ratio() const { return deepest.overlap_ratio; }
+    };
+    OverlapStats overlap_stats() const;
+    double max_overlap_ratio() const { return overlap_stats().max_ratio(); }
+    double mean_overlap_ratio() const { return overlap_stats().mean_ratio; }
+    DeepestContact deepest_contact() const { return overlap_stats().deepest; }
     /// Constants of a material pair, valid after setup() (defined in dem/health.cpp).
     const PairConstants& pair_constants(MaterialId a, MaterialId b) const;
 

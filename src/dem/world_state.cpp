@@ -208,47 +208,33 @@ void World::check_loaded_sizes() const {
     need(group_loads_.size() == groups.size(), "wall group loads");
 }
 
-double World::max_overlap_ratio() const {
-    double m = 0;
-    const Particles& p = particles;
-    const Impl& im = *impl_;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
-            const std::uint32_t j = im.partner[k];
-            const double ov = p.radius[i] + p.radius[j] - norm(p.pos[i] - p.pos[j]);
-            if (ov > 0) m = std::max(m, ov / std::min(p.radius[i], p.radius[j]));
-        }
-        for (int q = 0; q < kWallSlots; ++q) {
-            const WallSlot& s = wall_slots_[i * kWallSlots + q];
-            if (s.active) m = std::max(m, s.overlap / p.radius[i]);
-        }
-    }
-    return m;
-}
-
-double World::mean_overlap_ratio() const {
+World::OverlapStats World::overlap_stats() const {
+    OverlapStats st;
+    DeepestContact& d = st.deepest;
     double sum = 0;
-    std::size_t c = 0;
     const Particles& p = particles;
     const Impl& im = *impl_;
     for (std::size_t i = 0; i < p.size(); ++i) {
         for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
             const std::uint32_t j = im.partner[k];
             const double ov = p.radius[i] + p.radius[j] - norm(p.pos[i] - p.pos[j]);
-            if (ov > 0) {
-                sum += ov / std::min(p.radius[i], p.radius[j]);
-                ++c;
-            }
+            if (ov <= 0) continue;
+            const double ratio = ov / std::min(p.radius[i], p.radius[j]);
+            sum += ratio;
+            ++st.contacts;
+            if (ratio > d.overlap_ratio) d = {ratio, i, static_cast<std::int64_t>(j), 0};
         }
         for (int q = 0; q < kWallSlots; ++q) {
             const WallSlot& s = wall_slots_[i * kWallSlots + q];
-            if (s.active) {
-                sum += s.overlap / p.radius[i];
-                ++c;
-            }
+            if (!s.active) continue;
+            const double ratio = s.overlap / p.radius[i];
+            sum += ratio;
+            ++st.contacts;
+            if (ratio > d.overlap_ratio) d = {ratio, i, -1, s.wall};
         }
     }
-    return c ? sum / static_cast<double>(c) : 0.0;
+    st.mean_ratio = st.contacts ? sum / static_cast<double>(st.contacts) : 0.0;
+    return st;
 }
 
 } // namespace ms::dem

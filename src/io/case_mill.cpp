@@ -1,10 +1,12 @@
 // The mill tables of a case file and the checks that span tables.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
 
 #include "common/error.hpp"
+#include "common/vec3.hpp"
 #include "io/case_internal.hpp"
 
 namespace ms::io {
@@ -69,9 +71,9 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
         g.length_m = r.number("length_m", g.length_m);
         positive(r, "length_m", g.length_m);
         g.n_lifters = r.integer("n_lifters", g.n_lifters);
-        non_negative(r, "n_lifters", g.n_lifters);
+        if (g.n_lifters < 1) r.fail("n_lifters", fmt::format("must be >= 1, got {}", g.n_lifters));
         g.liner_segments = r.integer("liner_segments", g.liner_segments);
-        positive(r, "liner_segments", g.liner_segments);
+        non_negative(r, "liner_segments", g.liner_segments); // 0: automatic (facets <= 1.5 deg)
         g.first_lifter_back_face_deg = r.number("first_lifter_back_face_deg", g.first_lifter_back_face_deg);
         g.user_stl = r.strings("user_stl", {});
         for (auto& p : g.user_stl) {
@@ -91,9 +93,17 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
         l.base_width_m = lr.number("base_width_m", l.base_width_m);
         positive(lr, "base_width_m", l.base_width_m);
         l.front_face_angle_deg = lr.number("front_face_angle_deg", l.front_face_angle_deg);
-        if (!(l.front_face_angle_deg > 0 && l.front_face_angle_deg < 90))
+        // the mesher's range (mill_mesh.cpp): 0 is a rectangular lifter; near 90 the face lies flat
+        if (!(l.front_face_angle_deg >= 0 && l.front_face_angle_deg < 80))
             lr.fail("front_face_angle_deg",
-                    fmt::format("must be in (0, 90), got {}", l.front_face_angle_deg));
+                    fmt::format("must be in [0, 80), got {}", l.front_face_angle_deg));
+        const double top_width = l.base_width_m - l.height_m * std::tan(deg2rad(l.front_face_angle_deg));
+        if (!(top_width > 0))
+            lr.fail(
+                "base_width_m",
+                fmt::format("the lifter has no top face: base_width_m - height_m tan(front_face_angle_deg) "
+                            "= {:.4g} m must be positive",
+                            top_width));
     }
     {
         const TomlReader r = table("operating");
@@ -107,7 +117,7 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
         positive(r, "internal_volume_m3", o.internal_volume_m3);
         o.table_fill = r.numbers("table_fill", o.table_fill);
         o.table_mass_kg = r.numbers("table_mass_kg", o.table_mass_kg);
-        if (o.table_fill.empty()) r.fail("table_fill", "must not be empty");
+        if (o.table_fill.size() < 2) r.fail("table_fill", "needs at least 2 fill levels");
         if (o.table_fill.size() != o.table_mass_kg.size())
             r.fail("table_mass_kg", fmt::format("has {} values but table_fill has {}", o.table_mass_kg.size(),
                                                 o.table_fill.size()));
@@ -115,9 +125,12 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
             if (i > 0 && !(o.table_fill[i] > o.table_fill[i - 1])) r.fail("table_fill", "must be increasing");
             if (!(o.table_mass_kg[i] > 0)) r.fail("table_mass_kg", "masses must be > 0");
         }
-        if (o.fill_frac < o.table_fill.front() - 1e-12 || o.fill_frac > o.table_fill.back() + 1e-12)
+        o.allow_fill_extrapolation = r.boolean("allow_fill_extrapolation", o.allow_fill_extrapolation);
+        if (!o.allow_fill_extrapolation &&
+            (o.fill_frac < o.table_fill.front() - 1e-12 || o.fill_frac > o.table_fill.back() + 1e-12))
             r.fail("fill_frac", fmt::format("{} is outside the load-mass table [{}, {}]; extend "
-                                            "operating.table_fill and operating.table_mass_kg",
+                                            "operating.table_fill and operating.table_mass_kg, or set "
+                                            "operating.allow_fill_extrapolation = true",
                                             o.fill_frac, o.table_fill.front(), o.table_fill.back()));
         o.ball_diameter_m = r.number("ball_diameter_m", o.ball_diameter_m);
         positive(r, "ball_diameter_m", o.ball_diameter_m);

@@ -108,6 +108,7 @@ void mill(Out& o, const MillCaseSpec& m) {
     o.line("ball_diameter_m", num(op.ball_diameter_m));
     o.line("ball_density_kg_m3", num(op.ball_density_kg_m3));
     o.line("mass_scale", num(op.mass_scale));
+    o.line("allow_fill_extrapolation", boolean(op.allow_fill_extrapolation));
     o.header("[sensors]");
     o.line("theta0_deg", nums(m.sensors.theta0_deg));
     o.line("all_lifters", boolean(m.sensors.all_lifters));

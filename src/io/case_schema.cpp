@@ -37,7 +37,7 @@ const std::vector<TableSchema>& case_schema() {
         {"operating",
          false,
          {"speed_frac", "fill_frac", "internal_volume_m3", "table_fill", "table_mass_kg", "ball_diameter_m",
-          "ball_density_kg_m3", "mass_scale"}},
+          "ball_density_kg_m3", "mass_scale", "allow_fill_extrapolation"}},
         {"sensors", false, {"theta0_deg", "all_lifters", "sample_rate_hz"}},
         {"schedule", false, {"settle_s", "ramp_s", "steady_start_s", "revolutions", "seed"}},
     };

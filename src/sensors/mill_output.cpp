@@ -38,8 +38,9 @@ void WindowSums::add_step(const dem::World& w, const SensorLayout& layout, doubl
     c2_ += L[layout.cover2].torque_axis * dt;
     time_ += dt;
     if (++steps_ % 200 == 0) {
-        overlap_sum_ += w.mean_overlap_ratio();
-        overlap_max_ = std::max(overlap_max_, w.max_overlap_ratio());
+        const dem::World::OverlapStats o = w.overlap_stats();
+        overlap_sum_ += o.mean_ratio;
+        overlap_max_ = std::max(overlap_max_, o.max_ratio());
         ++overlap_n_;
     }
 }
@@ -55,9 +56,9 @@ WindowResult WindowSums::result(const dem::World& w, double omega) const {
     r.drive_power_w = (e.drive_work_j - drive0_) / span;
     r.dissipation_w = (e.dissipated_j - diss0_) / span;
     r.energy_change_w = (e.kinetic_j + e.potential_j - mech0_) / span;
-    r.mean_overlap_ratio =
-        overlap_n_ ? overlap_sum_ / static_cast<double>(overlap_n_) : w.mean_overlap_ratio();
-    r.max_overlap_ratio = std::max(overlap_max_, w.max_overlap_ratio());
+    const dem::World::OverlapStats o = w.overlap_stats();
+    r.mean_overlap_ratio = overlap_n_ ? overlap_sum_ / static_cast<double>(overlap_n_) : o.mean_ratio;
+    r.max_overlap_ratio = std::max(overlap_max_, o.max_ratio());
     return r;
 }
 

@@ -2,6 +2,8 @@
 // line and key; the resolved case parses back to the same spec.
 #include <gtest/gtest.h>
 
+#include "mill/operating.hpp"
+
 #include <algorithm>
 #include <fstream>
 #include <string>
@@ -309,6 +311,14 @@ TEST(CaseParser, MillCaseDefaultsAndOverrides) {
 TEST(CaseParser, MillCaseBadValues) {
     EXPECT_NE(error_of("[mill]\n[operating]\nfill_frac = 0.6\n").find("outside the load-mass table"),
               std::string::npos);
+    // asked for: the end segment of Table 1 extended (83.24 + 4 x 4.625 kg at 50 % fill)
+    const CaseSpec x =
+        parse_case("[mill]\n[operating]\nfill_frac = 0.5\nallow_fill_extrapolation = true\n", "x.toml");
+    EXPECT_TRUE(x.mill->operating.allow_fill_extrapolation);
+    EXPECT_NE(resolved_toml(x).find("allow_fill_extrapolation = true"), std::string::npos);
+    EXPECT_NEAR(mill::load_mass_kg(x.mill->operating), 83.24 + 2 * (83.24 - 78.61), 1e-9);
+    // 0 liner segments: automatic, facets of at most 1.5 degrees
+    EXPECT_EQ(parse_case("[mill]\nliner_segments = 0\n", "x.toml").mill->geometry.liner_segments, 0);
     EXPECT_NE(error_of("[mill]\nring_material = \"tecnyl\"\n").find("did you mean 'technyl'?"),
               std::string::npos);
     EXPECT_NE(error_of("[mill]\n[mill.lifter]\nfront_face_angle_deg = 95\n")
