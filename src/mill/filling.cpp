@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <random>
 
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "dem/mesh_grid.hpp"
+#include "dem/triangle_contact.hpp"
 #include "mill/mill_mesh.hpp"
 
 namespace ms::mill {
@@ -31,13 +34,20 @@ double signed_profile_distance(const std::vector<Vec3>& pts, double x, double y)
     return inside ? std::sqrt(d2) : -std::sqrt(d2);
 }
 
-std::vector<Vec3> fill_positions(const MillGeometrySpec& spec, int n, double radius_m, unsigned seed,
-                                 const FillOptions& opt) {
+namespace {
+
+/// Whether a lattice column at (x, y), with balls at the layer heights zs, is
+/// clear of the walls by `clearance_xy` (the parametric profile) or
+/// `clearance_3d` (a triangle mesh: xy and z jitter both move a ball).
+using SiteTest = std::function<bool(double x, double y, const std::vector<double>& zs, double clearance_xy,
+                                    double clearance_3d)>;
+
+std::vector<Vec3> fill_lattice(const MillGeometrySpec& spec, int n, double radius_m, unsigned seed,
+                               const FillOptions& opt, const SiteTest& site_clear) {
     if (n < 0) throw Error(fmt::format("fill: ball count {} must be >= 0", n));
     if (!(radius_m > 0)) throw Error(fmt::format("fill: ball radius {} m must be positive", radius_m));
     if (n == 0) return {};
-    const MillProfile prof = build_profile(spec);
-    const double R = spec.diameter_m / 2, h = spec.lifter.height_m;
+    const double R = spec.diameter_m / 2;
     const double d = 2 * radius_m;
     const double jitter = opt.jitter_frac * d, wall_gap = opt.wall_gap_frac * d;
     const double pitch = d * (1 + opt.pair_gap_frac + 2 * opt.jitter_frac); // >= d + gap + 2 jitter
@@ -56,16 +66,17 @@ std::vector<Vec3> fill_positions(const MillGeometrySpec& spec, int n, double rad
         int row, col;
         double x, y;
     };
-    std::vector<Site> sites; // xy sites clear of the profile
+    std::vector<double> zs(static_cast<std::size_t>(n_layers));
+    for (int l = 0; l < n_layers; ++l)
+        zs[static_cast<std::size_t>(l)] = n_layers > 1 ? z_lo + l * dz : spec.length_m / 2;
+    const double clearance_3d = radius_m + wall_gap + jitter * std::sqrt(3.0);
+    std::vector<Site> sites; // xy sites clear of the walls
     const int half = static_cast<int>(std::ceil(R / pitch));
     const double y0 = -R + clearance_xy;
     for (int row = 0; y0 + row * pitch <= R; ++row)
         for (int col = -half; col <= half; ++col) {
             const double x = col * pitch, y = y0 + row * pitch;
-            const double rho = std::hypot(x, y);
-            // every profile point is at least R - h from the axis
-            if (rho + clearance_xy <= R - h || signed_profile_distance(prof.points, x, y) >= clearance_xy)
-                sites.push_back({row, col, x, y});
+            if (site_clear(x, y, zs, clearance_xy, clearance_3d)) sites.push_back({row, col, x, y});
         }
     const std::size_t capacity = sites.size() * static_cast<std::size_t>(n_layers);
     if (static_cast<std::size_t>(n) > capacity)
@@ -100,11 +111,52 @@ std::vector<Vec3> fill_positions(const MillGeometrySpec& spec, int n, double rad
     out.reserve(cands.size());
     for (const Cand& c : cands) {
         const Site& s = sites[c.site];
-        const double z = n_layers > 1 ? z_lo + c.layer * dz : spec.length_m / 2;
+        const double z = zs[static_cast<std::size_t>(c.layer)];
         const double jx = u(rng), jy = u(rng), jz = u(rng);
         out.push_back({s.x + jx, s.y + jy, z + jz});
     }
     return out;
+}
+
+} // namespace
+
+std::vector<Vec3> fill_positions(const MillGeometrySpec& spec, int n, double radius_m, unsigned seed,
+                                 const FillOptions& opt) {
+    const MillProfile prof = build_profile(spec);
+    const double R = spec.diameter_m / 2, h = spec.lifter.height_m;
+    return fill_lattice(spec, n, radius_m, seed, opt,
+                        [&](double x, double y, const std::vector<double>&, double clear_xy, double) {
+                            // every profile point is at least R - h from the axis
+                            return std::hypot(x, y) + clear_xy <= R - h ||
+                                   signed_profile_distance(prof.points, x, y) >= clear_xy;
+                        });
+}
+
+std::vector<Vec3> fill_positions_clear_of(const MillGeometrySpec& spec, const dem::TriangleMesh& liner, int n,
+                                          double radius_m, unsigned seed, const FillOptions& opt) {
+    if (liner.n_triangles() == 0) throw Error("fill: the liner mesh has no triangles");
+    const double R = spec.diameter_m / 2;
+    const double reach = radius_m * (1 + 2 * opt.wall_gap_frac + 4 * opt.jitter_frac); // >= clearance_3d
+    dem::MeshGrid grid;
+    grid.build(liner, 2 * reach);
+    std::vector<std::uint32_t> near;
+    return fill_lattice(
+        spec, n, radius_m, seed, opt,
+        [&](double x, double y, const std::vector<double>& zs, double clear_xy, double clear_3d) {
+            if (std::hypot(x, y) + clear_xy > R) return false; // inside the nominal ring
+            for (double z : zs) {
+                const Vec3 p{x, y, z};
+                near.clear();
+                grid.query(liner, p, clear_3d, near);
+                for (std::uint32_t t : near) {
+                    const auto& tri = liner.triangles[t];
+                    const dem::ClosestPoint q = dem::closest_point_on_triangle(
+                        p, liner.vertices[tri[0]], liner.vertices[tri[1]], liner.vertices[tri[2]]);
+                    if (q.dist2 < clear_3d * clear_3d) return false;
+                }
+            }
+            return true;
+        });
 }
 
 } // namespace ms::mill

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "common/vec3.hpp"
+#include "dem/walls.hpp"
 #include "mill/mill_spec.hpp"
 
 namespace ms::mill {
@@ -24,6 +25,13 @@ struct FillOptions {
 /// Throws ms::Error if the balls do not fit.
 std::vector<Vec3> fill_positions(const MillGeometrySpec& spec, int n, double radius_m, unsigned seed,
                                  const FillOptions& opt = {});
+
+/// The same lattice for a user's liner (mill.user_stl): a lattice column is
+/// kept when every ball of it, jittered, stays r + wall gap clear of every
+/// triangle of `liner` and inside the nominal ring (spec.diameter_m), instead
+/// of testing the parametric profile.
+std::vector<Vec3> fill_positions_clear_of(const MillGeometrySpec& spec, const dem::TriangleMesh& liner, int n,
+                                          double radius_m, unsigned seed, const FillOptions& opt = {});
 
 /// Distance from (x, y) to the lined cross-section's boundary, negative when
 /// outside the drum (in the lifters or beyond the liner).

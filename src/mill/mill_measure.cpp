@@ -110,6 +110,17 @@ MeasuredAngles measure_face_angles(const MillMesh& mesh, int lifter) {
     return m;
 }
 
+std::vector<double> back_face_angles_deg(const MillMesh& mesh) {
+    std::vector<double> out;
+    for (int i = 0; i < mesh.n_lifters; ++i) {
+        const std::string name = fmt::format("lifter{}_BF", i);
+        const Vec3 c = face_stats(mesh.ring, mesh.group_id(name), name).centroid;
+        const double a = std::fmod(rad2deg(std::atan2(c.y, c.x)), 360.0);
+        out.push_back(a < 0 ? a + 360.0 : a);
+    }
+    return out;
+}
+
 double ring_enclosed_volume_m3(const dem::TriangleMesh& ring) {
     double v = 0;
     for (const auto& t : ring.triangles) {

@@ -2,6 +2,8 @@
 // Geometry measured back from a built mesh: the face angles of eqs. 8-11 and
 // the internal volume. Nothing here reads the spec's lifter dimensions; the
 // tests use it to check that the mesh is the lifter the paper describes.
+#include <vector>
+
 #include "dem/walls.hpp"
 #include "mill/mill_mesh.hpp"
 
@@ -36,6 +38,10 @@ struct MeasuredAngles {
 /// Measure lifter `lifter` of a mesh built by build_mill_mesh (or a user mesh
 /// with the same group names). Throws ms::Error if a face group is empty.
 MeasuredAngles measure_face_angles(const MillMesh& mesh, int lifter = 0);
+
+/// Angle of each lifter's back-face centroid at t = 0, degrees in [0, 360):
+/// where the virtual sensors of a user mesh (mill.user_stl) start.
+std::vector<double> back_face_angles_deg(const MillMesh& mesh);
 
 /// Volume enclosed by the ring between z = 0 and z = L, by the divergence
 /// theorem with F = (x, y, 0)/2 over the ring triangles (normals inward; F is

@@ -74,8 +74,12 @@ MillScene build_mill_scene(const io::CaseSpec& spec, dem::World& w) {
         w.add_group(sc.mesh.group_names[g], static_cast<std::uint16_t>(base_wall + sc.mesh.group_wall[g]));
 
     const double density = w.materials[ball].density_kg_m3;
-    const auto pos = mill::fill_positions(m.geometry, sc.op.ball_count, sc.op.ball_radius_m,
-                                          static_cast<unsigned>(m.schedule.seed));
+    // a user's liner is filled clear of its own triangles, not of the parametric profile
+    const auto seed = static_cast<unsigned>(m.schedule.seed);
+    const auto pos = m.geometry.user_stl.empty()
+                         ? mill::fill_positions(m.geometry, sc.op.ball_count, sc.op.ball_radius_m, seed)
+                         : mill::fill_positions_clear_of(m.geometry, sc.mesh.ring, sc.op.ball_count,
+                                                         sc.op.ball_radius_m, seed);
     for (const Vec3& x : pos)
         w.particles.add(x, {}, {}, sc.op.ball_radius_m, density, ball);
     return sc;

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "mill/mill_measure.hpp"
 
 namespace ms::sensors {
 
@@ -23,24 +24,34 @@ SensorLayout make_layout(const mill::MillMesh& mesh, const mill::MillGeometrySpe
             s.sheets[f] = mesh.lifter_group(lifter, static_cast<mill::LifterFace>(f));
         L.sensors.push_back(s);
     };
-    if (spec.all_lifters) {
+    // Back-face angles at t = 0: the parametric drum's by construction, a user
+    // mesh's measured from its lifter{i}_BF sheets.
+    std::vector<double> bf(static_cast<std::size_t>(n));
+    if (geom.user_stl.empty()) {
         for (int i = 0; i < n; ++i) {
-            const double theta0 = std::fmod(geom.first_lifter_back_face_deg + i * pitch, 360.0);
-            add(i, theta0 < 0 ? theta0 + 360.0 : theta0);
+            const double a = std::fmod(geom.first_lifter_back_face_deg + i * pitch, 360.0);
+            bf[static_cast<std::size_t>(i)] = a < 0 ? a + 360.0 : a;
         }
     } else {
+        bf = mill::back_face_angles_deg(mesh);
+    }
+    if (spec.all_lifters) {
+        for (int i = 0; i < n; ++i)
+            add(i, bf[static_cast<std::size_t>(i)]);
+    } else {
         for (double th : spec.theta0_deg) {
-            double k = (th - geom.first_lifter_back_face_deg) / pitch;
-            const double kr = std::round(k);
-            if (std::abs(k - kr) * pitch > 0.5)
-                throw Error(
-                    fmt::format("sensors.theta0_deg = {}: no lifter back face within 0.5 deg (lifters every "
-                                "{:.4g} deg from {} deg)",
-                                th, pitch, geom.first_lifter_back_face_deg));
-            const int lifter = ((static_cast<int>(kr) % n) + n) % n;
-            // the lifter's own back-face angle, in [0, 360) as for all_lifters
-            const double theta0 = std::fmod(geom.first_lifter_back_face_deg + lifter * pitch, 360.0);
-            add(lifter, theta0 < 0 ? theta0 + 360.0 : theta0);
+            int best = -1;
+            double best_gap = 0.5; // deg
+            for (int i = 0; i < n; ++i) {
+                const double gap = std::abs(std::remainder(th - bf[static_cast<std::size_t>(i)], 360.0));
+                if (gap <= best_gap) best = i, best_gap = gap;
+            }
+            if (best < 0)
+                throw Error(fmt::format(
+                    "sensors.theta0_deg = {}: no lifter back face within 0.5 deg ({} lifters, "
+                    "lifter 0 at {:.4g} deg{})",
+                    th, n, bf[0], geom.user_stl.empty() ? fmt::format(", every {:.4g} deg", pitch) : ""));
+            add(best, bf[static_cast<std::size_t>(best)]);
         }
     }
     for (std::size_t g = 0; g < mesh.group_names.size(); ++g)

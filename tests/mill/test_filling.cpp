@@ -126,3 +126,26 @@ TEST(Filling, TooManyBallsIsAnError) {
     EXPECT_THROW(fill_positions(geom, 10, -1, 1), Error);
     EXPECT_TRUE(fill_positions(geom, 0, 0.0055, 1).empty());
 }
+
+// A user's liner (mill.user_stl) with lifters taller and steeper than the
+// case's parametric ones: the parametric fill puts balls into them, the fill
+// of that liner keeps every ball clear of its triangles by the wall gap.
+TEST(Filling, UserLinerIsFilledClearOfItsOwnTriangles) {
+    const MillGeometrySpec spec; // the case: SetupD100 lifters, h = 34 mm
+    MillGeometrySpec tall = spec;
+    tall.lifter.height_m = 0.07;
+    tall.lifter.front_face_angle_deg = 10;
+    tall.first_lifter_back_face_deg = 95;
+    const MillMesh user = build_mill_mesh(tall, 0);
+    const double r = 0.0055, gap = 0.01 * 2 * r;
+    const int n = 6000;
+    const auto parametric = fill_positions(spec, n, r, 7);
+    EXPECT_LT(min_wall_distance(user, parametric, 0.4725 - 0.07, r), r) << "the test liner must matter";
+    const auto p = fill_positions_clear_of(spec, user.ring, n, r, 7);
+    ASSERT_EQ(p.size(), static_cast<std::size_t>(n));
+    EXPECT_GE(min_wall_distance(user, p, 0.4725 - 0.07, r), r + gap * 0.999);
+    EXPECT_GE(min_pair_distance(p, 2 * r), 2 * r * 1.01 * 0.999);
+    const auto again = fill_positions_clear_of(spec, user.ring, n, r, 7); // deterministic
+    for (std::size_t k = 0; k < p.size(); k += 97)
+        EXPECT_TRUE(again[k].x == p[k].x && again[k].y == p[k].y && again[k].z == p[k].z) << k;
+}

@@ -67,6 +67,31 @@ TEST(SensorLayout, Theta0BetweenLiftersNamesTheKey) {
     EXPECT_THROW(make_layout(d.mesh, d.geom, spec), Error);
 }
 
+// A user's liner (mill.user_stl): the sensors start where its own back faces
+// are, whatever first_lifter_back_face_deg says (the case's parametric value
+// describes a drum that is not simulated).
+TEST(SensorLayout, UserMeshSensorsStartAtItsOwnBackFaces) {
+    mill::MillGeometrySpec turned;
+    turned.first_lifter_back_face_deg = 93; // the user's drum, turned by 3 deg
+    const mill::MillMesh user = mill::build_mill_mesh(turned, 0);
+    mill::MillGeometrySpec geom; // the case: back faces at 90 + 12 i
+    geom.user_stl = {"user.stl"};
+    mill::SensorSpec spec;
+    spec.theta0_deg = {93, 213, 333};
+    const SensorLayout L = make_layout(user, geom, spec);
+    ASSERT_EQ(L.sensors.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_EQ(L.sensors[k].lifter, static_cast<int>(10 * k));
+        EXPECT_NEAR(L.sensors[k].theta0_deg, 93 + 120.0 * static_cast<double>(k), 1e-9);
+    }
+    spec.theta0_deg = {90}; // the parametric angle is 3 deg off every user lifter
+    EXPECT_THROW(make_layout(user, geom, spec), Error);
+    spec.all_lifters = true;
+    const SensorLayout all = make_layout(user, geom, spec);
+    ASSERT_EQ(all.sensors.size(), 30u);
+    EXPECT_NEAR(all.sensors[29].theta0_deg, std::fmod(93 + 12.0 * 29, 360.0), 1e-9);
+}
+
 // A ball resting on a floor (one group) at x = 2 cm: the floor carries m g
 // downwards and a z-torque x F_y = -0.02 m g. With dt = 30 us and 100 us
 // samples an interval closes after 3 steps (90 us: the rule closes it within
