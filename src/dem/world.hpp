@@ -50,7 +50,8 @@ struct EngineSettings {
 /// What the particles did to one wall group during the last step.
 struct GroupLoad {
     Vec3 force{};           // N, force exerted BY the particles ON the group
-    Vec3 torque{};          // N m, sum over contacts of (c - axis_point) x force, about torque_axis_point
+    Vec3 torque{};          // N m, about torque_axis_point: sum over contacts of (c - axis_point) x force
+                            // plus the rolling couples the particles exert on the wall
     double torque_axis = 0; // N m, torque component along torque_axis_dir
     double power_w = 0;     // W, power the wall delivers to the particles through this group
     std::uint32_t contacts = 0;
@@ -59,14 +60,14 @@ struct GroupLoad {
 /// One wall contact of a particle (at most kWallSlots per particle).
 struct WallSlot {
     ContactHistory hist{};
-    Vec3 normal_body{};          // contact normal in the wall's body frame (history matching)
-    Vec3 force{};                // N, on the particle, this step
-    Vec3 point{};                // contact point, world frame
+    Vec3 normal_body{}; // contact normal in the wall's body frame (history matching)
+    Vec3 force{};       // N, on the particle, this step
+    Vec3 wall_torque{}; // N m, on the wall about the torque axis point: (x_c - a0) x (-force) - rolling
     std::uint32_t primitive = 0; // triangle (or plane) index within the wall
     std::uint16_t wall = 0;
     GroupId group = 0;
     std::uint8_t active = 0;
-    double power_w = 0;      // F_particle . v_wall at the contact
+    double power_w = 0;      // F . v_wall + M_rolling . Omega_wall: what the wall delivers to the particle
     double dissipated_j = 0; // this step
     double overlap = 0;      // m
     std::uint8_t is_plane = 0;

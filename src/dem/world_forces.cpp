@@ -82,6 +82,7 @@ template <class N, class R> void World::force_pass() {
     const auto ni = static_cast<long>(p.size());
     const double dt = dt_, h = 0.5 * dt_;
     const bool par = ni >= kParallelMin;
+    const Vec3 a0 = settings_.torque_axis_point; // wall-group torques are about this point
 
     // 1. pair kernel
 #pragma omp parallel for schedule(dynamic, 128) if (par)
@@ -253,8 +254,11 @@ template <class N, class R> void World::force_pass() {
                     sl.group = wc.group;
                     sl.normal_body = wc.normal;
                     sl.force = r.force;
-                    sl.point = cpt;
-                    sl.power_w = dot(r.force, vw);
+                    // the wall feels the contact force and the rolling couple
+                    // (both reversed): a rolling ball resists the drum with
+                    // both, and the drum's power is their power
+                    sl.wall_torque = cross(cpt - a0, -r.force) - r.rolling;
+                    sl.power_w = dot(r.force, vw) + dot(r.rolling, pose.angular_velocity());
                     sl.dissipated_j = r.dissipated_j;
                     sl.overlap = wc.overlap;
                 }
@@ -284,7 +288,6 @@ void World::account_step() {
     partial.assign(nchunk * ng, GroupLoad{});
     diss.assign(nchunk, 0.0);
     drive.assign(nchunk, 0.0);
-    const Vec3 a0 = settings_.torque_axis_point;
     const auto nc = static_cast<long>(nchunk);
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (long cc = 0; cc < nc; ++cc) {
@@ -300,7 +303,7 @@ void World::account_step() {
                 GroupLoad& L = g[s[q].group];
                 const Vec3 fw = -s[q].force; // on the wall
                 L.force += fw;
-                L.torque += cross(s[q].point - a0, fw);
+                L.torque += s[q].wall_torque;
                 L.power_w += s[q].power_w;
                 ++L.contacts;
                 d += s[q].dissipated_j;

@@ -18,7 +18,7 @@ constexpr std::uint64_t kMagic = 0x4d494c4c53454e53ull; // "MILLSENS"
 // struct's layout (WallSlot, ContactHistory, PairResult, WallCandidate,
 // GroupLoad): an old checkpoint is then refused by name instead of being
 // misread. load_state also checks every array's size against the case.
-constexpr std::uint32_t kStateVersion = 1;
+constexpr std::uint32_t kStateVersion = 2; // 2: WallSlot holds the wall torque, rolling couple included
 
 template <class T> void put(std::ostream& o, const T& v) {
     o.write(reinterpret_cast<const char*>(&v), sizeof(T));
