@@ -7,6 +7,7 @@ analyses, so a study reports them instead of leaving them to the eye:
 * between 55 and 70 % the magnitude of T_FF grows slightly faster than that of
   T_BF; above 70 % the magnitude of T_BF grows faster (T_BF acts in the sense
   of rotation, so the ring torque falls);
+* F_N,FF and the angular interval where it is non-zero grow slightly with speed;
 * at high speed F_N,BF grows between 135 and 250 deg (balls landing above the toe).
 
 A peak is located by the parabola through the largest sample and its two
@@ -22,6 +23,9 @@ import numpy as np
 import report_io as rio
 
 BF_ARC_DEG = (135.0, 250.0)
+# A face is "loaded" where its average normal force exceeds this fraction of
+# the curve's peak: 5 % leaves out the tail of single stray impacts.
+LOADED_FRACTION = 0.05
 ABOVE_SPEED_PCT = 70.0
 
 
@@ -99,6 +103,42 @@ def back_face_arc(sw):
     return {"fill_pct": round(100 * fill, 3), "arc_deg": list(BF_ARC_DEG), "by_speed": rows} if rows else None
 
 
+def front_face_interval(sw):
+    """Where F_N,FF is loaded (above LOADED_FRACTION of its peak), at the fill nearest 35 %, per speed:
+    the loaded width in degrees, its first and last angle (the interval wraps through 0 deg), the mean
+    force over it, the peak and the integral over the turn."""
+    try:
+        fill, cases = sw.nearest_fill_cases()
+    except rio.MissingInput:
+        return None
+    rows = []
+    for c in cases:
+        try:
+            t = rio.Table(os.path.join(c.path, "analysis", "average_forces.csv"), ["theta_deg", "FN_FF"])
+        except rio.MissingInput:
+            continue
+        th, fn = np.asarray(t["theta_deg"]), np.asarray(t["FN_FF"])
+        ok = np.isfinite(fn)
+        if not ok.any() or th.size < 2:
+            continue
+        top = float(fn[ok].max())
+        loaded = ok & (fn > LOADED_FRACTION * top)
+        if not loaded.any():
+            continue
+        step = float(np.median(np.diff(th)))
+        # the interval starts where the load rises after the longest unloaded run (it may wrap)
+        idx = np.flatnonzero(loaded)
+        gaps = np.diff(np.concatenate([idx, idx[:1] + th.size]))
+        k = int(np.argmax(gaps))
+        rows.append({"speed_pct": round(100 * c.speed, 3), "loaded_width_deg": round(float(loaded.sum() * step), 6),
+                     "start_deg": round(float(th[idx[(k + 1) % idx.size]]), 6),
+                     "end_deg": round(float(th[idx[k]]), 6),
+                     "mean_fn_ff_loaded_n": float(fn[loaded].mean()), "max_fn_ff_n": top,
+                     # the force summed over the turn, what T_FF follows
+                     "integral_fn_ff_n_deg": float(fn[ok].sum() * step)})
+    return {"fill_pct": round(100 * fill, 3), "loaded_fraction": LOADED_FRACTION, "by_speed": rows} if rows else None
+
+
 def findings(sw):
     def clean(o):
         if isinstance(o, dict):
@@ -108,7 +148,7 @@ def findings(sw):
         return finite_or_none(o) if isinstance(o, (int, float)) else o
 
     return clean({"per_fill": per_fill(sw), "back_face_arc": back_face_arc(sw),
-                  "conditions": len(sw.rows)})
+                  "front_face_interval": front_face_interval(sw), "conditions": len(sw.rows)})
 
 
 def table(f):

@@ -177,6 +177,13 @@ class ReportTest(unittest.TestCase):
         self.assertIsNotNone(f35["abs_t_ff_slope_55_70_nm_per_pct"])
         self.assertEqual(found["back_face_arc"]["fill_pct"], 35)
         self.assertEqual(len(found["back_face_arc"]["by_speed"]), 5)
+        # the fixture scales one run's average forces by speed: the same loaded interval, a force
+        # growing in proportion
+        ff = found["front_face_interval"]["by_speed"]
+        self.assertEqual(len(ff), 5)
+        self.assertEqual(len({r["loaded_width_deg"] for r in ff}), 1)
+        self.assertAlmostEqual(ff[4]["mean_fn_ff_loaded_n"] / ff[0]["mean_fn_ff_loaded_n"], 0.95 / 0.55, places=4)
+        self.assertGreater(ff[0]["loaded_width_deg"], 0)
 
     def test_missing_inputs(self):
         """Only summary.json and signals.csv: figures needing more are skipped with a note, no crash."""
