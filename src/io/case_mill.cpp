@@ -71,7 +71,8 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
         g.length_m = r.number("length_m", g.length_m);
         positive(r, "length_m", g.length_m);
         g.n_lifters = r.integer("n_lifters", g.n_lifters);
-        if (g.n_lifters < 1) r.fail("n_lifters", fmt::format("must be >= 1, got {}", g.n_lifters));
+        // two at least: the face angles of eqs. 8-11 use the pitch between lifters
+        if (g.n_lifters < 2) r.fail("n_lifters", fmt::format("must be >= 2, got {}", g.n_lifters));
         g.liner_segments = r.integer("liner_segments", g.liner_segments);
         non_negative(r, "liner_segments", g.liner_segments); // 0: automatic (facets <= 1.5 deg)
         g.first_lifter_back_face_deg = r.number("first_lifter_back_face_deg", g.first_lifter_back_face_deg);

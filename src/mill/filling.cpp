@@ -118,6 +118,68 @@ std::vector<Vec3> fill_lattice(const MillGeometrySpec& spec, int n, double radiu
     return out;
 }
 
+/// Which side of a liner surface a point is on. A ray from the point outwards
+/// (radially, turned by a hair so that it never runs along an edge or a
+/// facet) meets the surface first on its particle side (the side the STL
+/// winding's normal faces) when the point is in the open drum, and from behind
+/// when the point is inside a lifter or the liner; no hit: beyond the liner.
+/// An unsigned distance cannot tell these apart: the middle of a lifter is far
+/// from all of its faces. Triangles are binned by polar angle, so a ray only
+/// tests its own sector.
+class OpenDrumTest {
+  public:
+    explicit OpenDrumTest(const dem::TriangleMesh& m) : m_(m), sector_(kSectors) {
+        for (std::uint32_t t = 0; t < m.n_triangles(); ++t) {
+            const auto& tri = m.triangles[t];
+            const double a0 = polar(m.vertices[tri[0]]);
+            double lo = a0, hi = a0;
+            for (int k = 1; k < 3; ++k) {
+                const double a = a0 + std::remainder(polar(m.vertices[tri[k]]) - a0, 2 * kPi);
+                lo = std::min(lo, a), hi = std::max(hi, a);
+            }
+            if (hi - lo > kPi / 2) { // a triangle around the axis: every ray may meet it
+                for (auto& s : sector_)
+                    s.push_back(t);
+                continue;
+            }
+            for (long k = sector_of(lo); k <= sector_of(hi); ++k)
+                sector_[static_cast<std::size_t>(((k % kSectors) + kSectors) % kSectors)].push_back(t);
+        }
+    }
+
+    bool open(const Vec3& p) const {
+        const double phi = (std::hypot(p.x, p.y) > 0 ? std::atan2(p.y, p.x) : 0.0) + 1e-7;
+        const Vec3 d = normalized(Vec3{std::cos(phi), std::sin(phi), 3.1e-7});
+        double best = std::numeric_limits<double>::infinity();
+        bool front = false;
+        for (std::uint32_t t :
+             sector_[static_cast<std::size_t>(((sector_of(phi) % kSectors) + kSectors) % kSectors)]) {
+            const auto& tri = m_.triangles[t];
+            const Vec3 &a = m_.vertices[tri[0]], &b = m_.vertices[tri[1]], &c = m_.vertices[tri[2]];
+            // Moller-Trumbore
+            const Vec3 e1 = b - a, e2 = c - a, q = cross(d, e2);
+            const double det = dot(e1, q);
+            if (std::abs(det) < 1e-300) continue; // the ray runs in the triangle's plane
+            const Vec3 s = p - a;
+            const double u = dot(s, q) / det;
+            if (u < 0 || u > 1) continue;
+            const Vec3 r = cross(s, e1);
+            const double v = dot(d, r) / det;
+            if (v < 0 || u + v > 1) continue;
+            const double tt = dot(e2, r) / det;
+            if (tt > 0 && tt < best) best = tt, front = dot(d, cross(e1, e2)) < 0;
+        }
+        return front;
+    }
+
+  private:
+    static constexpr long kSectors = 720;
+    static double polar(const Vec3& v) { return std::atan2(v.y, v.x); }
+    static long sector_of(double a) { return static_cast<long>(std::floor(a / (2 * kPi) * kSectors)); }
+    const dem::TriangleMesh& m_;
+    std::vector<std::vector<std::uint32_t>> sector_;
+};
+
 } // namespace
 
 std::vector<Vec3> fill_positions(const MillGeometrySpec& spec, int n, double radius_m, unsigned seed,
@@ -140,6 +202,7 @@ std::vector<Vec3> fill_positions_clear_of(const MillGeometrySpec& spec, const de
     dem::MeshGrid grid;
     grid.build(liner, 2 * reach);
     std::vector<std::uint32_t> near;
+    const OpenDrumTest drum(liner);
     return fill_lattice(
         spec, n, radius_m, seed, opt,
         [&](double x, double y, const std::vector<double>& zs, double clear_xy, double clear_3d) {
@@ -154,6 +217,7 @@ std::vector<Vec3> fill_positions_clear_of(const MillGeometrySpec& spec, const de
                         p, liner.vertices[tri[0]], liner.vertices[tri[1]], liner.vertices[tri[2]]);
                     if (q.dist2 < clear_3d * clear_3d) return false;
                 }
+                if (!drum.open(p)) return false; // clear of every face, but inside a lifter
             }
             return true;
         });

@@ -28,8 +28,9 @@ std::vector<Vec3> fill_positions(const MillGeometrySpec& spec, int n, double rad
 
 /// The same lattice for a user's liner (mill.user_stl): a lattice column is
 /// kept when every ball of it, jittered, stays r + wall gap clear of every
-/// triangle of `liner` and inside the nominal ring (spec.diameter_m), instead
-/// of testing the parametric profile.
+/// triangle of `liner`, lies on the particle side of the liner (a ray outwards
+/// first meets a triangle's front, the side its STL winding faces) and inside
+/// the nominal ring (spec.diameter_m), instead of testing the parametric profile.
 std::vector<Vec3> fill_positions_clear_of(const MillGeometrySpec& spec, const dem::TriangleMesh& liner, int n,
                                           double radius_m, unsigned seed, const FillOptions& opt = {});
 

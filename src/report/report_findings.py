@@ -105,8 +105,8 @@ def back_face_arc(sw):
 
 def front_face_interval(sw):
     """Where F_N,FF is loaded (above LOADED_FRACTION of its peak), at the fill nearest 35 %, per speed:
-    the loaded width in degrees, its first and last angle (the interval wraps through 0 deg), the mean
-    force over it, the peak and the integral over the turn."""
+    the contiguous loaded interval around the peak (width, first and last angle; it may wrap through
+    0 deg), the mean force over it, the peak and the integral over the turn."""
     try:
         fill, cases = sw.nearest_fill_cases()
     except rio.MissingInput:
@@ -126,14 +126,20 @@ def front_face_interval(sw):
         if not loaded.any():
             continue
         step = float(np.median(np.diff(th)))
-        # the interval starts where the load rises after the longest unloaded run (it may wrap)
-        idx = np.flatnonzero(loaded)
-        gaps = np.diff(np.concatenate([idx, idx[:1] + th.size]))
-        k = int(np.argmax(gaps))
-        rows.append({"speed_pct": round(100 * c.speed, 3), "loaded_width_deg": round(float(loaded.sum() * step), 6),
-                     "start_deg": round(float(th[idx[(k + 1) % idx.size]]), 6),
-                     "end_deg": round(float(th[idx[k]]), 6),
-                     "mean_fn_ff_loaded_n": float(fn[loaded].mean()), "max_fn_ff_n": top,
+        # the loaded run around the peak (wrapping through 0 deg); a stray
+        # island of single impacts elsewhere on the turn is not part of it
+        n = th.size
+        i_top = int(np.nanargmax(np.where(ok, fn, -np.inf)))
+        hi = lo = i_top
+        length = 1
+        while length < n and loaded[(hi + 1) % n]:
+            hi, length = (hi + 1) % n, length + 1
+        while length < n and loaded[(lo - 1) % n]:
+            lo, length = (lo - 1) % n, length + 1
+        run = np.array([(lo + k) % n for k in range(length)])
+        rows.append({"speed_pct": round(100 * c.speed, 3), "loaded_width_deg": round(length * step, 6),
+                     "start_deg": round(float(th[lo]), 6), "end_deg": round(float(th[hi]), 6),
+                     "mean_fn_ff_loaded_n": float(fn[run].mean()), "max_fn_ff_n": top,
                      # the force summed over the turn, what T_FF follows
                      "integral_fn_ff_n_deg": float(fn[ok].sum() * step)})
     return {"fill_pct": round(100 * fill, 3), "loaded_fraction": LOADED_FRACTION, "by_speed": rows} if rows else None

@@ -144,6 +144,12 @@ TEST(Filling, UserLinerIsFilledClearOfItsOwnTriangles) {
     const auto p = fill_positions_clear_of(spec, user.ring, n, r, 7);
     ASSERT_EQ(p.size(), static_cast<std::size_t>(n));
     EXPECT_GE(min_wall_distance(user, p, 0.4725 - 0.07, r), r + gap * 0.999);
+    // and on the open side: the middle of a lifter is far from all its faces too
+    const MillProfile tall_profile = build_profile(tall);
+    int inside = 0;
+    for (const Vec3& c : p)
+        inside += signed_profile_distance(tall_profile.points, c.x, c.y) < r + gap * 0.999;
+    EXPECT_EQ(inside, 0) << "balls in the user's lifters or beyond its liner";
     EXPECT_GE(min_pair_distance(p, 2 * r), 2 * r * 1.01 * 0.999);
     const auto again = fill_positions_clear_of(spec, user.ring, n, r, 7); // deterministic
     for (std::size_t k = 0; k < p.size(); k += 97)
