@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "dem/triangle_contact.hpp"
+#include "dem/wall_slot_match.hpp"
 #include "dem/world_impl.hpp"
 
 namespace ms::dem {
@@ -49,30 +50,6 @@ struct LocalContact {
 constexpr int kMaxLocal = 16;
 constexpr std::size_t kSlotPrefetchAhead = 4; // particles ahead: a few hundred ns of work each
 constexpr std::size_t kPassChunk = 128;       // particles per dynamic chunk of the per-particle pass
-
-// Find the slot that continues this contact: same primitive first, else the
-// closest normal on the same wall (a sphere rolling across facets of a
-// triangulated cylinder keeps its tangential spring), else a free slot. Only
-// the slots in `mask` hold contacts; those in `touched` are taken this step.
-int match_slot(const WallSlot* slots, unsigned mask, unsigned touched, std::uint16_t wall, std::uint32_t prim,
-               bool plane, const Vec3& nb) {
-    int best = -1;
-    double best_dot = 0.866; // 30 degrees
-    for (unsigned m = mask & ~touched; m; m &= m - 1) {
-        const int q = __builtin_ctz(m);
-        const WallSlot& s = slots[q];
-        if (s.wall != wall || s.is_plane != plane) continue;
-        if (s.primitive == prim) return q;
-        const double d = dot(s.normal_body, nb);
-        if (d > best_dot) {
-            best_dot = d;
-            best = q;
-        }
-    }
-    if (best >= 0) return best;
-    const unsigned free = ~mask & ((1u << kWallSlots) - 1);
-    return free ? __builtin_ctz(free) : -1;
-}
 
 } // namespace
 
@@ -213,10 +190,14 @@ template <class N, class R> void World::force_pass() {
                         local[nl++] = {mc[q], false};
                 }
                 const PairConstants& pc = im.constants(p.material[i], wall.material);
+                SlotKey keys[kMaxLocal];
+                int slot_of[kMaxLocal];
+                for (int q = 0; q < nl; ++q)
+                    keys[q] = {local[q].c.primitive, local[q].plane, local[q].c.normal};
+                match_wall_slots(slots, mask, touched, static_cast<std::uint16_t>(w), keys, nl, slot_of);
                 for (int q = 0; q < nl; ++q) {
                     const WallContact& wc = local[q].c;
-                    const int s = match_slot(slots, mask, touched, static_cast<std::uint16_t>(w),
-                                             wc.primitive, local[q].plane, wc.normal);
+                    const int s = slot_of[q];
                     ContactHistory scratch{};
                     ContactHistory& hist = s >= 0 ? slots[s].hist : scratch;
                     if (s >= 0 && !(mask & (1u << s))) hist = ContactHistory{};
