@@ -171,7 +171,9 @@ class World {
     std::uint64_t slot_overflows_ = 0;
     std::unique_ptr<Impl> impl_;
     void compute_forces(bool account);
-    template <class N, class R> void force_pass();
+    template <class N, class R> void force_pass(); // pair_pass, then particle_pass
+    template <class N, class R> void pair_pass();
+    template <class N, class R> void particle_pass();
     void account_step();
     bool needs_rebuild() const;
     friend struct Impl;

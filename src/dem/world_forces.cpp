@@ -54,14 +54,18 @@ constexpr std::size_t kPassChunk = 128;       // particles per dynamic chunk of 
 } // namespace
 
 template <class N, class R> void World::force_pass() {
+    pair_pass<N, R>();
+    particle_pass<N, R>();
+}
+
+// 1. Pair kernel: every listed pair resolved once, its result written to the
+// i side (slot k) and the j side (the partner's reverse slot).
+template <class N, class R> void World::pair_pass() {
     Impl& im = *impl_;
     Particles& p = particles;
     const auto ni = static_cast<long>(p.size());
     const double dt = dt_, h = 0.5 * dt_;
     const bool par = ni >= kParallelMin;
-    const Vec3 a0 = settings_.torque_axis_point; // wall-group torques are about this point
-
-    // 1. pair kernel
 #pragma omp parallel for schedule(dynamic, 128) if (par)
     for (long ii = 0; ii < ni; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
@@ -111,8 +115,17 @@ template <class N, class R> void World::force_pass() {
             im.pair_dissipated_j[k] = r.dissipated_j;
         }
     }
+}
 
-    // 2. per particle: gravity, gathered pair results, wall contacts
+// 2. Per particle: gravity, its gathered pair results (both rows summed whole,
+// in a fixed order) and its wall contacts.
+template <class N, class R> void World::particle_pass() {
+    Impl& im = *impl_;
+    Particles& p = particles;
+    const auto ni = static_cast<long>(p.size());
+    const double dt = dt_, h = 0.5 * dt_;
+    const bool par = ni >= kParallelMin;
+    const Vec3 a0 = settings_.torque_axis_point; // wall-group torques are about this point
     long overflow = 0;
 #pragma omp parallel reduction(+ : overflow) if (par)
     {
