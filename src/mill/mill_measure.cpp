@@ -114,6 +114,10 @@ std::vector<double> back_face_angles_deg(const MillMesh& mesh) {
     std::vector<double> out;
     for (int i = 0; i < mesh.n_lifters; ++i) {
         const std::string name = fmt::format("lifter{}_BF", i);
+        if (!mesh.has_group(name)) { // a user mesh may skip a lifter: it just cannot be a sensor
+            out.push_back(std::numeric_limits<double>::quiet_NaN());
+            continue;
+        }
         const Vec3 c = face_stats(mesh.ring, mesh.group_id(name), name).centroid;
         const double a = std::fmod(rad2deg(std::atan2(c.y, c.x)), 360.0);
         out.push_back(a < 0 ? a + 360.0 : a);

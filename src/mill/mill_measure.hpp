@@ -40,7 +40,8 @@ struct MeasuredAngles {
 MeasuredAngles measure_face_angles(const MillMesh& mesh, int lifter = 0);
 
 /// Angle of each lifter's back-face centroid at t = 0, degrees in [0, 360):
-/// where the virtual sensors of a user mesh (mill.user_stl) start.
+/// where the virtual sensors of a user mesh (mill.user_stl) start. NaN for a
+/// lifter without a lifter{i}_BF group.
 std::vector<double> back_face_angles_deg(const MillMesh& mesh);
 
 /// Volume enclosed by the ring between z = 0 and z = L, by the divergence

@@ -86,6 +86,14 @@ TEST(SensorLayout, UserMeshSensorsStartAtItsOwnBackFaces) {
     }
     spec.theta0_deg = {90}; // the parametric angle is 3 deg off every user lifter
     EXPECT_THROW(make_layout(user, geom, spec), Error);
+    // a user mesh without lifter 5's back face: lifter 5 cannot be a sensor, the others can
+    mill::MillMesh gap = user;
+    gap.group_names[gap.lifter_group(5, mill::LifterFace::BF) - gap.first_group] = "spare";
+    spec.theta0_deg = {93, 105};
+    EXPECT_EQ(make_layout(gap, geom, spec).sensors.at(1).lifter, 1);
+    spec.theta0_deg = {153}; // lifter 5
+    EXPECT_THROW(make_layout(gap, geom, spec), Error);
+    spec.theta0_deg = {93};
     spec.all_lifters = true;
     const SensorLayout all = make_layout(user, geom, spec);
     ASSERT_EQ(all.sensors.size(), 30u);
