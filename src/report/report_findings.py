@@ -81,19 +81,31 @@ def per_fill(sw):
     return out
 
 
-def back_face_arc(sw):
-    """Mean and peak F_N,BF over 135-250 deg at the fill nearest 35 %, per speed."""
+def face_curves(sw, column):
+    """(fill, [(case, theta_deg, force)]) of one average-force column at the fill nearest 35 %;
+    None without such a fill. Cases without analysis/average_forces.csv are left out."""
     try:
         fill, cases = sw.nearest_fill_cases()
     except rio.MissingInput:
         return None
-    rows = []
+    curves = []
     for c in cases:
         try:
-            t = rio.Table(os.path.join(c.path, "analysis", "average_forces.csv"), ["theta_deg", "FN_BF"])
+            t = rio.Table(os.path.join(c.path, "analysis", "average_forces.csv"), ["theta_deg", column])
         except rio.MissingInput:
             continue
-        th, fn = np.asarray(t["theta_deg"]), np.asarray(t["FN_BF"])
+        curves.append((c, np.asarray(t["theta_deg"]), np.asarray(t[column])))
+    return fill, curves
+
+
+def back_face_arc(sw):
+    """Mean and peak F_N,BF over 135-250 deg at the fill nearest 35 %, per speed."""
+    found = face_curves(sw, "FN_BF")
+    if found is None:
+        return None
+    fill, curves = found
+    rows = []
+    for c, th, fn in curves:
         m = (th >= BF_ARC_DEG[0]) & (th <= BF_ARC_DEG[1]) & np.isfinite(fn)
         if not m.any():
             continue
@@ -107,17 +119,12 @@ def front_face_interval(sw):
     """Where F_N,FF is loaded (above LOADED_FRACTION of its peak), at the fill nearest 35 %, per speed:
     the contiguous loaded interval around the peak (width, first and last angle; it may wrap through
     0 deg), the mean force over it, the peak and the integral over the turn."""
-    try:
-        fill, cases = sw.nearest_fill_cases()
-    except rio.MissingInput:
+    found = face_curves(sw, "FN_FF")
+    if found is None:
         return None
+    fill, curves = found
     rows = []
-    for c in cases:
-        try:
-            t = rio.Table(os.path.join(c.path, "analysis", "average_forces.csv"), ["theta_deg", "FN_FF"])
-        except rio.MissingInput:
-            continue
-        th, fn = np.asarray(t["theta_deg"]), np.asarray(t["FN_FF"])
+    for c, th, fn in curves:
         ok = np.isfinite(fn)
         if not ok.any() or th.size < 2:
             continue
