@@ -8,18 +8,45 @@
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
 #include "io/generic_run.hpp"
+#include "mill/mill_mesh.hpp"
 #include "sensors/mill_run.hpp"
+#include "sensors/mill_scene.hpp"
 
 namespace ms::cli {
 namespace {
 
 struct SimulateArgs {
-    std::string case_path, out_dir, resume_dir;
+    std::string case_path, out_dir, resume_dir, export_dir;
     bool force = false, dry_run = false, json = false, quiet = false;
     int threads = 0;
     double speed = -1, fill = -1;
     std::vector<std::string> sets;
 };
+
+/// The mill's meshes as one STL per group (lifter{i}_BF/TF/FF/AL, cover1,
+/// cover2) plus ring.stl: a liner designer edits them and gives the group
+/// files back as mill.user_stl. Existing STL files are never overwritten
+/// without --force.
+int export_geometry(const io::CaseSpec& spec, const std::string& dir, bool force) {
+    namespace fs = std::filesystem;
+    if (!spec.mill)
+        throw Error(
+            "--export-geometry: the case has no [mill] table (a generic scene's walls are its own files)");
+    std::error_code ec;
+    if (!force && fs::is_directory(dir, ec))
+        for (const auto& e : fs::directory_iterator(dir, ec))
+            if (e.path().extension() == ".stl")
+                throw Error(
+                    fmt::format("--export-geometry {}: the folder already holds STL files ({}); nothing "
+                                "was changed. Choose another folder or pass --force",
+                                dir, e.path().filename().string()));
+    const sensors::MillScene sc = sensors::describe_mill_scene(spec);
+    mill::export_stl(sc.mesh, dir, true);
+    fmt::print("{} groups written to {} (one STL per group, binary, metres; ring.stl is the whole ring). Use "
+               "them as mill.user_stl = [\"{}/lifter0_BF.stl\", ...] without ring.stl\n",
+               sc.mesh.group_names.size(), dir, dir);
+    return 0;
+}
 
 int run_simulate(const SimulateArgs& a) {
     io::SimulateOptions opts;
@@ -52,9 +79,11 @@ int run_simulate(const SimulateArgs& a) {
     } else {
         if (a.case_path.empty()) throw Error("simulate: give a CASE.toml (or --resume DIR)");
         opts.case_path = a.case_path;
-        if (a.out_dir.empty() && !a.dry_run) throw Error("simulate: --out DIR is required (or --dry-run)");
+        if (a.out_dir.empty() && !a.dry_run && a.export_dir.empty())
+            throw Error("simulate: --out DIR is required (or --dry-run, --export-geometry DIR)");
     }
     const io::CaseSpec spec = io::load_case(opts.case_path, opts.overrides);
+    if (!a.export_dir.empty()) return export_geometry(spec, a.export_dir, a.force);
     if (spec.mill) return sensors::run_mill_case(spec, opts);
     if (a.speed >= 0 || a.fill >= 0)
         throw Error("--speed and --fill apply only to mill cases (with a [mill] table)");
@@ -86,6 +115,9 @@ const RegisterCommand kRegister{
                       "With --dry-run: print the resolved condition as one JSON object");
         sub->add_flag("--quiet", args->quiet,
                       "No live progress line: a progress line a minute goes to log.txt (and stderr) instead");
+        sub->add_option("--export-geometry", args->export_dir,
+                        "Mill case: write the drum as one STL per group into this folder (to edit and give "
+                        "back as mill.user_stl) and run nothing");
         sub->add_option("--resume", args->resume_dir,
                         "Continue the run in this folder from its last checkpoint");
         return [args] { return run_simulate(*args); };

@@ -123,3 +123,40 @@ TEST(E2E, DryRunJsonReportsConditionAndMeasuredGeometry) {
     EXPECT_NEAR(j["xi_deg"].get<double>(), 8.927, 0.01);
     EXPECT_EQ(j["ball_count"].get<int>(), 10143); // 55.49 kg of 11 mm balls at 7850 kg/m^3
 }
+
+// A liner designer's round trip: the built drum exported as one STL per group,
+// given back as mill.user_stl, is the same mill: same balls (filled clear of
+// the user's triangles and on their particle side), same measured lifter
+// angles, sensors at the user's back faces (float STL: within 1e-5 deg).
+// A second export into the same folder is refused.
+TEST(E2E, ExportedGeometryRunsAsAUserLiner) {
+    const fs::path dir = fs::temp_directory_path() / "millsense-e2e-geometry";
+    fs::remove_all(dir);
+    const std::string quick = std::string(MILLSENSE_SOURCE_DIR) + "/cases/quick.toml";
+    const std::string log = dir.string() + ".log";
+    ASSERT_EQ(e2e::run(e2e::binary() + " simulate " + quick + " --export-geometry " + dir.string(), log), 0);
+    EXPECT_TRUE(fs::exists(dir / "lifter29_AL.stl"));
+    EXPECT_TRUE(fs::exists(dir / "cover2.stl"));
+    EXPECT_NE(e2e::run(e2e::binary() + " simulate " + quick + " --export-geometry " + dir.string(), log), 0);
+    std::string list;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().filename() != "ring.stl")
+            list += (list.empty() ? "\\\"" : ",\\\"") + e.path().string() + "\\\"";
+    const std::string param = dir.string() + ".param.json", user = dir.string() + ".user.json";
+    ASSERT_EQ(e2e::run(e2e::binary() + " simulate " + quick + " --dry-run --json 2>/dev/null", param), 0);
+    ASSERT_EQ(e2e::run(e2e::binary() + " simulate " + quick + " --dry-run --json --set \"mill.user_stl=[" +
+                           list + "]\" 2>/dev/null",
+                       user),
+              0);
+    const auto a = read_json(param), b = read_json(user);
+    EXPECT_EQ(b["ball_count"], a["ball_count"]);
+    EXPECT_EQ(b["n_triangles"], a["n_triangles"]);
+    EXPECT_NEAR(b["epsilon_deg"].get<double>(), a["epsilon_deg"].get<double>(), 1e-4);
+    ASSERT_EQ(b["sensors"].size(), a["sensors"].size());
+    for (std::size_t k = 0; k < a["sensors"].size(); ++k) {
+        EXPECT_EQ(b["sensors"][k]["lifter"], a["sensors"][k]["lifter"]);
+        EXPECT_NEAR(b["sensors"][k]["theta0_deg"].get<double>(), a["sensors"][k]["theta0_deg"].get<double>(),
+                    1e-5);
+    }
+    fs::remove_all(dir);
+}
