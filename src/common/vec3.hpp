@@ -80,5 +80,10 @@ inline constexpr double deg2rad(double d) {
 inline constexpr double rad2deg(double r) {
     return r * 180.0 / kPi;
 }
+/// An angle in degrees brought into [0, 360).
+inline double wrap_360(double deg) {
+    const double a = std::fmod(deg, 360.0);
+    return a < 0 ? a + 360.0 : a;
+}
 
 } // namespace ms

@@ -133,6 +133,8 @@ template <class N, class R> void World::particle_pass() {
         // particle and wall cost 7 % of the step
         LocalContact local[kMaxLocal];
         WallContact mc[kMaxLocal];
+        SlotKey keys[kMaxLocal];
+        int slot_of[kMaxLocal];
         // A wall's candidate triangles, all of them: sphere_mesh_contacts keeps
         // the 64 nearest (a cap here kept the 64 lowest indices, and a sphere
         // on a finely triangulated STL could lose every triangle it touched).
@@ -203,8 +205,6 @@ template <class N, class R> void World::particle_pass() {
                         local[nl++] = {mc[q], false};
                 }
                 const PairConstants& pc = im.constants(p.material[i], wall.material);
-                SlotKey keys[kMaxLocal];
-                int slot_of[kMaxLocal];
                 for (int q = 0; q < nl; ++q)
                     keys[q] = {local[q].c.primitive, local[q].plane, local[q].c.normal};
                 match_wall_slots(slots, mask, touched, static_cast<std::uint16_t>(w), keys, nl, slot_of);

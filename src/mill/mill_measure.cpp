@@ -119,8 +119,7 @@ std::vector<double> back_face_angles_deg(const MillMesh& mesh) {
             continue;
         }
         const Vec3 c = face_stats(mesh.ring, mesh.group_id(name), name).centroid;
-        const double a = std::fmod(rad2deg(std::atan2(c.y, c.x)), 360.0);
-        out.push_back(a < 0 ? a + 360.0 : a);
+        out.push_back(wrap_360(rad2deg(std::atan2(c.y, c.x))));
     }
     return out;
 }

@@ -1,21 +1,15 @@
 #include "sensors/mill_output.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <ctime>
 #include <filesystem>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "common/error.hpp"
 #include "io/csv_writer.hpp"
 #include "io/file_util.hpp"
-#include "io/progress.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fs = std::filesystem;

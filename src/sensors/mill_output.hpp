@@ -1,7 +1,5 @@
 #pragma once
 // The run folder of a mill job and the window sums behind summary.json.
-#include <chrono>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>

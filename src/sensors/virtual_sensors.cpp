@@ -28,10 +28,8 @@ SensorLayout make_layout(const mill::MillMesh& mesh, const mill::MillGeometrySpe
     // mesh's measured from its lifter{i}_BF sheets.
     std::vector<double> bf(static_cast<std::size_t>(n));
     if (geom.user_stl.empty()) {
-        for (int i = 0; i < n; ++i) {
-            const double a = std::fmod(geom.first_lifter_back_face_deg + i * pitch, 360.0);
-            bf[static_cast<std::size_t>(i)] = a < 0 ? a + 360.0 : a;
-        }
+        for (int i = 0; i < n; ++i)
+            bf[static_cast<std::size_t>(i)] = wrap_360(geom.first_lifter_back_face_deg + i * pitch);
     } else {
         bf = mill::back_face_angles_deg(mesh);
     }
