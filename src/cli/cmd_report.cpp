@@ -137,4 +137,45 @@ ms::cli::RegisterCommand reg_report("report", [](CLI::App& app) {
     });
 });
 
+struct CompareArgs {
+    std::vector<std::string> runs, labels;
+    std::string out, python, script;
+};
+
+// `millsense compare`: the same script in its compare mode (src/report/report_compare.py).
+ms::cli::RegisterCommand reg_compare("compare", [](CLI::App& app) {
+    auto* sub =
+        app.add_subcommand("compare", "Analysed runs side by side (a liner design against the baseline, "
+                                      "or any change of a case): compare.csv, compare.json with the "
+                                      "changes and their standard errors, figures and index.html; "
+                                      "needs Python 3 with matplotlib (docs/compare.md)");
+    auto a = std::make_shared<CompareArgs>();
+    sub->add_option("RUN_DIR", a->runs, "analysed run folders (the first is the baseline)")
+        ->required()
+        ->expected(2, -1)
+        ->check(CLI::ExistingDirectory);
+    sub->add_option("--out", a->out, "output folder (new, empty, or an earlier comparison)")->required();
+    sub->add_option("--label", a->labels, "name of each run, in order (default: the folder names)");
+    sub->add_option("--python", a->python,
+                    "Python 3 interpreter (default: $MILLSENSE_PYTHON, else " MILLSENSE_PYTHON_DEFAULT ")");
+    sub->add_option("--script", a->script, "report script (default: found next to the executable)");
+    return std::function<int()>([a] {
+        const fs::path script = find_script(a->script);
+        const std::string python = find_python(a->python);
+        std::vector<std::string> args{python, script.string(), "compare"};
+        args.insert(args.end(), a->runs.begin(), a->runs.end());
+        args.insert(args.end(), {"--out", a->out});
+        for (const auto& l : a->labels)
+            args.insert(args.end(), {"--label", l});
+        const int code = run_process(args);
+        if (code != 0)
+            throw ms::Error(fmt::format("comparison failed: '{} {} compare' exited with status {}{}", python,
+                                        script.string(), code,
+                                        code == 3 ? " (some figures failed, the rest and index.html were "
+                                                    "written; messages above)"
+                                                  : " (message above)"));
+        return 0;
+    });
+});
+
 } // namespace

@@ -135,7 +135,56 @@ def report_sweep(sweep_dir, out_dir):
     return page, outcome
 
 
+def main_compare(argv):
+    """millsense_report.py compare RUN RUN ... --out DIR [--label NAME ...] (report_compare.py)."""
+    import report_compare as rc
+
+    global PROG
+    PROG = "millsense compare"
+    ap = argparse.ArgumentParser(prog=PROG, description=rc.__doc__.split("\n")[0])
+    ap.add_argument("runs", metavar="RUN_DIR", nargs="+", help="analysed run folders; the first is the baseline")
+    ap.add_argument("--out", required=True, help="output folder")
+    ap.add_argument("--label", action="append", default=[], help="name of each run, in order (default: folder name)")
+    args = ap.parse_args(argv)
+    if len(args.runs) < 2:
+        fail("compare needs at least two run folders")
+    for d in args.runs:
+        if not os.path.isdir(d):
+            fail(f"{d}: no such folder")
+    if args.label and len(args.label) != len(args.runs):
+        fail(f"{len(args.label)} --label for {len(args.runs)} runs: give one per run, in order, or none")
+    labels = args.label or [os.path.basename(os.path.normpath(d)) for d in args.runs]
+    if len(set(labels)) != len(labels):
+        fail(f"run labels must differ (got {', '.join(labels)}): name them with --label")
+    out = os.path.abspath(args.out)
+    if any(out == os.path.abspath(d) for d in args.runs):
+        fail(f"--out {args.out} is one of the runs: give the comparison its own folder")
+    if os.path.isdir(out) and os.listdir(out) and not os.path.isfile(os.path.join(out, "compare.json")):
+        # Only an earlier comparison is replaced: a run, a sweep or anything else stays untouched.
+        fail(f"--out {args.out} exists and holds something other than a comparison (no compare.json): "
+             "choose an empty or new folder")
+    try:
+        os.makedirs(args.out, exist_ok=True)
+    except OSError as e:
+        fail(f"{args.out}: cannot create folder: {e.strerror}")
+    st.apply_style()
+    outcome = Outcome()
+    try:
+        page = rc.compare(args.runs, labels, args.out,
+                          lambda page, name, title, caption, make: draw(page, outcome, name, title, caption, make))
+    except rc.CompareError as e:
+        fail(str(e))
+    index = os.path.join(args.out, "index.html")
+    page.write(index)
+    print(f"comparison of {len(labels)} runs: {len(outcome.drawn)} figures, {len(outcome.skipped)} skipped, "
+          f"{len(outcome.failed)} failed; wrote {os.path.join(args.out, 'compare.csv')} and {index}")
+    return 3 if outcome.failed else 0
+
+
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] == "compare":
+        return main_compare(argv[1:])
     ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     ap.add_argument("dir", metavar="DIR", help="run folder or sweep folder")
     ap.add_argument("--out", help="output folder (default DIR/report)")

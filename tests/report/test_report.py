@@ -239,6 +239,137 @@ class ReportTest(unittest.TestCase):
         r = millsense("report", self.run_dir, env={"MILLSENSE_REPORT_SCRIPT": "/nonexistent/x.py"})
         self.assertIn("MILLSENSE_REPORT_SCRIPT /nonexistent/x.py: no such file", r.stderr)
 
+    def test_compare(self):
+        """Two runs of which the second changes a lifter angle: the table, the changes, the figures."""
+        root = os.path.join(self.tmp, "compare")
+        base, variant = os.path.join(root, "base"), os.path.join(root, "variant")
+        for d, angle, density, out in ((base, 30.0, 7850.0, "a"), (variant, 20.0, 7800.0, "b")):
+            shutil.copytree(self.run_dir, d, ignore=shutil.ignore_patterns("report"))
+            with open(os.path.join(d, "case.resolved.toml"), "w") as f:
+                f.write(f'[mill.lifter]\nfront_face_angle_deg = {angle}\nheight_m = 0.034\n'
+                        f'[output]\ndir = "{out}"\n[[materials]]\nname = "steel"\ndensity_kg_m3 = {density}\n'
+                        '[[interactions]]\nmaterials = ["steel", "steel"]\nrestitution = 0.91\n')
+        path = os.path.join(variant, "summary.json")
+        with open(path) as f:
+            s = json.load(f)
+        s["p_dem_ring_w"] += 5.0
+        with open(path, "w") as f:
+            json.dump(s, f)
+        path = os.path.join(variant, "analysis", "analysis.json")
+        with open(path) as f:
+            a = json.load(f)
+        a["p_forces_w"] *= 1.10
+        with open(path, "w") as f:
+            json.dump(a, f)
+        path = os.path.join(variant, "analysis", "average_forces.csv")
+        with open(path) as f:
+            lines = f.read().splitlines()
+        col = lines[0].split(",").index("FN_BF")
+        with open(path, "w") as f:
+            f.write(lines[0] + "\n")
+            for line in lines[1:]:
+                v = line.split(",")
+                v[col] = repr(2 * float(v[col]))
+                f.write(",".join(v) + "\n")
+
+        out = os.path.join(root, "cmp")
+        r = millsense("compare", base, variant, "--out", out, "--label", "baseline", "--label", "alpha20")
+        self.assertEqual(r.returncode, 0, f"compare failed:\n{r.stdout}\n{r.stderr}")
+        self.assertIn("3 figures, 0 skipped, 0 failed", r.stdout)
+        with open(os.path.join(out, "compare.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual([x["label"] for x in rows], ["baseline", "alpha20"])
+        for c in ("run_dir", "p_dem_ring_w", "p_dem_ring_stderr_w", "p_forces_w", "t_ff_nm", "t_bf_nm",
+                  "fn_bf_peak_n", "fn_ff_loaded_arc_deg", "fn_tf_integral_n_deg"):
+            self.assertIn(c, rows[0])
+        self.assertAlmostEqual(float(rows[1]["fn_bf_peak_n"]) / float(rows[0]["fn_bf_peak_n"]), 2.0, places=6)
+        self.assertAlmostEqual(float(rows[1]["fn_bf_integral_n_deg"]) / float(rows[0]["fn_bf_integral_n_deg"]),
+                               2.0, places=6)
+        self.assertEqual(rows[1]["fn_ff_peak_n"], rows[0]["fn_ff_peak_n"])
+        with open(os.path.join(out, "compare.json")) as f:
+            cmp = json.load(f)
+        # Output keys are not differences of the simulated case; array tables are keyed by name.
+        self.assertEqual(cmp["case_differences"], {"materials[steel].density_kg_m3": [7850.0, 7800.0],
+                                                   "mill.lifter.front_face_angle_deg": [30.0, 20.0]})
+        ch = cmp["changes_vs_baseline"][0]
+        self.assertAlmostEqual(ch["p_forces_w"]["change_pct"], 10.0, places=9)
+        # Both runs carry the same signals: equal standard errors, combined in quadrature.
+        se = [r["p_dem_ring_stderr_w"] for r in cmp["runs"]]
+        self.assertGreater(se[0], 0)
+        self.assertAlmostEqual(se[0], se[1], places=12)
+        self.assertAlmostEqual(ch["p_dem_ring_w"]["change"], 5.0, places=9)
+        self.assertAlmostEqual(ch["p_dem_ring_w"]["stderr"], se[0] * 2 ** 0.5, places=9)
+        self.assertEqual(ch["p_dem_ring_w"]["significant"], 5.0 > 2 * 2 ** 0.5 * se[0])
+        for key in ("p_dem_covers_stderr_w", "p_dem_mill_stderr_w", "t_ff_stderr_nm", "t_bf_stderr_nm"):
+            self.assertIn(key, cmp["runs"][0])
+        for name in ("compare_face_forces", "compare_power_torque", "compare_front_views"):
+            for ext in (".png", ".svg"):
+                self.assertGreater(os.path.getsize(os.path.join(out, name + ext)), 1000)
+            self.assertEqual(png_px_per_m(os.path.join(out, name + ".png")), PNG_300_DPI_PX_PER_M)
+        with open(os.path.join(out, "index.html"), encoding="utf-8") as f:
+            index = f.read()
+        self.assertIn("mill.lifter.front_face_angle_deg", index)
+        self.assertNotIn("Not drawn", index)
+        # An earlier comparison is replaced; a run folder or other content never is.
+        r = millsense("compare", base, variant, "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        before = sorted(os.listdir(variant))
+        r = millsense("compare", base, variant, "--out", variant)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("is one of the runs", r.stderr)
+        other = os.path.join(root, "other")
+        os.makedirs(other)
+        with open(os.path.join(other, "notes.txt"), "w") as f:
+            f.write("mine")
+        r = millsense("compare", base, variant, "--out", other)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("holds something other than a comparison", r.stderr)
+        self.assertEqual(os.listdir(other), ["notes.txt"])
+        self.assertEqual(sorted(os.listdir(variant)), before)
+        # A run that was not analysed, and labels that do not match the runs.
+        bare = os.path.join(root, "bare")
+        os.makedirs(bare)
+        shutil.copy(os.path.join(self.run_dir, "summary.json"), bare)
+        r = millsense("compare", base, bare, "--out", os.path.join(root, "cmp2"))
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("the run is not analysed: run `millsense analyze", r.stderr)
+        r = millsense("compare", base, variant, "--out", os.path.join(root, "cmp3"), "--label", "one")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("1 --label for 2 runs", r.stderr)
+        twin = os.path.join(root, "x", "base")
+        shutil.copytree(base, twin)
+        r = millsense("compare", base, twin, "--out", os.path.join(root, "cmp4"))
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("run labels must differ", r.stderr)
+
+    def test_batch_means(self):
+        """The standard error of a time mean against closed forms: white noise (sigma / sqrt(N)), the same
+        with a lifter-periodic wave added (whole lifter periods per block: unchanged), and an AR(1) process
+        (sigma_x sqrt((1 + phi) / ((1 - phi) N))). Tolerance 25 %: with 5 seeds the estimate, the largest of
+        four block lengths, fell at 0.98-1.17 of the closed form."""
+        sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src", "report"))
+        import numpy as np
+        import report_compare as rc
+
+        rng = np.random.default_rng(7)
+        rate, rev, n_lifters = 1000.0, 2.0, 30
+        n = int(rate * rev * 4)
+        t = (np.arange(n) + 0.5) / rate
+        x = rng.normal(0.0, 1.0, n)
+        white = rc.mean_stderr(t, x, rev, n_lifters)
+        self.assertAlmostEqual(white * n ** 0.5, 1.0, delta=0.25)
+        wave = x + 10.0 * np.sin(2 * np.pi * n_lifters * t / rev)
+        self.assertAlmostEqual(rc.mean_stderr(t, wave, rev, n_lifters) / white, 1.0, delta=0.01)
+        phi, e = 0.99, rng.normal(0.0, 1.0, n)
+        y = np.empty(n)
+        y[0] = e[0] / (1 - phi ** 2) ** 0.5
+        for i in range(1, n):
+            y[i] = phi * y[i - 1] + e[i]
+        closed = (1 - phi ** 2) ** -0.5 * ((1 + phi) / ((1 - phi) * n)) ** 0.5
+        self.assertAlmostEqual(rc.mean_stderr(t, y, rev, n_lifters) / closed, 1.0, delta=0.25)
+        # Too short for 5 blocks of 1/16 revolution: no estimate rather than a wrong one.
+        self.assertTrue(np.isnan(rc.mean_stderr(t[:200], x[:200], rev, n_lifters)))
+
     def test_real_run(self):
         """A copy of a simulated run (MILLSENSE_REPORT_REAL_RUN, e.g. the end-to-end quick run)."""
         src = os.environ.get("MILLSENSE_REPORT_REAL_RUN")

@@ -1,0 +1,449 @@
+"""millsense compare RUN_A RUN_B ... --out DIR: the same quantities of several
+analysed runs side by side, for a liner design (two lifter profiles at one
+operating condition) or any other change of a case.
+
+Writes DIR/compare.csv (one row per run), DIR/compare.json (the rows, the
+case keys that differ, every change against the first run with its
+uncertainty), figures (PNG 300 dpi + SVG) and DIR/index.html. The first run
+is the baseline. Usage and the meaning of every column: docs/compare.md.
+"""
+
+import csv
+import html
+import json
+import math
+import os
+import tomllib
+
+import numpy as np
+
+import report_html
+import report_io as rio
+import report_style as st
+
+# Columns of compare.csv after `label, run_dir`, from summary.json (s) or analysis/analysis.json (a).
+SCALARS = [
+    ("speed_frac", "s"), ("fill_frac", "s"), ("omega_rad_s", "s"), ("ball_count", "s"), ("load_mass_kg", "s"),
+    ("p_dem_ring_w", "s"), ("p_dem_covers_w", "s"), ("p_dem_mill_w", "s"), ("p_forces_w", "a"),
+    ("p_forces_stderr_w", "a"), ("diff_forces_dem_pct", "a"), ("t_ff_nm", "a"), ("t_al_nm", "a"),
+    ("t_bf_nm", "a"), ("t_tf_nm", "a"), ("toe_deg", "a"), ("shoulder_deg", "a"), ("impact_deg", "a"),
+    ("energy_balance_rel_err", "s"),
+]
+# Quantities compared against the baseline (relative change), with the column of their standard error.
+CHANGES = [("p_dem_ring_w", "p_dem_ring_stderr_w"), ("p_dem_covers_w", "p_dem_covers_stderr_w"),
+           ("p_dem_mill_w", "p_dem_mill_stderr_w"), ("p_forces_w", "p_forces_stderr_w"),
+           ("t_ff_nm", "t_ff_stderr_nm"), ("t_al_nm", "t_al_stderr_nm"), ("t_bf_nm", "t_bf_stderr_nm"),
+           ("t_tf_nm", "t_tf_stderr_nm")]
+LOADED_FRACTION = 0.05  # a face is "loaded" where F_N exceeds this fraction of its peak (as in the findings)
+# Keys of case.resolved.toml that say where output goes or how fast it runs, not what is simulated.
+IGNORED_KEY_PREFIXES = ("output.", "simulation.threads")
+
+
+class CompareError(Exception):
+    """A run folder cannot take part (not analysed, unreadable); the message names the file."""
+
+
+def finite(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+BLOCK_REVOLUTIONS = (1 / 16, 1 / 8, 1 / 4, 1 / 2)  # block lengths of the batch-means error
+MIN_BLOCKS = 5
+
+
+def mean_stderr(t, x, revolution_s, n_lifters=1):
+    """Standard error of the time mean of x (samples at times t) by batch means: the largest estimate
+    over blocks of about 1/16, 1/8, 1/4 and 1/2 revolution, each a whole number of lifter periods (so a
+    lifter's periodic passage averages out inside every block), that leave at least MIN_BLOCKS blocks.
+
+    The samples are correlated (the load's slow surges): the estimate grows with the block length until
+    blocks are longer than the correlation; on the SetupD100 runs it still grows up to half a revolution
+    (c75-j35, ring power: 0.85 W with blocks of 1/30 revolution, 2.6 W with 1/2), so the largest
+    estimate is taken. NaN when even the shortest block leaves fewer than MIN_BLOCKS blocks."""
+    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+    ok = np.isfinite(t) & np.isfinite(x)
+    t, x = t[ok], x[ok]
+    if x.size < 2 or not finite(revolution_s) or revolution_s <= 0:
+        return float("nan")
+    dt = float(np.median(np.diff(t)))
+    period = revolution_s / max(1, int(n_lifters))
+    best = float("nan")
+    for frac in BLOCK_REVOLUTIONS:
+        periods = max(1, round(frac * revolution_s / period))
+        length = max(1, int(round(periods * period / dt)))
+        nb = x.size // length
+        if nb < MIN_BLOCKS:
+            continue
+        means = x[:nb * length].reshape(nb, length).mean(axis=1)
+        se = float(means.std(ddof=1) / math.sqrt(nb))
+        best = se if not finite(best) else max(best, se)
+    return best
+
+
+def n_lifters(summary):
+    g = summary.get("geometry", {})
+    return int(g["n_lifters"]) if isinstance(g, dict) and finite(g.get("n_lifters")) else 1
+
+
+def power_stderrs(run_dir, summary):
+    """Standard errors of P_DEM,Ring, P_DEM,Covers and P_DEM,Mill over the summary's window, from the
+    wall torques of signals.csv (P = -T_z omega per sample); NaN where the file or a column is absent."""
+    nan = {"p_dem_ring_stderr_w": float("nan"), "p_dem_covers_stderr_w": float("nan"),
+           "p_dem_mill_stderr_w": float("nan")}
+    omega, t0, t1 = (summary.get(k) for k in ("omega_rad_s", "window_start_s", "window_end_s"))
+    if not (finite(omega) and finite(t0) and finite(t1)) or omega == 0:
+        return nan
+    try:
+        sig = rio.Table(os.path.join(run_dir, "signals.csv"),
+                        ["t_s", "omega_rad_s", "ring_tz_nm", "cover1_tz_nm", "cover2_tz_nm"])
+    except rio.MissingInput:
+        return nan
+    t = sig["t_s"]
+    w = (t >= t0) & (t <= t1)
+    om, ring, covers = sig["omega_rad_s"][w], sig["ring_tz_nm"][w], sig["cover1_tz_nm"][w] + sig["cover2_tz_nm"][w]
+    rev, nl = 2 * math.pi / abs(omega), n_lifters(summary)
+    return {"p_dem_ring_stderr_w": mean_stderr(t[w], -ring * om, rev, nl),
+            "p_dem_covers_stderr_w": mean_stderr(t[w], -covers * om, rev, nl),
+            "p_dem_mill_stderr_w": mean_stderr(t[w], -(ring + covers) * om, rev, nl)}
+
+
+def torque_stderrs(run_dir, summary):
+    """Standard errors of the mean face torques from the direct torques of analysis/torques.csv (every
+    lifter's own recorded face forces, present when all lifters were recorded): the time-delay torques
+    t_<face>_nm are built from the one average pulse and carry no scatter of their own, while their mean
+    and the direct torque's mean estimate the same quantity."""
+    out = {f"t_{f.lower()}_stderr_nm": float("nan") for f in st.FACES}
+    omega = summary.get("omega_rad_s")
+    if not finite(omega) or omega == 0:
+        return out
+    path = os.path.join(run_dir, "analysis", "torques.csv")
+    try:
+        tq = rio.Table(path, ["t_s"] + [f"T_{f}_direct" for f in st.FACES])
+    except rio.MissingInput:
+        return out
+    for f in st.FACES:
+        out[f"t_{f.lower()}_stderr_nm"] = mean_stderr(tq["t_s"], tq[f"T_{f}_direct"], 2 * math.pi / abs(omega),
+                                                      n_lifters(summary))
+    return out
+
+
+def flatten_case(obj, prefix=""):
+    """Dotted keys of a resolved case: arrays of tables keyed by their name or material pair, when they
+    have one (materials[steel].density_kg_m3, interactions[steel,technyl].restitution), else by index."""
+    out = {}
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            out.update(flatten_case(v, f"{prefix}{k}."))
+    elif isinstance(obj, list) and obj and all(isinstance(x, dict) for x in obj):
+        for i, x in enumerate(obj):
+            tag = x.get("name") if isinstance(x.get("name"), str) else None
+            if tag is None and isinstance(x.get("materials"), list):
+                tag = ",".join(str(m) for m in x["materials"])
+            out.update(flatten_case(x, f"{prefix[:-1]}[{tag if tag is not None else i}]."))
+    else:
+        out[prefix[:-1]] = obj
+    return out
+
+
+class Run:
+    def __init__(self, path, label):
+        self.path = path
+        self.label = label
+        self.summary = self._json("summary.json", "not a run folder (simulate writes it)")
+        self.analysis = self._json(os.path.join("analysis", "analysis.json"),
+                                   f"the run is not analysed: run `millsense analyze {path}` first")
+        try:
+            cols = ["theta_deg"] + [f"F{c}_{f}" for f in st.FACES for c in "NP"]
+            self.forces = rio.Table(os.path.join(path, "analysis", "average_forces.csv"), cols)
+        except rio.MissingInput as e:
+            raise CompareError(str(e)) from e
+        self.case = {}
+        resolved = os.path.join(path, "case.resolved.toml")
+        if os.path.isfile(resolved):
+            try:
+                with open(resolved, "rb") as f:
+                    self.case = flatten_case(tomllib.load(f))
+            except (OSError, tomllib.TOMLDecodeError) as e:
+                raise CompareError(f"{resolved}: not readable TOML ({e})") from e
+
+    def _json(self, rel, hint):
+        p = os.path.join(self.path, rel)
+        if not os.path.isfile(p):
+            raise CompareError(f"{p}: no such file; {hint}")
+        try:
+            with open(p, encoding="utf-8") as f:
+                return json.load(f)
+        except (OSError, ValueError) as e:
+            raise CompareError(f"{p}: not readable JSON ({e})") from e
+
+    def value(self, key, where):
+        v = (self.summary if where == "s" else self.analysis).get(key)
+        return float(v) if finite(v) else float("nan")
+
+    def row(self):
+        r = {"label": self.label, "run_dir": self.path}
+        for key, where in SCALARS:
+            r[key] = self.value(key, where)
+        r.update(power_stderrs(self.path, self.summary))
+        r.update(torque_stderrs(self.path, self.summary))
+        r.update(face_metrics(self.forces))
+        return r
+
+
+def face_metrics(t):
+    """Per face: peak of F_N and its angle, the loaded arc (angles where F_N exceeds LOADED_FRACTION of
+    the peak, in degrees of the 360), the turn-mean of F_N and its integral over the turn (N deg)."""
+    th = np.asarray(t["theta_deg"], dtype=float)
+    step = float(np.median(np.diff(th))) if th.size > 1 else float("nan")
+    out = {}
+    for face in st.FACES:
+        fn = np.asarray(t[f"FN_{face}"], dtype=float)
+        ok = np.isfinite(fn)
+        f = face.lower()
+        if not ok.any():
+            out.update({f"fn_{f}_peak_n": float("nan"), f"fn_{f}_peak_deg": float("nan"),
+                        f"fn_{f}_loaded_arc_deg": float("nan"), f"fn_{f}_mean_n": float("nan"),
+                        f"fn_{f}_integral_n_deg": float("nan")})
+            continue
+        k = int(np.nanargmax(np.where(ok, fn, -np.inf)))
+        peak = float(fn[k])
+        loaded = ok & (fn > LOADED_FRACTION * peak) if peak > 0 else np.zeros_like(ok)
+        out.update({f"fn_{f}_peak_n": peak, f"fn_{f}_peak_deg": float(th[k]),
+                    f"fn_{f}_loaded_arc_deg": float(loaded.sum() * step), f"fn_{f}_mean_n": float(fn[ok].mean()),
+                    f"fn_{f}_integral_n_deg": float(fn[ok].sum() * step)})
+    return out
+
+
+def case_differences(runs):
+    """{key: [value per run]} for the resolved-case keys whose values are not all the same."""
+    keys = sorted(set().union(*(r.case.keys() for r in runs)))
+    diff = {}
+    for k in keys:
+        if k.startswith(IGNORED_KEY_PREFIXES):
+            continue
+        vals = [r.case.get(k) for r in runs]
+        if any(v != vals[0] for v in vals[1:]):
+            diff[k] = vals
+    return diff
+
+
+def changes(rows):
+    """Every run against the first: absolute and relative change, and whether it exceeds twice the
+    combined standard error (where the quantity has one)."""
+    base = rows[0]
+    out = []
+    for r in rows[1:]:
+        c = {"label": r["label"], "baseline": base["label"]}
+        for key, se_key in CHANGES:
+            a, b = base[key], r[key]
+            d = b - a
+            entry = {"change": d, "change_pct": 100 * d / abs(a) if finite(a) and a != 0 else float("nan")}
+            if se_key:
+                se = math.hypot(base[se_key], r[se_key])
+                entry["stderr"] = se
+                entry["significant"] = bool(finite(se) and abs(d) > 2 * se) if finite(se) else None
+            c[key] = entry
+        out.append(c)
+    return out
+
+
+def operating_notes(rows):
+    notes = []
+    for key, what, fmt in (("speed_frac", "speed", "{:.1%}"), ("fill_frac", "fill", "{:.1%}")):
+        vals = [r[key] for r in rows if finite(r[key])]
+        if vals and max(vals) - min(vals) > 1e-9:
+            notes.append(f"the runs differ in {what} ({', '.join(fmt.format(v) for v in vals)}): the changes "
+                         "below mix the operating condition with whatever else differs")
+    return notes
+
+
+def json_safe(v):
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: json_safe(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [json_safe(x) for x in v]
+    return v
+
+
+def write_csv(path, rows):
+    tmp = path + ".tmp"
+    with open(tmp, "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("nan" if isinstance(v, float) and not math.isfinite(v) else
+                            (f"{v:.10g}" if isinstance(v, float) else v)) for k, v in r.items()})
+    os.replace(tmp, path)
+
+
+def write_json(path, obj):
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(json_safe(obj), f, indent=2)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
+# ---------------------------------------------------------------- figures
+def run_colours(n):
+    # The baseline in black, the others along the sequence map: the eye reads "against the first".
+    return ["k"] + st.sequence_colours(n - 1) if n > 1 else ["k"]
+
+
+def fig_face_forces(runs, out_dir):
+    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 4.4, 2, 2, sharex=True)
+    colours = run_colours(len(runs))
+    for ax, face, letter in zip(axes.flat, st.FACES, "abcd"):
+        for r, c in zip(runs, colours):
+            ax.plot(r.forces["theta_deg"], r.forces[f"FN_{face}"], color=c, lw=0.9, label=r.label)
+            ax.plot(r.forces["theta_deg"], r.forces[f"FP_{face}"], color=c, lw=0.6, ls="--")
+        ax.axhline(0, color="k", lw=0.4)
+        ax.set_title(st.FACE_NAMES[face])
+        ax.set_ylabel("average force (N)")
+        st.angle_axis(ax, "face position $\\theta$ (deg)")
+        st.panel_label(ax, letter)
+    for ax in axes[0]:
+        ax.set_xlabel("")
+    axes[0, 1].legend(loc="center left", bbox_to_anchor=(1.0, 0.5), title="run (solid $F_N$,\ndashed $F_P$)")
+    return st.save_figure(fig, out_dir, "compare_face_forces")
+
+
+def grouped_bars(ax, runs, colours, keys, labels, errors=None):
+    n = len(runs)
+    width = 0.8 / n
+    x = np.arange(len(keys))
+    for i, (r, c) in enumerate(zip(runs, colours)):
+        vals = [r[k] for k in keys]
+        err = None
+        if errors:
+            err = [r[e] if e and finite(r[e]) else 0.0 for e in errors]
+        ax.bar(x + (i - (n - 1) / 2) * width, vals, width, color=c, yerr=err, capsize=1.5,
+               error_kw={"elinewidth": 0.6, "capthick": 0.6}, label=r["label"])
+    ax.set_xticks(x)
+    ax.set_xticklabels(labels)
+    ax.axhline(0, color="k", lw=0.4)
+    ax.grid(axis="x", visible=False)
+
+
+def fig_power_torque(rows, out_dir):
+    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 2.7, 1, 2)
+    colours = run_colours(len(rows))
+    grouped_bars(axes[0, 0], rows, colours, ["p_dem_ring_w", "p_dem_covers_w", "p_dem_mill_w", "p_forces_w"],
+                 ["$P_{DEM,Ring}$", "$P_{DEM,Covers}$", "$P_{DEM,Mill}$", "$P_{Forces}$"],
+                 ["p_dem_ring_stderr_w", "p_dem_covers_stderr_w", "p_dem_mill_stderr_w", "p_forces_stderr_w"])
+    axes[0, 0].set_ylabel("power (W)")
+    st.panel_label(axes[0, 0], "a")
+    grouped_bars(axes[0, 1], rows, colours, ["t_ff_nm", "t_al_nm", "t_bf_nm", "t_tf_nm"],
+                 ["$\\bar{T}_{FF}$", "$\\bar{T}_{AL}$", "$\\bar{T}_{BF}$", "$\\bar{T}_{TF}$"],
+                 ["t_ff_stderr_nm", "t_al_stderr_nm", "t_bf_stderr_nm", "t_tf_stderr_nm"])
+    axes[0, 1].set_ylabel("mean torque, all lifters (N m)\npositive = resisting the rotation")
+    st.panel_label(axes[0, 1], "b")
+    axes[0, 1].legend(loc="center left", bbox_to_anchor=(1.0, 0.5), title="run")
+    return st.save_figure(fig, out_dir, "compare_power_torque")
+
+
+def fig_front_views(runs, out_dir):
+    import report_frontview as fv
+
+    n = len(runs)
+    fig, axes = st.new_figure(min(st.DOUBLE_COLUMN_IN, 2.4 * n), 2.6, 1, n)
+    radius = max(0.5 * float(r.summary.get("geometry", {}).get("diameter_m", 0.945)) for r in runs)
+    omega = max(r.value("omega_rad_s", "s") for r in runs)
+    vmax = 2.0 * radius * omega if finite(omega) else 1.0
+    notes, mappable = [], None
+    for ax, r, letter in zip(axes[0], runs, "abcdefghijklmnopqrstuvwxyz"):
+        try:
+            mappable, _ = fv.speed_map_panel(ax, r.path, radius, vmax)
+            fv.draw_load_angles(ax, radius, r.analysis)
+            ax.set_title(r.label)
+            st.panel_label(ax, letter)
+        except rio.MissingInput as e:
+            notes.append(str(e))
+            ax.set_axis_off()
+    if mappable is None:
+        raise rio.MissingInput("; ".join(notes) or "no front_view.csv")
+    fig.colorbar(mappable, ax=axes[0, :].tolist(), shrink=0.85, label="speed $|v|$ (m/s)", extend="max")
+    return st.save_figure(fig, out_dir, "compare_front_views"), notes
+
+
+FIGURES = [
+    ("compare_face_forces", "Average forces on the four faces vs angle",
+     "Normal (solid) and parallel (dashed) average force on each lifter face against the face's angle, one "
+     "colour per run; the first run (black) is the baseline.", lambda runs, rows, d: fig_face_forces(runs, d)),
+    ("compare_power_torque", "Power and mean face torques",
+     "(a) Powers from the wall forces (summary.json) and P_Forces from the lifter faces (eq. 32). (b) Mean "
+     "torque of each face summed over all lifters. Error bars: one standard error (wall powers and face "
+     "torques by batch means of signals.csv and analysis/torques.csv, P_Forces from the pulse scatter).",
+     lambda runs, rows, d: fig_power_torque(rows, d)),
+    ("compare_front_views", "Front view: time-averaged speed",
+     "Time-averaged speed of the load seen along the drum axis (front_view.csv), toe, shoulder and impact "
+     "angles from the analysis; one colour scale for all runs.", lambda runs, rows, d: fig_front_views(runs, d)),
+]
+
+
+def fmt(v, spec="{:.4g}"):
+    return spec.format(v) if finite(v) else "–"
+
+
+def change_table(chg):
+    header = ["run", "quantity", "baseline → run", "change", "significant (> 2 standard errors)"]
+    rows = []
+    for c in chg:
+        for key, _ in CHANGES:
+            e = c[key]
+            sig = e.get("significant")
+            rows.append((c["label"], key, "", f"{fmt(e['change'], '{:+.4g}')} ({fmt(e['change_pct'], '{:+.1f}')} %)",
+                         "–" if sig is None else ("yes" if sig else f"no (±{fmt(2 * e['stderr'], '{:.3g}')})")))
+    return header, rows
+
+
+def compare(run_dirs, labels, out_dir, draw):
+    """Reads the runs, writes compare.csv, compare.json; draws figures with draw(page, name, title,
+    caption, make). Returns the index page."""
+    runs = [Run(p, lab) for p, lab in zip(run_dirs, labels)]
+    rows = [r.row() for r in runs]
+    diff = case_differences(runs)
+    chg = changes(rows)
+    write_csv(os.path.join(out_dir, "compare.csv"), rows)
+    write_json(os.path.join(out_dir, "compare.json"),
+               {"baseline": labels[0], "runs": rows, "case_differences": diff, "changes_vs_baseline": chg,
+                "notes": operating_notes(rows)})
+    page = report_html.IndexPage(
+        "millsense comparison: " + " vs ".join(labels),
+        "Runs compared (the first is the baseline): "
+        + ", ".join(f"<code>{html.escape(lab)}</code>" for lab in labels)
+        + ". Numbers in compare.csv and compare.json. Torques: positive when they resist the rotation.",
+        out_dir)
+    for n in operating_notes(rows):
+        page.skipped("Note", n)
+    if diff:
+        page.table("What differs between the cases (case.resolved.toml)", ["key"] + labels,
+                   [[k] + [json.dumps(v) if v is not None else "(absent)" for v in vals] for k, vals in diff.items()])
+    else:
+        page.table("What differs between the cases (case.resolved.toml)", [], [["nothing: the resolved cases are "
+                                                                               "the same (or absent)"]])
+    quantities = [k for k, _ in SCALARS if k not in ("speed_frac", "fill_frac")]
+    quantities += [k for k in rows[0] if k.endswith(("_stderr_w", "_stderr_nm")) and k not in quantities]
+    quantities += [k for k in rows[0] if k.startswith("fn_")]
+    page.table("Quantities", ["quantity"] + labels, [[k] + [fmt(r[k]) for r in rows] for k in quantities],
+               "Speed and fill: " + "; ".join(f"{r['label']}: {fmt(100 * r['speed_frac'], '{:.1f}')} % / "
+                                              f"{fmt(100 * r['fill_frac'], '{:.1f}')} %" for r in rows)
+               + f". fn_<face>_loaded_arc_deg: degrees of the turn where F_N exceeds {LOADED_FRACTION:.0%} of "
+               "its peak.")
+    if chg:
+        header, trows = change_table(chg)
+        for (i, tr), (c, key) in zip(enumerate(trows), [(c, k) for c in chg for k, _ in CHANGES]):
+            base = rows[0][key]
+            this = next(r for r in rows if r["label"] == c["label"])[key]
+            trows[i] = (tr[0], tr[1], f"{fmt(base)} → {fmt(this)}", tr[3], tr[4])
+        page.table("Changes against the baseline", header, trows,
+                   "Standard errors: the wall powers (signals.csv) and face torques (the direct torques of "
+                   "analysis/torques.csv, all lifters recorded) by batch means over blocks of up to half a "
+                   "revolution, P_Forces from the pulse scatter (docs/compare.md); '–' where a run lacks them. "
+                   "Changes in % are relative to the baseline's magnitude: a negative torque growing more "
+                   "negative shows as a negative change.")
+    for name, title, caption, make in FIGURES:
+        draw(page, name, title, caption, lambda make=make: make(runs, rows, out_dir))
+    return page
