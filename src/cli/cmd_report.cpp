@@ -144,13 +144,16 @@ struct CompareArgs {
 
 // `millsense compare`: the same script in its compare mode (src/report/report_compare.py).
 ms::cli::RegisterCommand reg_compare("compare", [](CLI::App& app) {
-    auto* sub =
-        app.add_subcommand("compare", "Analysed runs side by side (a liner design against the baseline, "
-                                      "or any change of a case): compare.csv, compare.json with the "
-                                      "changes and their standard errors, figures and index.html; "
-                                      "needs Python 3 with matplotlib (docs/compare.md)");
+    auto* sub = app.add_subcommand(
+        "compare",
+        "Analysed runs, or sweeps condition by condition, side by side (a liner "
+        "design against the baseline, or any change of a case): compare.csv, compare.json with the "
+        "changes and their standard errors, figures and index.html; "
+        "needs Python 3 with matplotlib (docs/compare.md)");
     auto a = std::make_shared<CompareArgs>();
-    sub->add_option("RUN_DIR", a->runs, "analysed run folders (the first is the baseline)")
+    sub->add_option("DIR", a->runs,
+                    "analysed run folders, or sweep folders compared condition by condition (the first is "
+                    "the baseline)")
         ->required()
         ->expected(2, -1)
         ->check(CLI::ExistingDirectory);

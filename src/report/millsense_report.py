@@ -142,7 +142,8 @@ def main_compare(argv):
     global PROG
     PROG = "millsense compare"
     ap = argparse.ArgumentParser(prog=PROG, description=rc.__doc__.split("\n")[0])
-    ap.add_argument("runs", metavar="RUN_DIR", nargs="+", help="analysed run folders; the first is the baseline")
+    ap.add_argument("runs", metavar="DIR", nargs="+",
+                    help="analysed run folders, or sweep folders; the first is the baseline")
     ap.add_argument("--out", required=True, help="output folder")
     ap.add_argument("--label", action="append", default=[], help="name of each run, in order (default: folder name)")
     args = ap.parse_args(argv)
@@ -169,14 +170,27 @@ def main_compare(argv):
         fail(f"{args.out}: cannot create folder: {e.strerror}")
     st.apply_style()
     outcome = Outcome()
+    kinds = {d: folder_kind(d) for d in args.runs}
+    if any(k is None for k in kinds.values()):
+        fail("; ".join(f"{d}: neither a run folder (summary.json) nor a sweep folder (summary.csv or cases/)"
+                       for d, k in kinds.items() if k is None))
+    if len(set(kinds.values())) > 1:
+        fail("compare takes run folders or sweep folders, not both: "
+             + ", ".join(f"{d} is a {k}" for d, k in kinds.items()))
     try:
-        page = rc.compare(args.runs, labels, args.out,
-                          lambda page, name, title, caption, make: draw(page, outcome, name, title, caption, make))
+        if "sweep" in kinds.values():
+            import report_compare_sweeps as rcs
+
+            make = rcs.compare_sweeps
+        else:
+            make = rc.compare
+        page = make(args.runs, labels, args.out,
+                    lambda page, name, title, caption, fn: draw(page, outcome, name, title, caption, fn))
     except rc.CompareError as e:
         fail(str(e))
     index = os.path.join(args.out, "index.html")
     page.write(index)
-    print(f"comparison of {len(labels)} runs: {len(outcome.drawn)} figures, {len(outcome.skipped)} skipped, "
+    print(f"comparison of {len(labels)} {'sweeps' if 'sweep' in kinds.values() else 'runs'}: {len(outcome.drawn)} figures, {len(outcome.skipped)} skipped, "
           f"{len(outcome.failed)} failed; wrote {os.path.join(args.out, 'compare.csv')} and {index}")
     return 3 if outcome.failed else 0
 

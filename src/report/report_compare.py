@@ -237,7 +237,8 @@ def changes(rows):
         for key, se_key in CHANGES:
             a, b = base[key], r[key]
             d = b - a
-            entry = {"change": d, "change_pct": 100 * d / abs(a) if finite(a) and a != 0 else float("nan")}
+            entry = {"baseline_value": a, "value": b, "change": d,
+                     "change_pct": 100 * d / abs(a) if finite(a) and a != 0 else float("nan")}
             if se_key:
                 se = math.hypot(base[se_key], r[se_key])
                 entry["stderr"] = se
@@ -387,16 +388,36 @@ def fmt(v, spec="{:.4g}"):
     return spec.format(v) if finite(v) else "–"
 
 
-def change_table(chg):
-    header = ["run", "quantity", "baseline → run", "change", "significant (> 2 standard errors)"]
+def change_table(chg, keys=None, condition=None):
+    """Rows of the change table: (condition,) run, quantity, baseline -> run, change, significance."""
+    header = (["condition"] if condition else []) + ["run", "quantity", "baseline → run", "change",
+                                                     "significant (> 2 standard errors)"]
     rows = []
     for c in chg:
-        for key, _ in CHANGES:
+        for key in keys or [k for k, _ in CHANGES]:
             e = c[key]
             sig = e.get("significant")
-            rows.append((c["label"], key, "", f"{fmt(e['change'], '{:+.4g}')} ({fmt(e['change_pct'], '{:+.1f}')} %)",
-                         "–" if sig is None else ("yes" if sig else f"no (±{fmt(2 * e['stderr'], '{:.3g}')})")))
+            rows.append(([condition] if condition else []) + [
+                c["label"], key, f"{fmt(e['baseline_value'])} → {fmt(e['value'])}",
+                f"{fmt(e['change'], '{:+.4g}')} ({fmt(e['change_pct'], '{:+.1f}')} %)",
+                "–" if sig is None else ("yes" if sig else f"no (±{fmt(2 * e['stderr'], '{:.3g}')})")])
     return header, rows
+
+
+STDERR_NOTE = ("Standard errors: the wall powers (signals.csv) and face torques (the direct torques of "
+               "analysis/torques.csv, all lifters recorded) by batch means over blocks of up to half a "
+               "revolution, P_Forces from the pulse scatter (docs/compare.md); '–' where a run lacks them. "
+               "Changes in % are relative to the baseline's magnitude: a negative torque growing more "
+               "negative shows as a negative change.")
+
+
+def differences_table(page, diff, labels):
+    title = "What differs between the cases (case.resolved.toml)"
+    if diff:
+        page.table(title, ["key"] + labels,
+                   [[k] + [json.dumps(v) if v is not None else "(absent)" for v in vals] for k, vals in diff.items()])
+    else:
+        page.table(title, [], [["nothing: the resolved cases are the same (or absent)"]])
 
 
 def compare(run_dirs, labels, out_dir, draw):
@@ -418,12 +439,7 @@ def compare(run_dirs, labels, out_dir, draw):
         out_dir)
     for n in operating_notes(rows):
         page.skipped("Note", n)
-    if diff:
-        page.table("What differs between the cases (case.resolved.toml)", ["key"] + labels,
-                   [[k] + [json.dumps(v) if v is not None else "(absent)" for v in vals] for k, vals in diff.items()])
-    else:
-        page.table("What differs between the cases (case.resolved.toml)", [], [["nothing: the resolved cases are "
-                                                                               "the same (or absent)"]])
+    differences_table(page, diff, labels)
     quantities = [k for k, _ in SCALARS if k not in ("speed_frac", "fill_frac")]
     quantities += [k for k in rows[0] if k.endswith(("_stderr_w", "_stderr_nm")) and k not in quantities]
     quantities += [k for k in rows[0] if k.startswith("fn_")]
@@ -434,16 +450,7 @@ def compare(run_dirs, labels, out_dir, draw):
                "its peak.")
     if chg:
         header, trows = change_table(chg)
-        for (i, tr), (c, key) in zip(enumerate(trows), [(c, k) for c in chg for k, _ in CHANGES]):
-            base = rows[0][key]
-            this = next(r for r in rows if r["label"] == c["label"])[key]
-            trows[i] = (tr[0], tr[1], f"{fmt(base)} → {fmt(this)}", tr[3], tr[4])
-        page.table("Changes against the baseline", header, trows,
-                   "Standard errors: the wall powers (signals.csv) and face torques (the direct torques of "
-                   "analysis/torques.csv, all lifters recorded) by batch means over blocks of up to half a "
-                   "revolution, P_Forces from the pulse scatter (docs/compare.md); '–' where a run lacks them. "
-                   "Changes in % are relative to the baseline's magnitude: a negative torque growing more "
-                   "negative shows as a negative change.")
+        page.table("Changes against the baseline", header, trows, STDERR_NOTE)
     for name, title, caption, make in FIGURES:
         draw(page, name, title, caption, lambda make=make: make(runs, rows, out_dir))
     return page

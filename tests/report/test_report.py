@@ -342,6 +342,46 @@ class ReportTest(unittest.TestCase):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("run labels must differ", r.stderr)
 
+    def test_compare_sweeps(self):
+        """Two sweeps, condition by condition: conditions finished in only one are named and left out."""
+        root = os.path.join(self.tmp, "compare_sweeps")
+        a, b = os.path.join(root, "a"), os.path.join(root, "b")
+        self.make_sweep(a, [0.65, 0.85], [0.25, 0.45])
+        self.make_sweep(b, [0.65, 0.85], [0.25, 0.45], missing_case=(0.85, 0.45))
+        for name in os.listdir(os.path.join(b, "cases")):
+            path = os.path.join(b, "cases", name, "summary.json")
+            with open(path) as f:
+                s = json.load(f)
+            s["p_dem_mill_w"] += 10.0
+            with open(path, "w") as f:
+                json.dump(s, f)
+        out = os.path.join(root, "cmp")
+        r = millsense("compare", a, b, "--out", out, "--label", "old", "--label", "new")
+        self.assertEqual(r.returncode, 0, f"compare failed:\n{r.stdout}\n{r.stderr}")
+        self.assertIn("comparison of 2 sweeps: 2 figures, 0 skipped, 0 failed", r.stdout)
+        with open(os.path.join(out, "compare.json")) as f:
+            cmp = json.load(f)
+        self.assertEqual(cmp["kind"], "sweeps")
+        got = sorted((c["speed_frac"], c["fill_frac"]) for c in cmp["conditions"])
+        self.assertEqual(got, [(0.65, 0.25), (0.65, 0.45), (0.85, 0.25)])
+        for c in cmp["conditions"]:
+            self.assertAlmostEqual(c["changes_vs_baseline"][0]["p_dem_mill_w"]["change"], 10.0, places=9)
+            self.assertEqual([r["label"] for r in c["runs"]], ["old", "new"])
+        self.assertEqual(len(cmp["notes"]), 1)
+        self.assertIn("old: 1 finished condition(s) not finished in every sweep, left out: 85 % / 45 %",
+                      cmp["notes"][0])
+        with open(os.path.join(out, "compare.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), 6)
+        self.assertEqual(list(rows[0])[:3], ["label", "case", "run_dir"])
+        for name in ("compare_sweep_changes", "compare_sweep_power"):
+            self.assertEqual(png_px_per_m(os.path.join(out, name + ".png")), PNG_300_DPI_PX_PER_M)
+            self.assertGreater(os.path.getsize(os.path.join(out, name + ".svg")), 1000)
+        # A run and a sweep do not mix.
+        r = millsense("compare", a, self.run_dir, "--out", os.path.join(root, "cmp2"))
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("run folders or sweep folders, not both", r.stderr)
+
     def test_batch_means(self):
         """The standard error of a time mean against closed forms: white noise (sigma / sqrt(N)), the same
         with a lifter-periodic wave added (whole lifter periods per block: unchanged), and an AR(1) process
