@@ -1,7 +1,8 @@
 // `millsense report DIR`: figures and an index page for a run or sweep
-// folder. The plotting is the Python 3 + matplotlib script
-// src/report/millsense_report.py (docs/report.md); this command only finds
-// the script and an interpreter, runs it, and turns its failure into an error.
+// folder; `millsense compare DIR...`: runs or sweeps side by side. The
+// plotting is the Python 3 + matplotlib script src/report/millsense_report.py
+// (docs/report.md, docs/compare.md); these commands only find the script and
+// an interpreter, run it, and turn its failure into an error.
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -100,6 +101,29 @@ int run_process(const std::vector<std::string>& args) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 
+/// --python and --script, shared by `report` and `compare`.
+void add_script_options(CLI::App* sub, std::string& python, std::string& script) {
+    sub->add_option("--python", python,
+                    "Python 3 interpreter (default: $MILLSENSE_PYTHON, else " MILLSENSE_PYTHON_DEFAULT ")");
+    sub->add_option("--script", script, "report script (default: found next to the executable)");
+}
+
+/// Runs the report script with `args` after it; a failure becomes ms::Error naming `what`.
+void run_script(const std::string& python_option, const std::string& script_option,
+                const std::vector<std::string>& args, const std::string& what) {
+    const fs::path script = find_script(script_option);
+    const std::string python = find_python(python_option);
+    std::vector<std::string> argv{python, script.string()};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const int code = run_process(argv);
+    if (code != 0)
+        throw ms::Error(
+            fmt::format("{} failed: '{} {}' exited with status {}{}", what, python, script.string(), code,
+                        code == 3 ? " (some figures failed, the rest and index.html were written; "
+                                    "messages above)"
+                                  : " (message above)"));
+}
+
 struct ReportArgs {
     std::string dir, out, kind = "auto", python, script;
 };
@@ -118,21 +142,11 @@ ms::cli::RegisterCommand reg_report("report", [](CLI::App& app) {
     sub->add_option("--kind", a->kind, "folder kind")
         ->check(CLI::IsMember({"auto", "run", "sweep"}))
         ->capture_default_str();
-    sub->add_option("--python", a->python,
-                    "Python 3 interpreter (default: $MILLSENSE_PYTHON, else " MILLSENSE_PYTHON_DEFAULT ")");
-    sub->add_option("--script", a->script, "report script (default: found next to the executable)");
+    add_script_options(sub, a->python, a->script);
     return std::function<int()>([a] {
-        const fs::path script = find_script(a->script);
-        const std::string python = find_python(a->python);
-        std::vector<std::string> args{python, script.string(), a->dir, "--kind", a->kind};
+        std::vector<std::string> args{a->dir, "--kind", a->kind};
         if (!a->out.empty()) args.insert(args.end(), {"--out", a->out});
-        const int code = run_process(args);
-        if (code != 0)
-            throw ms::Error(fmt::format(
-                "report of {} failed: '{} {}' exited with status {}{}", a->dir, python, script.string(), code,
-                code == 3 ? " (some figures failed, the rest and index.html were written; "
-                            "messages above)"
-                          : " (message above)"));
+        run_script(a->python, a->script, args, "report of " + a->dir);
         return 0;
     });
 });
@@ -159,24 +173,14 @@ ms::cli::RegisterCommand reg_compare("compare", [](CLI::App& app) {
         ->check(CLI::ExistingDirectory);
     sub->add_option("--out", a->out, "output folder (new, empty, or an earlier comparison)")->required();
     sub->add_option("--label", a->labels, "name of each run, in order (default: the folder names)");
-    sub->add_option("--python", a->python,
-                    "Python 3 interpreter (default: $MILLSENSE_PYTHON, else " MILLSENSE_PYTHON_DEFAULT ")");
-    sub->add_option("--script", a->script, "report script (default: found next to the executable)");
+    add_script_options(sub, a->python, a->script);
     return std::function<int()>([a] {
-        const fs::path script = find_script(a->script);
-        const std::string python = find_python(a->python);
-        std::vector<std::string> args{python, script.string(), "compare"};
+        std::vector<std::string> args{"compare"};
         args.insert(args.end(), a->runs.begin(), a->runs.end());
         args.insert(args.end(), {"--out", a->out});
         for (const auto& l : a->labels)
             args.insert(args.end(), {"--label", l});
-        const int code = run_process(args);
-        if (code != 0)
-            throw ms::Error(fmt::format("comparison failed: '{} {} compare' exited with status {}{}", python,
-                                        script.string(), code,
-                                        code == 3 ? " (some figures failed, the rest and index.html were "
-                                                    "written; messages above)"
-                                                  : " (message above)"));
+        run_script(a->python, a->script, args, "comparison");
         return 0;
     });
 });
