@@ -190,7 +190,8 @@ def main_compare(argv):
         fail(str(e))
     index = os.path.join(args.out, "index.html")
     page.write(index)
-    print(f"comparison of {len(labels)} {'sweeps' if 'sweep' in kinds.values() else 'runs'}: {len(outcome.drawn)} figures, {len(outcome.skipped)} skipped, "
+    what = "sweeps" if "sweep" in kinds.values() else "runs"
+    print(f"comparison of {len(labels)} {what}: {len(outcome.drawn)} figures, {len(outcome.skipped)} skipped, "
           f"{len(outcome.failed)} failed; wrote {os.path.join(args.out, 'compare.csv')} and {index}")
     return 3 if outcome.failed else 0
 

@@ -20,6 +20,7 @@ import numpy as np
 import report_html
 import report_io as rio
 import report_style as st
+from report_stats import finite, power_stderrs, torque_stderrs
 
 # Columns of compare.csv after `label, run_dir`, from summary.json (s) or analysis/analysis.json (a).
 SCALARS = [
@@ -41,90 +42,6 @@ IGNORED_KEY_PREFIXES = ("output.", "simulation.threads")
 
 class CompareError(Exception):
     """A run folder cannot take part (not analysed, unreadable); the message names the file."""
-
-
-def finite(v):
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-
-
-BLOCK_REVOLUTIONS = (1 / 16, 1 / 8, 1 / 4, 1 / 2)  # block lengths of the batch-means error
-MIN_BLOCKS = 5
-
-
-def mean_stderr(t, x, revolution_s, n_lifters=1):
-    """Standard error of the time mean of x (samples at times t) by batch means: the largest estimate
-    over blocks of about 1/16, 1/8, 1/4 and 1/2 revolution, each a whole number of lifter periods (so a
-    lifter's periodic passage averages out inside every block), that leave at least MIN_BLOCKS blocks.
-
-    The samples are correlated (the load's slow surges): the estimate grows with the block length until
-    blocks are longer than the correlation; on the SetupD100 runs it still grows up to half a revolution
-    (c75-j35, ring power: 0.85 W with blocks of 1/30 revolution, 2.6 W with 1/2), so the largest
-    estimate is taken. NaN when even the shortest block leaves fewer than MIN_BLOCKS blocks."""
-    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
-    ok = np.isfinite(t) & np.isfinite(x)
-    t, x = t[ok], x[ok]
-    if x.size < 2 or not finite(revolution_s) or revolution_s <= 0:
-        return float("nan")
-    dt = float(np.median(np.diff(t)))
-    period = revolution_s / max(1, int(n_lifters))
-    best = float("nan")
-    for frac in BLOCK_REVOLUTIONS:
-        periods = max(1, round(frac * revolution_s / period))
-        length = max(1, int(round(periods * period / dt)))
-        nb = x.size // length
-        if nb < MIN_BLOCKS:
-            continue
-        means = x[:nb * length].reshape(nb, length).mean(axis=1)
-        se = float(means.std(ddof=1) / math.sqrt(nb))
-        best = se if not finite(best) else max(best, se)
-    return best
-
-
-def n_lifters(summary):
-    g = summary.get("geometry", {})
-    return int(g["n_lifters"]) if isinstance(g, dict) and finite(g.get("n_lifters")) else 1
-
-
-def power_stderrs(run_dir, summary):
-    """Standard errors of P_DEM,Ring, P_DEM,Covers and P_DEM,Mill over the summary's window, from the
-    wall torques of signals.csv (P = -T_z omega per sample); NaN where the file or a column is absent."""
-    nan = {"p_dem_ring_stderr_w": float("nan"), "p_dem_covers_stderr_w": float("nan"),
-           "p_dem_mill_stderr_w": float("nan")}
-    omega, t0, t1 = (summary.get(k) for k in ("omega_rad_s", "window_start_s", "window_end_s"))
-    if not (finite(omega) and finite(t0) and finite(t1)) or omega == 0:
-        return nan
-    try:
-        sig = rio.Table(os.path.join(run_dir, "signals.csv"),
-                        ["t_s", "omega_rad_s", "ring_tz_nm", "cover1_tz_nm", "cover2_tz_nm"])
-    except rio.MissingInput:
-        return nan
-    t = sig["t_s"]
-    w = (t >= t0) & (t <= t1)
-    om, ring, covers = sig["omega_rad_s"][w], sig["ring_tz_nm"][w], sig["cover1_tz_nm"][w] + sig["cover2_tz_nm"][w]
-    rev, nl = 2 * math.pi / abs(omega), n_lifters(summary)
-    return {"p_dem_ring_stderr_w": mean_stderr(t[w], -ring * om, rev, nl),
-            "p_dem_covers_stderr_w": mean_stderr(t[w], -covers * om, rev, nl),
-            "p_dem_mill_stderr_w": mean_stderr(t[w], -(ring + covers) * om, rev, nl)}
-
-
-def torque_stderrs(run_dir, summary):
-    """Standard errors of the mean face torques from the direct torques of analysis/torques.csv (every
-    lifter's own recorded face forces, present when all lifters were recorded): the time-delay torques
-    t_<face>_nm are built from the one average pulse and carry no scatter of their own, while their mean
-    and the direct torque's mean estimate the same quantity."""
-    out = {f"t_{f.lower()}_stderr_nm": float("nan") for f in st.FACES}
-    omega = summary.get("omega_rad_s")
-    if not finite(omega) or omega == 0:
-        return out
-    path = os.path.join(run_dir, "analysis", "torques.csv")
-    try:
-        tq = rio.Table(path, ["t_s"] + [f"T_{f}_direct" for f in st.FACES])
-    except rio.MissingInput:
-        return out
-    for f in st.FACES:
-        out[f"t_{f.lower()}_stderr_nm"] = mean_stderr(tq["t_s"], tq[f"T_{f}_direct"], 2 * math.pi / abs(omega),
-                                                      n_lifters(summary))
-    return out
 
 
 def flatten_case(obj, prefix=""):
@@ -318,8 +235,8 @@ def grouped_bars(ax, runs, colours, keys, labels, errors=None):
     for i, (r, c) in enumerate(zip(runs, colours)):
         vals = [r[k] for k in keys]
         err = None
-        if errors:
-            err = [r[e] if e and finite(r[e]) else 0.0 for e in errors]
+        if errors:  # two standard errors, as in every figure of the report
+            err = [2 * r[e] if e and finite(r[e]) else 0.0 for e in errors]
         ax.bar(x + (i - (n - 1) / 2) * width, vals, width, color=c, yerr=err, capsize=1.5,
                error_kw={"elinewidth": 0.6, "capthick": 0.6}, label=r["label"])
     ax.set_xticks(x)
@@ -375,7 +292,7 @@ FIGURES = [
      "colour per run; the first run (black) is the baseline.", lambda runs, rows, d: fig_face_forces(runs, d)),
     ("compare_power_torque", "Power and mean face torques",
      "(a) Powers from the wall forces (summary.json) and P_Forces from the lifter faces (eq. 32). (b) Mean "
-     "torque of each face summed over all lifters. Error bars: one standard error (wall powers and face "
+     "torque of each face summed over all lifters. Error bars: two standard errors (wall powers and face "
      "torques by batch means of signals.csv and analysis/torques.csv, P_Forces from the pulse scatter).",
      lambda runs, rows, d: fig_power_torque(rows, d)),
     ("compare_front_views", "Front view: time-averaged speed",

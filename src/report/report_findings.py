@@ -63,14 +63,23 @@ def per_fill(sw):
                          if r["omega_rad_s"] > 0 else float("nan"))
         xf, tff = sw.curve(fill, "t_ff_nm") if "t_ff_nm" in sw.columns else (np.array([]), np.array([]))
         xb, tbf = sw.curve(fill, "t_bf_nm") if "t_bf_nm" in sw.columns else (np.array([]), np.array([]))
+        _, _, se = sw.curve_with_errors(fill, "p_dem_ring_w", error=lambda r: r.get("p_dem_ring_stderr_w", math.nan))
         sp, pv, interior = peak(x, p)
         st_, tv, t_interior = peak(xt, t)
         fall = 100 * (pv - p[-1]) / pv if p.size and interior and pv > 0 else float("nan")
+        # Is the fall resolved? The largest sample against the top-speed sample, in standard errors of
+        # their difference (the parabola's peak has no error of its own here; its sample's is used).
+        i_max = int(np.argmax(p)) if p.size else -1
+        fall_se = math.hypot(se[i_max], se[-1]) if p.size and i_max != p.size - 1 else float("nan")
+        fall_w = float(p[i_max] - p[-1]) if p.size and i_max != p.size - 1 else float("nan")
         out.append({
             "fill_pct": round(100 * fill, 3),
             "speeds_pct": [round(v, 3) for v in x.tolist()],
             "power_peak_speed_pct": sp, "power_peak_w": pv, "power_peak_interior": interior,
             "power_fall_peak_to_top_speed_pct": fall,
+            "power_stderr_w": [float(v) for v in se.tolist()],
+            "power_fall_largest_to_top_speed_w": fall_w, "power_fall_stderr_w": fall_se,
+            "power_fall_in_stderrs": fall_w / fall_se if math.isfinite(fall_se) and fall_se > 0 else float("nan"),
             "torque_peak_speed_pct": st_, "torque_peak_nm": tv, "torque_peak_interior": t_interior,
             # magnitudes, as the paper compares them (T_BF is negative: it drives the mill)
             "abs_t_ff_slope_55_70_nm_per_pct": slope(xf, np.abs(tff), 55.0, ABOVE_SPEED_PCT),
@@ -176,10 +185,13 @@ def table(f):
         return "–" if speed is None else (f"{speed:.1f}" if interior else f"{speed:.0f} (edge)")
 
     header = ["fill (%)", "power peak at (% crit.)", "peak power (W)", "fall peak→top speed (%)",
+              "fall largest→top sample (W, ± standard error)",
               "torque peak at (% crit.)", "d|T_FF|/dspeed 55-70 %", "d|T_BF|/dspeed 55-70 %",
               "d|T_FF|/dspeed ≥ 70 %", "d|T_BF|/dspeed ≥ 70 % (N m per %)"]
     rows = [[n(r["fill_pct"], "{:g}"), where(r["power_peak_speed_pct"], r["power_peak_interior"]),
              n(r["power_peak_w"]), n(r["power_fall_peak_to_top_speed_pct"]),
+             "–" if r["power_fall_largest_to_top_speed_w"] is None else
+             f"{r['power_fall_largest_to_top_speed_w']:.1f} ± {n(r['power_fall_stderr_w'])}",
              where(r["torque_peak_speed_pct"], r["torque_peak_interior"]),
              n(r["abs_t_ff_slope_55_70_nm_per_pct"], "{:.3f}"), n(r["abs_t_bf_slope_55_70_nm_per_pct"], "{:.3f}"),
              n(r[key_ff], "{:.3f}"), n(r[key_bf], "{:.3f}")] for r in f["per_fill"]]

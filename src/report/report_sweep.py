@@ -9,6 +9,7 @@ import numpy as np
 
 import report_frontview as fv
 import report_io as rio
+import report_stats as rstats
 import report_style as st
 
 SUMMARY_COLUMNS = ["speed_frac", "omega_rad_s", "fill_frac", "load_mass_kg", "ball_count", "p_dem_ring_w",
@@ -49,6 +50,7 @@ class SweepContext:
         except rio.MissingInput as e:
             self.rows_note = str(e)
             self._rows_from_cases()
+        self._attach_stderrs()
         self.case_links = []
         for c in sorted(self.cases.values(), key=lambda c: (c.fill, c.speed)):
             rep = os.path.join(c.path, "report", "index.html")
@@ -84,6 +86,19 @@ class SweepContext:
         if self.rows:
             self.rows_note = f"{self.rows_note}; values taken from the case folders instead"
 
+    def _attach_stderrs(self):
+        """p_dem_{ring,covers,mill}_stderr_w of every row, from its case's signals.csv (report_stats; NaN
+        without the case or its signals). A column of summary.csv of the same name is kept."""
+        for r in self.rows:
+            c = self.cases.get((key(r["speed_frac"]), key(r["fill_frac"]))) \
+                if math.isfinite(r.get("speed_frac", math.nan)) and math.isfinite(r.get("fill_frac", math.nan)) \
+                else None
+            errs = rstats.power_stderrs(c.path, c.summary) if c else \
+                {k: math.nan for k in ("p_dem_ring_stderr_w", "p_dem_covers_stderr_w", "p_dem_mill_stderr_w")}
+            for k, v in errs.items():
+                if not math.isfinite(r.get(k, math.nan)):
+                    r[k] = v
+
     def need(self, *cols):
         if not self.rows:
             raise rio.MissingInput(self.rows_note or f"{self.source}: no rows")
@@ -96,15 +111,21 @@ class SweepContext:
 
     def curve(self, fill, ycol, transform=None):
         """(speeds %, values) of one fill, sorted by speed, non-finite values dropped."""
+        x, y, _ = self.curve_with_errors(fill, ycol, transform)
+        return x, y
+
+    def curve_with_errors(self, fill, ycol, transform=None, error=None):
+        """(speeds %, values, standard errors) of one fill; error(row) gives the standard error (NaN
+        where unknown; no error function: all NaN)."""
         pts = []
         for r in self.rows:
             if key(r["fill_frac"]) != fill:
                 continue
             y = transform(r) if transform else r[ycol]
             if math.isfinite(r["speed_frac"]) and math.isfinite(y):
-                pts.append((100 * r["speed_frac"], y))
+                pts.append((100 * r["speed_frac"], y, error(r) if error else math.nan))
         pts.sort()
-        return np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
+        return tuple(np.array([p[k] for p in pts]) for k in range(3))
 
     def nearest_fill_cases(self, target=TARGET_FILL):
         """Cases at the available fill nearest to target, sorted by speed."""
@@ -143,11 +164,14 @@ def per_fill_panels(sw, panels, out_dir, name):
     colours = st.sequence_colours(len(fills))
     fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 2.7, 1, len(panels))
     drawn = 0
-    for ax, (ycol, transform, ylabel, letter) in zip(axes[0], panels):
+    for ax, (ycol, transform, ylabel, letter, *error) in zip(axes[0], panels):
         for fill, colour in zip(fills, colours):
-            x, y = sw.curve(fill, ycol, transform)
+            x, y, e = sw.curve_with_errors(fill, ycol, transform, error[0] if error else None)
             if x.size:
                 ax.plot(x, y, "o-", color=colour, label=f"{100 * fill:.0f} %")
+                if np.isfinite(e).any():  # two standard errors: inside them a difference is not resolved
+                    ax.errorbar(x, y, yerr=np.where(np.isfinite(e), 2 * e, 0.0), fmt="none", ecolor=colour,
+                                elinewidth=0.6, capsize=1.5)
                 drawn += 1
         ax.set_xlabel("speed (% of critical)")
         ax.set_ylabel(ylabel)
@@ -165,8 +189,15 @@ def fig25ab_power_torque(sw, out_dir):
     def torque(r):
         return r["p_dem_ring_w"] / r["omega_rad_s"] if r["omega_rad_s"] > 0 else float("nan")
 
-    return per_fill_panels(sw, [("p_dem_ring_w", None, "power $P_{DEM,Ring}$ (W)", "a"),
-                                (None, torque, "torque $T_{DEM,Ring} = P_{DEM,Ring}/\\omega$ (N m)", "b")],
+    def power_se(r):
+        return r.get("p_dem_ring_stderr_w", math.nan)
+
+    def torque_se(r):
+        return power_se(r) / r["omega_rad_s"] if r["omega_rad_s"] > 0 else math.nan
+
+    return per_fill_panels(sw, [("p_dem_ring_w", None, "power $P_{DEM,Ring}$ (W)", "a", power_se),
+                                (None, torque, "torque $T_{DEM,Ring} = P_{DEM,Ring}/\\omega$ (N m)", "b",
+                                 torque_se)],
                            out_dir, "fig25ab_power_torque")
 
 
@@ -265,7 +296,8 @@ def fig26_front_views(sw, out_dir):
 SWEEP_FIGURES = [
     ("fig25ab_power_torque", "Fig. 25a-b: power and torque vs speed",
      "(a) Power drawn by the ring (shell and lifters), P_DEM,Ring, and (b) its torque T_DEM,Ring = "
-     "P_DEM,Ring/ω, against the speed, one curve per fill level.", fig25ab_power_torque),
+     "P_DEM,Ring/ω, against the speed, one curve per fill level; error bars: two standard errors of the "
+     "window mean (batch means of the ring torque in signals.csv, docs/compare.md).", fig25ab_power_torque),
     ("fig25cd_face_torques", "Fig. 25c-d: front-face and back-face torques vs speed",
      "Mean torques of (c) the front faces and (d) the back faces of all lifters (eqs. 27, 29, 31), "
      "positive when resisting the rotation: a negative T_BF is a back-face load that drives the mill.",

@@ -150,6 +150,9 @@ class ReportTest(unittest.TestCase):
         sweep = os.path.join(self.tmp, "sweep")
         speeds = [0.55, 0.65, 0.75, 0.85, 0.95]
         self.make_sweep(sweep, speeds, [0.30, 0.35], missing_case=(0.65, 0.30))
+        for speed in speeds:  # the 35 % cases get signals: their ring power gets a standard error
+            shutil.copy(os.path.join(self.run_dir, "signals.csv"),
+                        os.path.join(sweep, "cases", f"s{round(100 * speed)}_f35"))
         r = self.report(sweep)
         self.assertIn("5 figures, 0 skipped, 0 failed", r.stdout)
         index = self.assert_figures(sweep, SWEEP_FIGURES)
@@ -167,6 +170,17 @@ class ReportTest(unittest.TestCase):
         self.assertAlmostEqual(f35["power_peak_w"], 350.0, places=6)
         self.assertTrue(f35["power_peak_interior"])
         self.assertAlmostEqual(f35["power_fall_peak_to_top_speed_pct"], 100 * 2.5 * 0.15 ** 2, places=6)
+        # The 35 % cases have standard errors (the same signals, blocks cut by each case's own speed);
+        # the fall is from the largest sample (75 %, tied with 85 %: the first) to 95 %:
+        # 350 * 2.5 * (0.15^2 - 0.05^2) = 17.5 W, its error the two samples' in quadrature.
+        se = f35["power_stderr_w"]
+        self.assertEqual(len(se), 5)
+        self.assertTrue(all(v > 0 for v in se))
+        self.assertAlmostEqual(f35["power_fall_largest_to_top_speed_w"], 17.5, places=9)
+        fall_se = (se[2] ** 2 + se[4] ** 2) ** 0.5
+        self.assertAlmostEqual(f35["power_fall_stderr_w"], fall_se, places=12)
+        self.assertAlmostEqual(f35["power_fall_in_stderrs"], 17.5 / fall_se, places=9)
+        self.assertIsNone(by_fill[30]["power_fall_stderr_w"])  # no signals there
         self.assertAlmostEqual(f35["torque_peak_speed_pct"], 55.0, places=9)
         self.assertFalse(f35["torque_peak_interior"])
         # 30 %: the failed 65 % case is left out, the peak still comes from its finite neighbours
@@ -389,7 +403,7 @@ class ReportTest(unittest.TestCase):
         four block lengths, fell at 0.98-1.17 of the closed form."""
         sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src", "report"))
         import numpy as np
-        import report_compare as rc
+        import report_stats as rc
 
         rng = np.random.default_rng(7)
         rate, rev, n_lifters = 1000.0, 2.0, 30
