@@ -51,6 +51,19 @@ def slope(x, y, x_min, x_max=math.inf):
     return float(np.polyfit(x[m], y[m], 1)[0])
 
 
+def above_neighbours(y, se):
+    """How far the largest sample stands above its neighbours, in standard errors of the difference
+    (the smaller of the two sides; NaN at an edge or without errors). Below 2 the samples do not place
+    the peak between those neighbours."""
+    if y.size < 3:
+        return float("nan")
+    i = int(np.argmax(y))
+    if i == 0 or i == y.size - 1:
+        return float("nan")
+    sides = [(y[i] - y[j]) / math.hypot(se[i], se[j]) for j in (i - 1, i + 1)]
+    return float(min(sides)) if all(math.isfinite(v) for v in sides) else float("nan")
+
+
 def finite_or_none(v):
     return v if isinstance(v, bool) or (isinstance(v, (int, float)) and math.isfinite(v)) else None
 
@@ -66,6 +79,10 @@ def per_fill(sw):
         _, _, se = sw.curve_with_errors(fill, "p_dem_ring_w", error=lambda r: r.get("p_dem_ring_stderr_w", math.nan))
         sp, pv, interior = peak(x, p)
         st_, tv, t_interior = peak(xt, t)
+        _, _, tse = sw.curve_with_errors(fill, None, lambda r: r["p_dem_ring_w"] / r["omega_rad_s"]
+                                         if r["omega_rad_s"] > 0 else float("nan"),
+                                         lambda r: r.get("p_dem_ring_stderr_w", math.nan) / r["omega_rad_s"]
+                                         if r["omega_rad_s"] > 0 else math.nan)
         fall = 100 * (pv - p[-1]) / pv if p.size and interior and pv > 0 else float("nan")
         # Is the fall resolved? The largest sample against the top-speed sample, in standard errors of
         # their difference (the parabola's peak has no error of its own here; its sample's is used).
@@ -81,6 +98,8 @@ def per_fill(sw):
             "power_fall_largest_to_top_speed_w": fall_w, "power_fall_stderr_w": fall_se,
             "power_fall_in_stderrs": fall_w / fall_se if math.isfinite(fall_se) and fall_se > 0 else float("nan"),
             "torque_peak_speed_pct": st_, "torque_peak_nm": tv, "torque_peak_interior": t_interior,
+            "torque_stderr_nm": [float(v) for v in tse.tolist()],
+            "torque_peak_above_neighbours_in_stderrs": above_neighbours(t, tse),
             # magnitudes, as the paper compares them (T_BF is negative: it drives the mill)
             "abs_t_ff_slope_55_70_nm_per_pct": slope(xf, np.abs(tff), 55.0, ABOVE_SPEED_PCT),
             "abs_t_bf_slope_55_70_nm_per_pct": slope(xb, np.abs(tbf), 55.0, ABOVE_SPEED_PCT),

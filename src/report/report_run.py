@@ -8,6 +8,7 @@ import numpy as np
 
 import report_frontview as fv
 import report_io as rio
+import report_stats as rstats
 import report_style as st
 
 
@@ -208,7 +209,13 @@ def power_table(ctx):
     add("P_DEM,Ring (ring: shell + lifters)", s, "p_dem_ring_w", "W")
     add("P_DEM,Covers", s, "p_dem_covers_w", "W")
     add("P_DEM,Mill", s, "p_dem_mill_w", "W")
+    if s:  # the window means' own noise, to read the differences below against (docs/compare.md)
+        errs = rstats.power_stderrs(ctx.run_dir, s)
+        for label, k in (("Ring", "p_dem_ring_stderr_w"), ("Covers", "p_dem_covers_stderr_w"),
+                         ("Mill", "p_dem_mill_stderr_w")):
+            add(f"standard error of P_DEM,{label} (batch means of signals.csv)", errs, k, "W")
     add("P_Forces (eq. 32)", a, "p_forces_w", "W")
+    add("standard error of P_Forces (pulse scatter)", a, "p_forces_stderr_w", "W")
     add("diff_Forces,DEM (eq. 33)", a, "diff_forces_dem_pct", "%", 1, "{:.2f}")
     add("P_Forces from exact sheet torques", a, "p_forces_exact_w", "W")
     for face in st.FACES:

@@ -101,6 +101,7 @@ class ReportTest(unittest.TestCase):
         self.assertIn("P_DEM,Ring", index)
         self.assertIn(f"{p_ring:.4g}", index)
         self.assertIn("diff_Forces,DEM", index)
+        self.assertIn("standard error of P_DEM,Ring (batch means of signals.csv)", index)
 
     def make_sweep(self, root, speeds, fills, missing_case=None):
         """cases/<name>/ from copies of the run, summary.csv shaped like the paper's trends."""
@@ -181,6 +182,8 @@ class ReportTest(unittest.TestCase):
         self.assertAlmostEqual(f35["power_fall_stderr_w"], fall_se, places=12)
         self.assertAlmostEqual(f35["power_fall_in_stderrs"], 17.5 / fall_se, places=9)
         self.assertIsNone(by_fill[30]["power_fall_stderr_w"])  # no signals there
+        self.assertIsNone(f35["torque_peak_above_neighbours_in_stderrs"])  # the torque's largest is the edge
+        self.assertEqual(len(f35["torque_stderr_nm"]), 5)
         self.assertAlmostEqual(f35["torque_peak_speed_pct"], 55.0, places=9)
         self.assertFalse(f35["torque_peak_interior"])
         # 30 %: the failed 65 % case is left out, the peak still comes from its finite neighbours
