@@ -440,6 +440,20 @@ class ReportTest(unittest.TestCase):
             t_ff = json.load(f)["t_ff_nm"]
         with open(os.path.join(run, "report", "index.html"), encoding="utf-8") as f:
             self.assertIn(f"{t_ff:.4g}", f.read())
+        # compare reads the real files too: a run against its copy changes nothing.
+        twin = os.path.join(self.tmp, "real_run_twin")
+        shutil.copytree(run, twin)
+        out = os.path.join(self.tmp, "real_compare")
+        r = millsense("compare", run, twin, "--out", out)
+        self.assertEqual(r.returncode, 0, f"compare failed:\n{r.stdout}\n{r.stderr}")
+        self.assertIn("3 figures, 0 skipped, 0 failed", r.stdout)
+        with open(os.path.join(out, "compare.json")) as f:
+            cmp = json.load(f)
+        self.assertEqual(cmp["case_differences"], {})
+        self.assertGreater(cmp["runs"][0]["p_dem_ring_stderr_w"], 0)
+        ch = cmp["changes_vs_baseline"][0]
+        self.assertEqual(ch["p_dem_ring_w"]["change"], 0.0)
+        self.assertFalse(ch["p_dem_ring_w"]["significant"])
 
 
 def main():
