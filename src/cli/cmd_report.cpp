@@ -131,16 +131,18 @@ struct ReportArgs {
 ms::cli::RegisterCommand reg_report("report", [](CLI::App& app) {
     auto* sub =
         app.add_subcommand("report", "Figures (PNG 300 dpi + SVG) and DIR/report/index.html for a run "
-                                     "folder (paper Figs. 11-13, 15, 21, 24) or a sweep folder "
-                                     "(Figs. 25a-f, 16a, 26); needs Python 3 with matplotlib");
+                                     "folder (paper Figs. 11-13, 15, 21, 24), a sweep folder "
+                                     "(Figs. 25a-f, 16a, 26) or an analyze-experiment folder (measured "
+                                     "pulses, Fig. 23); needs Python 3 with matplotlib");
     auto a = std::make_shared<ReportArgs>();
     sub->add_option("DIR", a->dir,
-                    "run folder (summary.json, analysis/) or sweep folder (summary.csv, cases/)")
+                    "run folder (summary.json, analysis/), sweep folder (summary.csv, cases/) or "
+                    "experiment analysis (experiment.json)")
         ->required()
         ->check(CLI::ExistingDirectory);
     sub->add_option("--out", a->out, "output folder (default DIR/report)");
     sub->add_option("--kind", a->kind, "folder kind")
-        ->check(CLI::IsMember({"auto", "run", "sweep"}))
+        ->check(CLI::IsMember({"auto", "run", "sweep", "experiment"}))
         ->capture_default_str();
     add_script_options(sub, a->python, a->script);
     return std::function<int()>([a] {

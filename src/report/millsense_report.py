@@ -3,7 +3,10 @@
 
 Run folder (summary.json, analysis/): paper Figs. 11, 12, 13, 15, 21, 24 and
 the power/energy table. Sweep folder (summary.csv, cases/<name>/): Figs. 25a-f,
-16a and 26. Writes DIR/report/*.png (300 dpi), *.svg and index.html.
+16a and 26. Experiment analysis (experiment.json, from analyze-experiment):
+measured pulses and their average, Fig. 23 against the DEM. Writes
+DIR/report/*.png (300 dpi), *.svg and index.html. `compare` mode
+(report_compare.py): runs or sweeps side by side.
 
 A figure whose input is missing is skipped with a note on the index page;
 exit status 0 when every figure could be drawn or was skipped for a missing
@@ -41,6 +44,8 @@ import report_style as st  # noqa: E402
 
 
 def folder_kind(d):
+    if os.path.isfile(os.path.join(d, "experiment.json")):
+        return "experiment"
     if os.path.isfile(os.path.join(d, "summary.csv")) or os.path.isdir(os.path.join(d, "cases")):
         return "sweep"
     if os.path.isfile(os.path.join(d, "summary.json")):
@@ -98,6 +103,26 @@ def report_run(run_dir, out_dir):
         page.skipped("Power and energy", "summary.json and analysis/analysis.json missing or unreadable")
     outcome = Outcome()
     for name, title, caption, fn in rr.RUN_FIGURES:
+        draw(page, outcome, name, title, caption, lambda fn=fn: fn(ctx, out_dir))
+    return page, outcome
+
+
+def report_experiment(exp_dir, out_dir):
+    import report_experiment as re_
+
+    try:
+        ctx = re_.ExperimentContext(exp_dir)
+    except rio.MissingInput as e:
+        fail(str(e))
+    folder = os.path.basename(os.path.abspath(exp_dir))
+    page = report_html.IndexPage(f"millsense experiment report: {folder}",
+                                 f"Folder <code>{html.escape(folder)}</code> (the folder above this page) of "
+                                 "<code>millsense analyze-experiment</code>: measured signals of the "
+                                 "instrumented lifters, tachometer and shaft torque (paper §5).", exp_dir)
+    page.table("Power and torque", ["quantity", "value", "unit"], re_.summary_rows(ctx),
+               "From experiment.json. diff_Exp,DEM = |P_DEM,Mill − P_Exp| / P_Exp.")
+    outcome = Outcome()
+    for name, title, caption, fn in re_.EXPERIMENT_FIGURES:
         draw(page, outcome, name, title, caption, lambda fn=fn: fn(ctx, out_dir))
     return page, outcome
 
@@ -171,9 +196,9 @@ def main_compare(argv):
     st.apply_style()
     outcome = Outcome()
     kinds = {d: folder_kind(d) for d in args.runs}
-    if any(k is None for k in kinds.values()):
+    if any(k not in ("run", "sweep") for k in kinds.values()):
         fail("; ".join(f"{d}: neither a run folder (summary.json) nor a sweep folder (summary.csv or cases/)"
-                       for d, k in kinds.items() if k is None))
+                       for d, k in kinds.items() if k not in ("run", "sweep")))
     if len(set(kinds.values())) > 1:
         fail("compare takes run folders or sweep folders, not both: "
              + ", ".join(f"{d} is a {k}" for d, k in kinds.items()))
@@ -203,21 +228,22 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     ap.add_argument("dir", metavar="DIR", help="run folder or sweep folder")
     ap.add_argument("--out", help="output folder (default DIR/report)")
-    ap.add_argument("--kind", choices=["auto", "run", "sweep"], default="auto")
+    ap.add_argument("--kind", choices=["auto", "run", "sweep", "experiment"], default="auto")
     args = ap.parse_args(argv)
     d = args.dir
     if not os.path.isdir(d):
         fail(f"{d}: no such folder")
     kind = folder_kind(d) if args.kind == "auto" else args.kind
     if kind is None:
-        fail(f"{d}: neither a run folder (summary.json) nor a sweep folder (summary.csv or cases/)")
+        fail(f"{d}: neither a run folder (summary.json), a sweep folder (summary.csv or cases/) nor an "
+             "experiment analysis (experiment.json)")
     out_dir = args.out or os.path.join(d, "report")
     try:
         os.makedirs(out_dir, exist_ok=True)
     except OSError as e:
         fail(f"{out_dir}: cannot create folder: {e.strerror}")
     st.apply_style()
-    page, outcome = report_run(d, out_dir) if kind == "run" else report_sweep(d, out_dir)
+    page, outcome = {"run": report_run, "sweep": report_sweep, "experiment": report_experiment}[kind](d, out_dir)
     index = os.path.join(out_dir, "index.html")
     page.write(index)
     print(f"{kind} report: {len(outcome.drawn)} figures, {len(outcome.skipped)} skipped, "

@@ -399,6 +399,29 @@ class ReportTest(unittest.TestCase):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("run folders or sweep folders, not both", r.stderr)
 
+    def test_experiment_report(self):
+        """analyze-experiment on the example data set, against the fixture run: pulses and Fig. 23."""
+        data = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "experiment",
+                            "example_75pct_30fill.csv")
+        out = os.path.join(self.tmp, "experiment")
+        r = millsense("analyze-experiment", data, "--dem", self.run_dir, "--out", out)
+        self.assertEqual(r.returncode, 0, f"analyze-experiment failed:\n{r.stdout}\n{r.stderr}")
+        r = self.report(out)
+        self.assertIn("experiment report: 2 figures, 0 skipped, 0 failed", r.stdout)
+        index = self.assert_figures(out, ["exp_pulses", "exp_dem_overlay"])
+        with open(os.path.join(out, "experiment.json")) as f:
+            info = json.load(f)
+        self.assertIn(f"{info['p_exp_w']:.4g}", index)
+        self.assertIn(f"{info['diff_exp_dem_pct']:.2f}", index)
+        # Without the DEM run the overlay is skipped with its reason, the rest is drawn.
+        os.remove(os.path.join(out, "overlay_dem.csv"))
+        r = self.report(out)
+        self.assertIn("1 figures, 1 skipped, 0 failed", r.stdout)
+        # compare refuses it: it is neither a run nor a sweep
+        r = millsense("compare", out, self.run_dir, "--out", os.path.join(self.tmp, "exp_cmp"))
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("neither a run folder", r.stderr)
+
     def test_batch_means(self):
         """The standard error of a time mean against closed forms: white noise (sigma / sqrt(N)), the same
         with a lifter-periodic wave added (whole lifter periods per block: unchanged), and an AR(1) process
