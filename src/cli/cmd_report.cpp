@@ -158,7 +158,7 @@ struct CompareArgs {
     std::string out, python, script;
 };
 
-// `millsense compare`: the same script in its compare mode (src/report/report_compare.py).
+// `millsense compare`: the same script in its compare mode, `--compare` first (src/report/report_compare.py).
 ms::cli::RegisterCommand reg_compare("compare", [](CLI::App& app) {
     auto* sub = app.add_subcommand(
         "compare",
@@ -177,7 +177,7 @@ ms::cli::RegisterCommand reg_compare("compare", [](CLI::App& app) {
     sub->add_option("--label", a->labels, "name of each run, in order (default: the folder names)");
     add_script_options(sub, a->python, a->script);
     return std::function<int()>([a] {
-        std::vector<std::string> args{"compare"};
+        std::vector<std::string> args{"--compare"};
         args.insert(args.end(), a->runs.begin(), a->runs.end());
         args.insert(args.end(), {"--out", a->out});
         for (const auto& l : a->labels)

@@ -5,7 +5,7 @@ Run folder (summary.json, analysis/): paper Figs. 11, 12, 13, 15, 21, 24 and
 the power/energy table. Sweep folder (summary.csv, cases/<name>/): Figs. 25a-f,
 16a and 26. Experiment analysis (experiment.json, from analyze-experiment):
 measured pulses and their average, Fig. 23 against the DEM. Writes
-DIR/report/*.png (300 dpi), *.svg and index.html. `compare` mode
+DIR/report/*.png (300 dpi), *.svg and index.html. With --compare first
 (report_compare.py): runs or sweeps side by side.
 
 A figure whose input is missing is skipped with a note on the index page;
@@ -161,7 +161,7 @@ def report_sweep(sweep_dir, out_dir):
 
 
 def main_compare(argv):
-    """millsense_report.py compare RUN RUN ... --out DIR [--label NAME ...] (report_compare.py)."""
+    """millsense_report.py --compare DIR DIR ... --out OUT [--label NAME ...] (report_compare.py)."""
     import report_compare as rc
 
     global PROG
@@ -189,19 +189,20 @@ def main_compare(argv):
         # Only an earlier comparison is replaced: a run, a sweep or anything else stays untouched.
         fail(f"--out {args.out} exists and holds something other than a comparison (no compare.json): "
              "choose an empty or new folder")
-    try:
-        os.makedirs(args.out, exist_ok=True)
-    except OSError as e:
-        fail(f"{args.out}: cannot create folder: {e.strerror}")
-    st.apply_style()
-    outcome = Outcome()
     kinds = {d: folder_kind(d) for d in args.runs}
     if any(k not in ("run", "sweep") for k in kinds.values()):
         fail("; ".join(f"{d}: neither a run folder (summary.json) nor a sweep folder (summary.csv or cases/)"
                        for d, k in kinds.items() if k not in ("run", "sweep")))
     if len(set(kinds.values())) > 1:
         fail("compare takes run folders or sweep folders, not both: "
-             + ", ".join(f"{d} is a {k}" for d, k in kinds.items()))
+             + ", ".join(f"{d} is a {k} folder" for d, k in kinds.items()))
+    created = not os.path.exists(out)
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        fail(f"{args.out}: cannot create folder: {e.strerror}")
+    st.apply_style()
+    outcome = Outcome()
     try:
         if "sweep" in kinds.values():
             import report_compare_sweeps as rcs
@@ -212,7 +213,14 @@ def main_compare(argv):
         page = make(args.runs, labels, args.out,
                     lambda page, name, title, caption, fn: draw(page, outcome, name, title, caption, fn))
     except rc.CompareError as e:
+        if created and not os.listdir(out):
+            os.rmdir(out)  # a refused comparison leaves nothing behind
         fail(str(e))
+    # Figures of an earlier comparison in the same folder that this one did not draw would mislead.
+    drawn = {f for _, files in outcome.drawn for f in files}
+    for f in os.listdir(out):
+        if f.startswith("compare_") and f.endswith((".png", ".svg")) and f not in drawn:
+            os.remove(os.path.join(out, f))
     index = os.path.join(args.out, "index.html")
     page.write(index)
     what = "sweeps" if "sweep" in kinds.values() else "runs"
@@ -223,7 +231,7 @@ def main_compare(argv):
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
-    if argv and argv[0] == "compare":
+    if argv and argv[0] == "--compare":  # `millsense compare` (a folder named "compare" stays a report)
         return main_compare(argv[1:])
     ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     ap.add_argument("dir", metavar="DIR", help="run folder or sweep folder")

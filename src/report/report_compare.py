@@ -9,6 +9,7 @@ is the baseline. Usage and the meaning of every column: docs/compare.md.
 """
 
 import csv
+import hashlib
 import html
 import json
 import math
@@ -20,6 +21,7 @@ import numpy as np
 import report_html
 import report_io as rio
 import report_style as st
+from report_findings import LOADED_FRACTION
 from report_stats import finite, power_stderrs, torque_stderrs
 
 # Columns of compare.csv after `label, run_dir`, from summary.json (s) or analysis/analysis.json (a).
@@ -31,11 +33,13 @@ SCALARS = [
     ("energy_balance_rel_err", "s"),
 ]
 # Quantities compared against the baseline (relative change), with the column of their standard error.
-CHANGES = [("p_dem_ring_w", "p_dem_ring_stderr_w"), ("p_dem_covers_w", "p_dem_covers_stderr_w"),
-           ("p_dem_mill_w", "p_dem_mill_stderr_w"), ("p_forces_w", "p_forces_stderr_w"),
-           ("t_ff_nm", "t_ff_stderr_nm"), ("t_al_nm", "t_al_stderr_nm"), ("t_bf_nm", "t_bf_stderr_nm"),
-           ("t_tf_nm", "t_tf_stderr_nm")]
-LOADED_FRACTION = 0.05  # a face is "loaded" where F_N exceeds this fraction of its peak (as in the findings)
+# Quantities compared against the baseline (relative change), with the columns of their standard error
+# in order of preference (the first finite one of both runs is used).
+CHANGES = [("p_dem_ring_w", ("p_dem_ring_stderr_w",)), ("p_dem_covers_w", ("p_dem_covers_stderr_w",)),
+           ("p_dem_mill_w", ("p_dem_mill_stderr_w",)),
+           ("p_forces_w", ("p_forces_batch_stderr_w", "p_forces_stderr_w")),
+           ("t_ff_nm", ("t_ff_stderr_nm",)), ("t_al_nm", ("t_al_stderr_nm",)), ("t_bf_nm", ("t_bf_stderr_nm",)),
+           ("t_tf_nm", ("t_tf_stderr_nm",))]
 # Keys of case.resolved.toml that say where output goes or how fast it runs, not what is simulated.
 IGNORED_KEY_PREFIXES = ("output.", "simulation.threads")
 
@@ -62,6 +66,19 @@ def flatten_case(obj, prefix=""):
     return out
 
 
+def geometry_digests(run_dir):
+    """{"geometry/<file>.stl": sha1} of the run's drum as simulated: two CAD liners (mill.user_stl) whose
+    files have the same names differ here even where every case key is the same."""
+    out = {}
+    gdir = os.path.join(run_dir, "geometry")
+    if os.path.isdir(gdir):
+        for name in sorted(os.listdir(gdir)):
+            if name.lower().endswith(".stl"):
+                with open(os.path.join(gdir, name), "rb") as f:
+                    out[f"geometry/{name}"] = "sha1:" + hashlib.sha1(f.read()).hexdigest()[:12]
+    return out
+
+
 class Run:
     def __init__(self, path, label):
         self.path = path
@@ -74,12 +91,12 @@ class Run:
             self.forces = rio.Table(os.path.join(path, "analysis", "average_forces.csv"), cols)
         except rio.MissingInput as e:
             raise CompareError(str(e)) from e
-        self.case = {}
+        self.case = geometry_digests(path)
         resolved = os.path.join(path, "case.resolved.toml")
         if os.path.isfile(resolved):
             try:
                 with open(resolved, "rb") as f:
-                    self.case = flatten_case(tomllib.load(f))
+                    self.case.update(flatten_case(tomllib.load(f)))
             except (OSError, tomllib.TOMLDecodeError) as e:
                 raise CompareError(f"{resolved}: not readable TOML ({e})") from e
 
@@ -108,8 +125,9 @@ class Run:
 
 
 def face_metrics(t):
-    """Per face: peak of F_N and its angle, the loaded arc (angles where F_N exceeds LOADED_FRACTION of
-    the peak, in degrees of the 360), the turn-mean of F_N and its integral over the turn (N deg)."""
+    """Per face: peak of F_N and its angle, the loaded arc (every angle where F_N exceeds LOADED_FRACTION
+    of the peak, in degrees of the 360; the findings' front_face_interval counts only the contiguous run
+    around the peak) and the turn-mean of F_N (its integral over the turn is 360 times it)."""
     th = np.asarray(t["theta_deg"], dtype=float)
     step = float(np.median(np.diff(th))) if th.size > 1 else float("nan")
     out = {}
@@ -117,17 +135,14 @@ def face_metrics(t):
         fn = np.asarray(t[f"FN_{face}"], dtype=float)
         ok = np.isfinite(fn)
         f = face.lower()
+        keys = (f"fn_{f}_peak_n", f"fn_{f}_peak_deg", f"fn_{f}_loaded_arc_deg", f"fn_{f}_mean_n")
         if not ok.any():
-            out.update({f"fn_{f}_peak_n": float("nan"), f"fn_{f}_peak_deg": float("nan"),
-                        f"fn_{f}_loaded_arc_deg": float("nan"), f"fn_{f}_mean_n": float("nan"),
-                        f"fn_{f}_integral_n_deg": float("nan")})
+            out.update(dict.fromkeys(keys, float("nan")))
             continue
-        k = int(np.nanargmax(np.where(ok, fn, -np.inf)))
+        k = int(np.argmax(np.where(ok, fn, -np.inf)))
         peak = float(fn[k])
         loaded = ok & (fn > LOADED_FRACTION * peak) if peak > 0 else np.zeros_like(ok)
-        out.update({f"fn_{f}_peak_n": peak, f"fn_{f}_peak_deg": float(th[k]),
-                    f"fn_{f}_loaded_arc_deg": float(loaded.sum() * step), f"fn_{f}_mean_n": float(fn[ok].mean()),
-                    f"fn_{f}_integral_n_deg": float(fn[ok].sum() * step)})
+        out.update(zip(keys, (peak, float(th[k]), float(loaded.sum() * step), float(fn[ok].mean()))))
     return out
 
 
@@ -146,21 +161,19 @@ def case_differences(runs):
 
 def changes(rows):
     """Every run against the first: absolute and relative change, and whether it exceeds twice the
-    combined standard error (where the quantity has one)."""
+    combined standard error (None where the change or a run's standard error is unknown)."""
     base = rows[0]
     out = []
     for r in rows[1:]:
         c = {"label": r["label"], "baseline": base["label"]}
-        for key, se_key in CHANGES:
+        for key, se_keys in CHANGES:
             a, b = base[key], r[key]
             d = b - a
-            entry = {"baseline_value": a, "value": b, "change": d,
-                     "change_pct": 100 * d / abs(a) if finite(a) and a != 0 else float("nan")}
-            if se_key:
-                se = math.hypot(base[se_key], r[se_key])
-                entry["stderr"] = se
-                entry["significant"] = bool(finite(se) and abs(d) > 2 * se) if finite(se) else None
-            c[key] = entry
+            se = next((math.hypot(base[k], r[k]) for k in se_keys
+                       if finite(base.get(k)) and finite(r.get(k))), float("nan"))
+            c[key] = {"baseline_value": a, "value": b, "change": d,
+                      "change_pct": 100 * d / abs(a) if finite(a) and a != 0 else float("nan"),
+                      "stderr": se, "significant": bool(abs(d) > 2 * se) if finite(d) and finite(se) else None}
         out.append(c)
     return out
 
@@ -344,18 +357,19 @@ def compare(run_dirs, labels, out_dir, draw):
     rows = [r.row() for r in runs]
     diff = case_differences(runs)
     chg = changes(rows)
+    notes = operating_notes(rows)
     write_csv(os.path.join(out_dir, "compare.csv"), rows)
     write_json(os.path.join(out_dir, "compare.json"),
                {"baseline": labels[0], "runs": rows, "case_differences": diff, "changes_vs_baseline": chg,
-                "notes": operating_notes(rows)})
+                "notes": notes})
     page = report_html.IndexPage(
         "millsense comparison: " + " vs ".join(labels),
         "Runs compared (the first is the baseline): "
         + ", ".join(f"<code>{html.escape(lab)}</code>" for lab in labels)
         + ". Numbers in compare.csv and compare.json. Torques: positive when they resist the rotation.",
         out_dir)
-    for n in operating_notes(rows):
-        page.skipped("Note", n)
+    for n in notes:
+        page.note("Note", n)
     differences_table(page, diff, labels)
     quantities = [k for k, _ in SCALARS if k not in ("speed_frac", "fill_frac")]
     quantities += [k for k in rows[0] if k.endswith(("_stderr_w", "_stderr_nm")) and k not in quantities]

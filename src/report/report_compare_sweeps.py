@@ -25,10 +25,6 @@ FIGURE_KEYS = [("p_dem_mill_w", "$\\Delta P_{DEM,Mill}$ (%)", True),
 TABLE_KEYS = ["p_dem_mill_w", "p_dem_ring_w", "p_forces_w", "t_ff_nm", "t_bf_nm", "t_tf_nm"]
 
 
-def is_sweep(d):
-    return os.path.isfile(os.path.join(d, "summary.csv")) or os.path.isdir(os.path.join(d, "cases"))
-
-
 def condition_name(speed, fill):
     return f"{100 * speed:g} % / {100 * fill:g} %"
 
@@ -70,7 +66,9 @@ def read_conditions(sweep_dirs, labels):
 
 
 def case_differences(conditions):
-    """Keys whose values differ between the sweeps at some condition (speed and fill are equal by construction)."""
+    """Keys whose values differ between the sweeps at some condition (speed and fill are equal by
+    construction), with the values at the first condition where they differ (a sweep's `set` is the
+    same at every condition, so that is where they differ everywhere)."""
     diff = {}
     for c in conditions:
         for k, vals in rc.case_differences(c.runs).items():
@@ -92,8 +90,11 @@ def fig_changes(conditions, labels, out_dir):
                     if rs.key(c.fill) != fill:
                         continue
                     e = c.changes[j][key]
-                    scale = 100 / abs(e["baseline_value"]) if relative and rc.finite(e["baseline_value"]) \
-                        and e["baseline_value"] != 0 else 1.0
+                    base = e["baseline_value"]
+                    if relative:  # in % of the baseline; none without a baseline to relate to
+                        scale = 100 / abs(base) if rc.finite(base) and base != 0 else float("nan")
+                    else:
+                        scale = 1.0
                     err = 2 * e.get("stderr", float("nan")) * scale
                     pts.append((100 * c.speed, e["change"] * scale, err if rc.finite(err) else 0.0))
                 if not pts:
@@ -163,7 +164,7 @@ def compare_sweeps(sweep_dirs, labels, out_dir, draw):
         + f"; {len(conditions)} condition(s) finished in all of them. Numbers in compare.csv (one row per "
         "sweep and condition) and compare.json. Torques: positive when they resist the rotation.", out_dir)
     for n in notes:
-        page.skipped("Note", n)
+        page.note("Note", n)
     rc.differences_table(page, diff, labels)
     header, trows = None, []
     for c in conditions:

@@ -60,6 +60,11 @@ class IndexPage:
         self.sections.append(f"<h2>{html.escape(title)}</h2>\n"
                              f'<div class="skipped">Not drawn: {html.escape(self.rel(reason))}</div>')
 
+    def note(self, title, text):
+        """A remark the reader must see (e.g. the compared runs differ in speed), styled like a skip."""
+        self.sections.append(f"<h2>{html.escape(title)}</h2>\n"
+                             f'<div class="skipped">{html.escape(self.rel(text))}</div>')
+
     def links(self, heading, items):
         lis = "".join(f'<li><a href="{html.escape(href)}">{html.escape(text)}</a></li>' for text, href in items)
         self.sections.append(f"<h2>{html.escape(heading)}</h2>\n<ul>{lis}</ul>")

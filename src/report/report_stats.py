@@ -20,29 +20,36 @@ BLOCK_REVOLUTIONS = (1 / 16, 1 / 8, 1 / 4, 1 / 2)  # block lengths of the batch-
 MIN_BLOCKS = 5
 
 
-def mean_stderr(t, x, revolution_s, n_lifters=1):
+def mean_stderr(t, x, revolution_s, n_lifters=None):
     """Standard error of the time mean of x (samples at times t) by batch means: the largest estimate
-    over blocks of about 1/16, 1/8, 1/4 and 1/2 revolution, each a whole number of lifter periods (so a
-    lifter's periodic passage averages out inside every block), that leave at least MIN_BLOCKS blocks.
+    over blocks of about 1/16, 1/8, 1/4 and 1/2 revolution, each a whole number of lifter periods when
+    n_lifters is given (so a lifter's periodic passage averages out inside every block), that leave at
+    least MIN_BLOCKS blocks.
 
     The samples are correlated (the load's slow surges): the estimate grows with the block length until
     blocks are longer than the correlation; on the SetupD100 runs it still grows up to half a revolution
-    (c75-j35, ring power: 0.85 W with blocks of 1/30 revolution, 2.6 W with 1/2), so the largest
-    estimate is taken. NaN when even the shortest block leaves fewer than MIN_BLOCKS blocks."""
+    (c75-j35, ring power: 0.85 W with blocks of 1/30 revolution, 1.9 W with 1/4, 2.1 W with 1/2), so the
+    largest
+    estimate is taken. A window that is a whole number of blocks but for rounding (5441 samples for 6
+    blocks of 907.3) is cut into that many blocks, one sample shorter each, rather than losing a block.
+    NaN when even the shortest block leaves fewer than MIN_BLOCKS blocks."""
     t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
     ok = np.isfinite(t) & np.isfinite(x)
     t, x = t[ok], x[ok]
     if x.size < 2 or not finite(revolution_s) or revolution_s <= 0:
         return float("nan")
     dt = float(np.median(np.diff(t)))
-    period = revolution_s / max(1, int(n_lifters))
     best = float("nan")
     for frac in BLOCK_REVOLUTIONS:
-        periods = max(1, round(frac * revolution_s / period))
-        length = max(1, int(round(periods * period / dt)))
-        nb = x.size // length
+        if n_lifters:
+            period = revolution_s / int(n_lifters)
+            block_s = max(1, round(frac * revolution_s / period)) * period
+        else:
+            block_s = frac * revolution_s
+        nb = int(round(x.size * dt / block_s))
         if nb < MIN_BLOCKS:
             continue
+        length = min(max(1, int(round(block_s / dt))), x.size // nb)
         means = x[:nb * length].reshape(nb, length).mean(axis=1)
         se = float(means.std(ddof=1) / math.sqrt(nb))
         best = se if not finite(best) else max(best, se)
@@ -50,8 +57,10 @@ def mean_stderr(t, x, revolution_s, n_lifters=1):
 
 
 def n_lifters(summary):
+    """The run's lifter count (summary.json geometry), None when it does not say."""
     g = summary.get("geometry", {})
-    return int(g["n_lifters"]) if isinstance(g, dict) and finite(g.get("n_lifters")) else 1
+    return int(g["n_lifters"]) if isinstance(g, dict) and finite(g.get("n_lifters")) and g["n_lifters"] >= 1 \
+        else None
 
 
 def power_stderrs(run_dir, summary):
@@ -77,11 +86,17 @@ def power_stderrs(run_dir, summary):
 
 
 def torque_stderrs(run_dir, summary):
-    """Standard errors of the mean face torques from the direct torques of analysis/torques.csv (every
-    lifter's own recorded face forces, present when all lifters were recorded): the time-delay torques
-    t_<face>_nm are built from the one average pulse and carry no scatter of their own, while their mean
-    and the direct torque's mean estimate the same quantity."""
+    """Standard errors from the direct torques of analysis/torques.csv (every lifter's own recorded face
+    forces, present when all lifters were recorded): of each face's mean torque, and of P_Forces as
+    omega times that of the four faces' sum (`p_forces_batch_stderr_w`).
+
+    The time-delay torques t_<face>_nm and P_Forces are built from the one average pulse and carry no
+    time scatter of their own; their means and the direct torques' estimate the same quantities (within
+    a few %, docs/compare.md). The pulse scatter (`p_forces_stderr_w` of analyze) counts the fixed
+    differences between lifters as noise, although with every lifter recorded they average out over
+    the turn: 3-8 times this error on the liner example."""
     out = {f"t_{f.lower()}_stderr_nm": float("nan") for f in st.FACES}
+    out["p_forces_batch_stderr_w"] = float("nan")
     omega = summary.get("omega_rad_s")
     if not finite(omega) or omega == 0:
         return out
@@ -90,7 +105,9 @@ def torque_stderrs(run_dir, summary):
         tq = rio.Table(path, ["t_s"] + [f"T_{f}_direct" for f in st.FACES])
     except rio.MissingInput:
         return out
+    rev, nl = 2 * math.pi / abs(omega), n_lifters(summary)
     for f in st.FACES:
-        out[f"t_{f.lower()}_stderr_nm"] = mean_stderr(tq["t_s"], tq[f"T_{f}_direct"], 2 * math.pi / abs(omega),
-                                                      n_lifters(summary))
+        out[f"t_{f.lower()}_stderr_nm"] = mean_stderr(tq["t_s"], tq[f"T_{f}_direct"], rev, nl)
+    total = sum(tq[f"T_{f}_direct"] for f in st.FACES)
+    out["p_forces_batch_stderr_w"] = abs(omega) * mean_stderr(tq["t_s"], total, rev, nl)
     return out

@@ -297,11 +297,10 @@ class ReportTest(unittest.TestCase):
             rows = list(csv.DictReader(f))
         self.assertEqual([x["label"] for x in rows], ["baseline", "alpha20"])
         for c in ("run_dir", "p_dem_ring_w", "p_dem_ring_stderr_w", "p_forces_w", "t_ff_nm", "t_bf_nm",
-                  "fn_bf_peak_n", "fn_ff_loaded_arc_deg", "fn_tf_integral_n_deg"):
+                  "fn_bf_peak_n", "fn_ff_loaded_arc_deg", "fn_tf_mean_n"):
             self.assertIn(c, rows[0])
         self.assertAlmostEqual(float(rows[1]["fn_bf_peak_n"]) / float(rows[0]["fn_bf_peak_n"]), 2.0, places=6)
-        self.assertAlmostEqual(float(rows[1]["fn_bf_integral_n_deg"]) / float(rows[0]["fn_bf_integral_n_deg"]),
-                               2.0, places=6)
+        self.assertAlmostEqual(float(rows[1]["fn_bf_mean_n"]) / float(rows[0]["fn_bf_mean_n"]), 2.0, places=6)
         self.assertEqual(rows[1]["fn_ff_peak_n"], rows[0]["fn_ff_peak_n"])
         with open(os.path.join(out, "compare.json")) as f:
             cmp = json.load(f)
@@ -327,9 +326,14 @@ class ReportTest(unittest.TestCase):
             index = f.read()
         self.assertIn("mill.lifter.front_face_angle_deg", index)
         self.assertNotIn("Not drawn", index)
-        # An earlier comparison is replaced; a run folder or other content never is.
+        # An earlier comparison is replaced (its figures this one does not draw go); a run folder or other
+        # content never is.
+        stale = os.path.join(out, "compare_old_figure.png")
+        with open(stale, "w") as f:
+            f.write("x")
         r = millsense("compare", base, variant, "--out", out)
         self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertFalse(os.path.exists(stale))
         before = sorted(os.listdir(variant))
         r = millsense("compare", base, variant, "--out", variant)
         self.assertNotEqual(r.returncode, 0)
@@ -350,6 +354,14 @@ class ReportTest(unittest.TestCase):
         r = millsense("compare", base, bare, "--out", os.path.join(root, "cmp2"))
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("the run is not analysed: run `millsense analyze", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(root, "cmp2")))  # a refused comparison leaves nothing
+        # A drum of other triangles under the same file names (a CAD liner) is a difference too.
+        with open(os.path.join(variant, "geometry", "ring.stl"), "ab") as f:
+            f.write(b"\0")
+        r = millsense("compare", base, variant, "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(out, "compare.json")) as f:
+            self.assertIn("geometry/ring.stl", json.load(f)["case_differences"])
         r = millsense("compare", base, variant, "--out", os.path.join(root, "cmp3"), "--label", "one")
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("1 --label for 2 runs", r.stderr)
@@ -365,6 +377,9 @@ class ReportTest(unittest.TestCase):
         a, b = os.path.join(root, "a"), os.path.join(root, "b")
         self.make_sweep(a, [0.65, 0.85], [0.25, 0.45])
         self.make_sweep(b, [0.65, 0.85], [0.25, 0.45], missing_case=(0.85, 0.45))
+        for sweep in (a, b):  # signals give the wall powers their standard errors (the error-bar path)
+            for name in os.listdir(os.path.join(sweep, "cases")):
+                shutil.copy(os.path.join(self.run_dir, "signals.csv"), os.path.join(sweep, "cases", name))
         for name in os.listdir(os.path.join(b, "cases")):
             path = os.path.join(b, "cases", name, "summary.json")
             with open(path) as f:
@@ -383,6 +398,7 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(got, [(0.65, 0.25), (0.65, 0.45), (0.85, 0.25)])
         for c in cmp["conditions"]:
             self.assertAlmostEqual(c["changes_vs_baseline"][0]["p_dem_mill_w"]["change"], 10.0, places=9)
+            self.assertGreater(c["changes_vs_baseline"][0]["p_dem_mill_w"]["stderr"], 0)
             self.assertEqual([r["label"] for r in c["runs"]], ["old", "new"])
         self.assertEqual(len(cmp["notes"]), 1)
         self.assertIn("old: 1 finished condition(s) not finished in every sweep, left out: 85 % / 45 %",
