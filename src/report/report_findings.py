@@ -21,6 +21,7 @@ import os
 import numpy as np
 
 import report_io as rio
+import report_sweep as rs
 
 BF_ARC_DEG = (135.0, 250.0)
 # A face is "loaded" where its average normal force exceeds this fraction of
@@ -71,18 +72,12 @@ def finite_or_none(v):
 def per_fill(sw):
     out = []
     for fill in sw.fills():
-        x, p = sw.curve(fill, "p_dem_ring_w")
-        xt, t = sw.curve(fill, None, lambda r: r["p_dem_ring_w"] / r["omega_rad_s"]
-                         if r["omega_rad_s"] > 0 else float("nan"))
+        x, p, se = sw.curve_with_errors(fill, "p_dem_ring_w", error=rs.ring_power_se)
+        xt, t, tse = sw.curve_with_errors(fill, None, rs.ring_torque, rs.ring_torque_se)
         xf, tff = sw.curve(fill, "t_ff_nm") if "t_ff_nm" in sw.columns else (np.array([]), np.array([]))
         xb, tbf = sw.curve(fill, "t_bf_nm") if "t_bf_nm" in sw.columns else (np.array([]), np.array([]))
-        _, _, se = sw.curve_with_errors(fill, "p_dem_ring_w", error=lambda r: r.get("p_dem_ring_stderr_w", math.nan))
         sp, pv, interior = peak(x, p)
         st_, tv, t_interior = peak(xt, t)
-        _, _, tse = sw.curve_with_errors(fill, None, lambda r: r["p_dem_ring_w"] / r["omega_rad_s"]
-                                         if r["omega_rad_s"] > 0 else float("nan"),
-                                         lambda r: r.get("p_dem_ring_stderr_w", math.nan) / r["omega_rad_s"]
-                                         if r["omega_rad_s"] > 0 else math.nan)
         fall = 100 * (pv - p[-1]) / pv if p.size and interior and pv > 0 else float("nan")
         # Is the fall resolved? The largest sample against the top-speed sample, in standard errors of
         # their difference (the parabola's peak has no error of its own here; its sample's is used).

@@ -183,21 +183,24 @@ def per_fill_panels(sw, panels, out_dir, name):
     return st.save_figure(fig, out_dir, name)
 
 
+def ring_torque(r):
+    """T_DEM,Ring = P_DEM,Ring / omega of a summary row (NaN without a positive speed)."""
+    return r["p_dem_ring_w"] / r["omega_rad_s"] if r["omega_rad_s"] > 0 else math.nan
+
+
+def ring_power_se(r):
+    return r.get("p_dem_ring_stderr_w", math.nan)
+
+
+def ring_torque_se(r):
+    return ring_power_se(r) / r["omega_rad_s"] if r["omega_rad_s"] > 0 else math.nan
+
+
 def fig25ab_power_torque(sw, out_dir):
     sw.need("speed_frac", "fill_frac", "p_dem_ring_w", "omega_rad_s")
-
-    def torque(r):
-        return r["p_dem_ring_w"] / r["omega_rad_s"] if r["omega_rad_s"] > 0 else float("nan")
-
-    def power_se(r):
-        return r.get("p_dem_ring_stderr_w", math.nan)
-
-    def torque_se(r):
-        return power_se(r) / r["omega_rad_s"] if r["omega_rad_s"] > 0 else math.nan
-
-    return per_fill_panels(sw, [("p_dem_ring_w", None, "power $P_{DEM,Ring}$ (W)", "a", power_se),
-                                (None, torque, "torque $T_{DEM,Ring} = P_{DEM,Ring}/\\omega$ (N m)", "b",
-                                 torque_se)],
+    return per_fill_panels(sw, [("p_dem_ring_w", None, "power $P_{DEM,Ring}$ (W)", "a", ring_power_se),
+                                (None, ring_torque, "torque $T_{DEM,Ring} = P_{DEM,Ring}/\\omega$ (N m)", "b",
+                                 ring_torque_se)],
                            out_dir, "fig25ab_power_torque")
 
 
