@@ -105,10 +105,9 @@ class Run:
         if not os.path.isfile(p):
             raise CompareError(f"{p}: no such file; {hint}")
         try:
-            with open(p, encoding="utf-8") as f:
-                return json.load(f)
-        except (OSError, ValueError) as e:
-            raise CompareError(f"{p}: not readable JSON ({e})") from e
+            return rio.read_json(p)
+        except rio.MissingInput as e:
+            raise CompareError(str(e)) from e
 
     def value(self, key, where):
         v = (self.summary if where == "s" else self.analysis).get(key)
