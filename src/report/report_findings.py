@@ -44,12 +44,18 @@ def peak(x, y):
     return round(float(xv), 6), float(c - b * b / (4 * a)), True
 
 
-def slope(x, y, x_min, x_max=math.inf):
-    """Least-squares slope of y over the samples with x_min <= x <= x_max (nan with fewer than 2)."""
+def slope_with_error(x, y, se, x_min, x_max=math.inf):
+    """(slope, its standard error) of the least-squares line through the samples with x_min <= x <= x_max.
+    The error propagates the samples' own standard errors se (independent runs) through the slope,
+    b = sum (x_i - mean x) y_i / sum (x_i - mean x)^2; NaN without se or with fewer than 2 samples."""
     m = (x >= x_min - 1e-9) & (x <= x_max + 1e-9)
     if m.sum() < 2:
-        return float("nan")
-    return float(np.polyfit(x[m], y[m], 1)[0])
+        return float("nan"), float("nan")
+    dx = x[m] - x[m].mean()
+    b = float(np.polyfit(x[m], y[m], 1)[0])
+    if se is None or not np.isfinite(se[m]).all():
+        return b, float("nan")
+    return b, float(math.sqrt(np.sum(dx ** 2 * se[m] ** 2)) / np.sum(dx ** 2))
 
 
 def above_neighbours(y, se):
@@ -74,8 +80,18 @@ def per_fill(sw):
     for fill in sw.fills():
         x, p, se = sw.curve_with_errors(fill, "p_dem_ring_w", error=rs.ring_power_se)
         xt, t, tse = sw.curve_with_errors(fill, None, rs.ring_torque, rs.ring_torque_se)
-        xf, tff = sw.curve(fill, "t_ff_nm") if "t_ff_nm" in sw.columns else (np.array([]), np.array([]))
-        xb, tbf = sw.curve(fill, "t_bf_nm") if "t_bf_nm" in sw.columns else (np.array([]), np.array([]))
+        empty = (np.array([]),) * 3
+        xf, tff, ffse = sw.curve_with_errors(fill, "t_ff_nm", error=lambda r: r.get("t_ff_stderr_nm", math.nan)) \
+            if "t_ff_nm" in sw.columns else empty
+        xb, tbf, bfse = sw.curve_with_errors(fill, "t_bf_nm", error=lambda r: r.get("t_bf_stderr_nm", math.nan)) \
+            if "t_bf_nm" in sw.columns else empty
+        slopes = {}
+        for name, xs, ys, es in (("ff", xf, tff, ffse), ("bf", xb, tbf, bfse)):
+            for rng, lo, hi in (("55_70", 55.0, ABOVE_SPEED_PCT), (f"above_{ABOVE_SPEED_PCT:.0f}", ABOVE_SPEED_PCT,
+                                                                    math.inf)):
+                b, e = slope_with_error(xs, np.abs(ys), es, lo, hi)
+                slopes[f"abs_t_{name}_slope_{rng}_nm_per_pct"] = b
+                slopes[f"abs_t_{name}_slope_{rng}_stderr_nm_per_pct"] = e
         sp, pv, interior = peak(x, p)
         st_, tv, t_interior = peak(xt, t)
         fall = 100 * (pv - p[-1]) / pv if p.size and interior and pv > 0 else float("nan")
@@ -96,10 +112,7 @@ def per_fill(sw):
             "torque_stderr_nm": [float(v) for v in tse.tolist()],
             "torque_peak_above_neighbours_in_stderrs": above_neighbours(t, tse),
             # magnitudes, as the paper compares them (T_BF is negative: it drives the mill)
-            "abs_t_ff_slope_55_70_nm_per_pct": slope(xf, np.abs(tff), 55.0, ABOVE_SPEED_PCT),
-            "abs_t_bf_slope_55_70_nm_per_pct": slope(xb, np.abs(tbf), 55.0, ABOVE_SPEED_PCT),
-            f"abs_t_ff_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct": slope(xf, np.abs(tff), ABOVE_SPEED_PCT),
-            f"abs_t_bf_slope_above_{ABOVE_SPEED_PCT:.0f}_nm_per_pct": slope(xb, np.abs(tbf), ABOVE_SPEED_PCT),
+            **slopes,
         })
     return out
 
@@ -195,6 +208,11 @@ def table(f):
     def n(v, fmt="{:.1f}"):
         return "–" if v is None else fmt.format(v)
 
+    def pm(r, stem):
+        """A slope with its standard error when it has one."""
+        v, e = r.get(f"{stem}_nm_per_pct"), r.get(f"{stem}_stderr_nm_per_pct")
+        return n(v, "{:.3f}") + ("" if e is None else f" ± {e:.3f}")
+
     def where(speed, interior):
         return "–" if speed is None else (f"{speed:.1f}" if interior else f"{speed:.0f} (edge)")
 
@@ -207,6 +225,6 @@ def table(f):
              "–" if r["power_fall_largest_to_top_speed_w"] is None else
              f"{r['power_fall_largest_to_top_speed_w']:.1f} ± {n(r['power_fall_stderr_w'])}",
              where(r["torque_peak_speed_pct"], r["torque_peak_interior"]),
-             n(r["abs_t_ff_slope_55_70_nm_per_pct"], "{:.3f}"), n(r["abs_t_bf_slope_55_70_nm_per_pct"], "{:.3f}"),
-             n(r[key_ff], "{:.3f}"), n(r[key_bf], "{:.3f}")] for r in f["per_fill"]]
+             pm(r, "abs_t_ff_slope_55_70"), pm(r, "abs_t_bf_slope_55_70"),
+             pm(r, key_ff[:-len("_nm_per_pct")]), pm(r, key_bf[:-len("_nm_per_pct")])] for r in f["per_fill"]]
     return header, rows

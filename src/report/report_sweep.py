@@ -87,14 +87,15 @@ class SweepContext:
             self.rows_note = f"{self.rows_note}; values taken from the case folders instead"
 
     def _attach_stderrs(self):
-        """p_dem_{ring,covers,mill}_stderr_w of every row, from its case's signals.csv (report_stats; NaN
-        without the case or its signals). A column of summary.csv of the same name is kept."""
+        """p_dem_{ring,covers,mill}_stderr_w and t_<face>_stderr_nm of every row, from its case's
+        signals.csv and analysis/torques.csv (report_stats; NaN without the case or those files). A column
+        of summary.csv of the same name is kept."""
         for r in self.rows:
             c = self.cases.get((key(r["speed_frac"]), key(r["fill_frac"]))) \
                 if math.isfinite(r.get("speed_frac", math.nan)) and math.isfinite(r.get("fill_frac", math.nan)) \
                 else None
-            errs = rstats.power_stderrs(c.path, c.summary) if c else \
-                {k: math.nan for k in ("p_dem_ring_stderr_w", "p_dem_covers_stderr_w", "p_dem_mill_stderr_w")}
+            errs = (rstats.power_stderrs(c.path, c.summary) | rstats.torque_stderrs(c.path, c.summary)) if c \
+                else {}
             for k, v in errs.items():
                 if not math.isfinite(r.get(k, math.nan)):
                     r[k] = v
@@ -206,8 +207,10 @@ def fig25ab_power_torque(sw, out_dir):
 
 def fig25cd_face_torques(sw, out_dir):
     sw.need("speed_frac", "fill_frac", "t_ff_nm", "t_bf_nm")
-    return per_fill_panels(sw, [("t_ff_nm", None, "front-face torque $\\bar{T}_{FF}$ (N m)", "c"),
-                                ("t_bf_nm", None, "back-face torque $\\bar{T}_{BF}$ (N m)", "d")],
+    return per_fill_panels(sw, [("t_ff_nm", None, "front-face torque $\\bar{T}_{FF}$ (N m)", "c",
+                                 lambda r: r.get("t_ff_stderr_nm", math.nan)),
+                                ("t_bf_nm", None, "back-face torque $\\bar{T}_{BF}$ (N m)", "d",
+                                 lambda r: r.get("t_bf_stderr_nm", math.nan))],
                            out_dir, "fig25cd_face_torques")
 
 

@@ -183,6 +183,7 @@ class ReportTest(unittest.TestCase):
         self.assertAlmostEqual(f35["power_fall_in_stderrs"], 17.5 / fall_se, places=9)
         self.assertIsNone(by_fill[30]["power_fall_stderr_w"])  # no signals there
         self.assertIsNone(f35["torque_peak_above_neighbours_in_stderrs"])  # the torque's largest is the edge
+        self.assertIn("abs_t_bf_slope_above_70_stderr_nm_per_pct", f35)
         self.assertEqual(len(f35["torque_stderr_nm"]), 5)
         self.assertAlmostEqual(f35["torque_peak_speed_pct"], 55.0, places=9)
         self.assertFalse(f35["torque_peak_interior"])
@@ -465,6 +466,18 @@ class ReportTest(unittest.TestCase):
         self.assertAlmostEqual(rc.mean_stderr(t, y, rev, n_lifters) / closed, 1.0, delta=0.25)
         # Too short for 5 blocks of 1/16 revolution: no estimate rather than a wrong one.
         self.assertTrue(np.isnan(rc.mean_stderr(t[:200], x[:200], rev, n_lifters)))
+        # The findings' slope error: two points give (y2 - y1) / (x2 - x1) +- hypot(se1, se2) / (x2 - x1);
+        # three equally spaced ones weigh the middle point zero: hypot(se1, se3) / (x3 - x1).
+        import report_findings as rf
+
+        b, e = rf.slope_with_error(np.array([70.0, 80.0]), np.array([1.0, 3.0]), np.array([0.3, 0.4]), 70.0)
+        self.assertAlmostEqual(b, 0.2, places=12)
+        self.assertAlmostEqual(e, 0.5 / 10.0, places=12)
+        b, e = rf.slope_with_error(np.array([70.0, 80.0, 90.0]), np.array([1.0, 2.0, 3.0]),
+                                   np.array([0.3, 9.0, 0.4]), 70.0)
+        self.assertAlmostEqual(e, 0.5 / 20.0, places=12)
+        self.assertTrue(np.isnan(rf.slope_with_error(np.array([70.0, 80.0]), np.array([1.0, 3.0]),
+                                                     np.array([0.3, np.nan]), 70.0)[1]))
 
     def test_real_run(self):
         """A copy of a simulated run (MILLSENSE_REPORT_REAL_RUN, e.g. the end-to-end quick run)."""
