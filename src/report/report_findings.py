@@ -146,9 +146,25 @@ def back_face_arc(sw):
         if not m.any():
             continue
         rows.append({"speed_pct": round(100 * c.speed, 3), "mean_fn_bf_n": float(fn[m].mean()),
+                     "mean_fn_bf_stderr_n": arc_mean_stderr(c),
                      "max_fn_bf_n": float(fn[m].max()), "mean_fn_bf_elsewhere_n": float(fn[~m & np.isfinite(fn)].mean())
                      if (~m & np.isfinite(fn)).any() else float("nan")})
     return {"fill_pct": round(100 * fill, 3), "arc_deg": list(BF_ARC_DEG), "by_speed": rows} if rows else None
+
+
+def arc_mean_stderr(case):
+    """Standard error of the arc mean of F_N,BF from the scatter of the pooled pulses' own arc means
+    (analysis/pulses_BF.csv; each pulse is one lifter's passage, at its own time); NaN without them."""
+    try:
+        t = rio.Table(os.path.join(case.path, "analysis", "pulses_BF.csv"))
+    except rio.MissingInput:
+        return float("nan")
+    th = np.asarray(t["theta_deg"])
+    m = (th >= BF_ARC_DEG[0]) & (th <= BF_ARC_DEG[1])
+    means = [np.nanmean(np.asarray(t[c])[m]) for c in t.columns_matching(r"FN_.*") if np.isfinite(t[c][m]).any()]
+    if len(means) < 2:
+        return float("nan")
+    return float(np.std(means, ddof=1) / math.sqrt(len(means)))
 
 
 def front_face_interval(sw):

@@ -195,6 +195,9 @@ class ReportTest(unittest.TestCase):
         self.assertIsNotNone(f35["abs_t_ff_slope_55_70_nm_per_pct"])
         self.assertEqual(found["back_face_arc"]["fill_pct"], 35)
         self.assertEqual(len(found["back_face_arc"]["by_speed"]), 5)
+        arc = found["back_face_arc"]["by_speed"][0]
+        self.assertGreater(arc["mean_fn_bf_stderr_n"], 0)  # from the pooled pulses of pulses_BF.csv
+        self.assertLess(arc["mean_fn_bf_stderr_n"], arc["mean_fn_bf_n"])
         # the fixture scales one run's average forces by speed: the same loaded interval, a force
         # growing in proportion
         ff = found["front_face_interval"]["by_speed"]
