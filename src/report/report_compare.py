@@ -58,8 +58,8 @@ def flatten_case(obj, prefix=""):
     elif isinstance(obj, list) and obj and all(isinstance(x, dict) for x in obj):
         for i, x in enumerate(obj):
             tag = x.get("name") if isinstance(x.get("name"), str) else None
-            if tag is None and isinstance(x.get("materials"), list):
-                tag = ",".join(str(m) for m in x["materials"])
+            if tag is None and isinstance(x.get("materials"), list):  # a pair is the same either way round
+                tag = ",".join(sorted(str(m) for m in x["materials"]))
             out.update(flatten_case(x, f"{prefix[:-1]}[{tag if tag is not None else i}]."))
     else:
         out[prefix[:-1]] = obj
