@@ -109,7 +109,15 @@ json.dump({"conditions_total": len(manifest["cases"]), "conditions_done": len(do
           open(out, "w"), indent=2)
 print(f"collect-study: {len(done)} of {len(manifest['cases'])} conditions in {out}")
 
-# conditions.md: one row per finished condition, in grid order, for the README
+# conditions.md: one row per finished condition, in grid order, for the README, with the standard
+# error of P_DEM,Ring the report computed (findings.json: per fill, per speed; docs/compare.md)
+ring_se = {}
+try:
+    for pf in json.load(open(os.path.join(os.path.dirname(out), "report", "findings.json")))["per_fill"]:
+        for sp, se in zip(pf["speeds_pct"], pf.get("power_stderr_w") or []):
+            ring_se[(round(sp, 3), round(pf["fill_pct"], 3))] = se
+except (OSError, ValueError, KeyError, TypeError):
+    pass
 rows = []
 for c in manifest["cases"]:
     d = os.path.join(sweep, "cases", c["name"])
@@ -124,15 +132,18 @@ for c in manifest["cases"]:
         return fmt.format(v) if isinstance(v, (int, float)) and v == v else "–"
     rows.append("| " + " | ".join([
         f(100 * s["speed_frac"], "{:.0f}"), f(100 * s["fill_frac"], "{:g}"), f(s.get("ball_count"), "{:d}"),
-        f(s.get("p_dem_ring_w"), "{:.1f}"), f(s.get("p_dem_covers_w"), "{:.1f}"), f(s.get("p_dem_mill_w"), "{:.1f}"),
+        f(s.get("p_dem_ring_w"), "{:.1f}"),
+        f(ring_se.get((round(100 * s["speed_frac"], 3), round(100 * s["fill_frac"], 3))), "{:.1f}"),
+        f(s.get("p_dem_covers_w"), "{:.1f}"), f(s.get("p_dem_mill_w"), "{:.1f}"),
         f(s.get("t_dem_ring_nm"), "{:.2f}"), f(a.get("t_ff_nm"), "{:.1f}"), f(a.get("t_bf_nm"), "{:.1f}"),
         f(a.get("p_forces_w"), "{:.1f}"), f(a.get("diff_forces_dem_pct"), "{:.2f}"),
         f(a.get("diff_forces_exact_dem_pct"), "{:.2f}"), f(a.get("toe_deg"), "{:.1f}"),
         f(a.get("shoulder_deg"), "{:.1f}"), f(100 * s.get("energy_balance_rel_err", float("nan")), "{:+.2f}"),
         f(s.get("wall_s"), "{:.0f}")]) + " |")
-head = ("| speed % | fill % | balls | P_DEM,Ring W | P_DEM,Covers W | P_DEM,Mill W | T_DEM,Ring N m | T_FF N m | "
-        "T_BF N m | P_Forces W | diff % | diff exact % | toe ° | shoulder ° | energy bal. % | wall s |\n"
-        "|" + "---|" * 16 + "\n")
+head = ("| speed % | fill % | balls | P_DEM,Ring W | ± W (standard error) | P_DEM,Covers W | P_DEM,Mill W | "
+        "T_DEM,Ring N m | T_FF N m | T_BF N m | P_Forces W | diff % | diff exact % | toe ° | shoulder ° | "
+        "energy bal. % | wall s |\n"
+        "|" + "---|" * 17 + "\n")
 open(os.path.join(os.path.dirname(out), "conditions.md"), "w").write(
     "<!-- written by scripts/collect-study.sh -->\n" + head + "\n".join(rows) + "\n")
 EOF
