@@ -32,7 +32,6 @@ SCALARS = [
     ("t_bf_nm", "a"), ("t_tf_nm", "a"), ("toe_deg", "a"), ("shoulder_deg", "a"), ("impact_deg", "a"),
     ("energy_balance_rel_err", "s"),
 ]
-# Quantities compared against the baseline (relative change), with the column of their standard error.
 # Quantities compared against the baseline (relative change), with the columns of their standard error
 # in order of preference (the first finite one of both runs is used).
 CHANGES = [("p_dem_ring_w", ("p_dem_ring_stderr_w",)), ("p_dem_covers_w", ("p_dem_covers_stderr_w",)),
