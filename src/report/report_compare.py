@@ -186,16 +186,6 @@ def operating_notes(rows):
     return notes
 
 
-def json_safe(v):
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    if isinstance(v, dict):
-        return {k: json_safe(x) for k, x in v.items()}
-    if isinstance(v, list):
-        return [json_safe(x) for x in v]
-    return v
-
-
 def write_csv(path, rows):
     tmp = path + ".tmp"
     with open(tmp, "w", newline="", encoding="utf-8") as f:
@@ -210,7 +200,7 @@ def write_csv(path, rows):
 def write_json(path, obj):
     tmp = path + ".tmp"
     with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(json_safe(obj), f, indent=2)
+        json.dump(rio.json_ready(obj), f, indent=2)
         f.write("\n")
     os.replace(tmp, path)
 

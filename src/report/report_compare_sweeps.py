@@ -39,11 +39,13 @@ class Condition:
 
 def read_conditions(sweep_dirs, labels):
     """Conditions finished (DONE) in every sweep, sorted by fill then speed; and notes on the others."""
-    ctxs = [rs.SweepContext(d) for d in sweep_dirs]
-    for d, ctx in zip(sweep_dirs, ctxs):
-        if not ctx.cases:
+    # Only the case folders: each Run reads its own files (a SweepContext would read every signals.csv
+    # once more for the sweep figures' error bars).
+    cases = [rs.finished_cases(d) for d in sweep_dirs]
+    for d, found in zip(sweep_dirs, cases):
+        if not found:
             raise rc.CompareError(f"{d}: no finished case (cases/<name>/DONE with summary.json)")
-    keys = [set(ctx.cases) for ctx in ctxs]
+    keys = [set(found) for found in cases]
     common = sorted(set.intersection(*keys), key=lambda k: (k[1], k[0]))
     notes = []
     for lab, k in zip(labels, keys):
@@ -58,9 +60,8 @@ def read_conditions(sweep_dirs, labels):
     conditions = []
     for speed, fill in common:
         runs = []
-        for ctx, lab in zip(ctxs, labels):
-            case = ctx.cases[(speed, fill)]
-            runs.append(rc.Run(case.path, lab))
+        for found, lab in zip(cases, labels):
+            runs.append(rc.Run(found[(speed, fill)].path, lab))
         conditions.append(Condition(speed, fill, runs))
     return conditions, notes
 

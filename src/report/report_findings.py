@@ -71,10 +71,6 @@ def above_neighbours(y, se):
     return float(min(sides)) if all(math.isfinite(v) for v in sides) else float("nan")
 
 
-def finite_or_none(v):
-    return v if isinstance(v, bool) or (isinstance(v, (int, float)) and math.isfinite(v)) else None
-
-
 def per_fill(sw):
     out = []
     for fill in sw.fills():
@@ -205,14 +201,7 @@ def front_face_interval(sw):
 
 
 def findings(sw):
-    def clean(o):
-        if isinstance(o, dict):
-            return {k: clean(v) for k, v in o.items()}
-        if isinstance(o, list):
-            return [clean(v) for v in o]
-        return finite_or_none(o) if isinstance(o, (int, float)) else o
-
-    return clean({"per_fill": per_fill(sw), "back_face_arc": back_face_arc(sw),
+    return rio.json_ready({"per_fill": per_fill(sw), "back_face_arc": back_face_arc(sw),
                   "front_face_interval": front_face_interval(sw), "conditions": len(sw.rows)})
 
 

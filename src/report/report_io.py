@@ -44,6 +44,18 @@ def json_number(obj, key, source):
     return float(v)
 
 
+def json_ready(o):
+    """o with every non-finite number (NaN, inf) as None, recursively, for json.dump (which would write
+    NaN, not JSON); bools stay bools."""
+    if isinstance(o, dict):
+        return {k: json_ready(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [json_ready(v) for v in o]
+    if isinstance(o, float) and not np.isfinite(o):
+        return None
+    return o
+
+
 def _header_line(path):
     """(line index, column names) of the first non-comment line of a CSV file."""
     with open(path, encoding="utf-8") as f:

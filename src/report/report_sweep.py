@@ -37,10 +37,31 @@ class Case:
             pass
 
 
+def finished_cases(sweep_dir):
+    """{(speed, fill) key: Case} of the finished case folders under sweep_dir/cases."""
+    out = {}
+    root = os.path.join(sweep_dir, "cases")
+    if not os.path.isdir(root):
+        return out
+    for name in sorted(os.listdir(root)):
+        path = os.path.join(root, name)
+        # DONE is the sweep's only proof that a case finished (simulate and
+        # analyze): a running, interrupted or failed case must not feed a figure
+        if not os.path.isfile(os.path.join(path, "DONE")):
+            continue
+        try:
+            s = rio.read_json(os.path.join(path, "summary.json"))
+            c = Case(name, path, s)
+        except (rio.MissingInput, KeyError, TypeError, ValueError):
+            continue  # unfinished or foreign folder
+        out[(key(c.speed), key(c.fill))] = c
+    return out
+
+
 class SweepContext:
     def __init__(self, sweep_dir):
         self.dir = sweep_dir
-        self.cases = self._scan_cases()
+        self.cases = finished_cases(sweep_dir)
         self.source = os.path.join(sweep_dir, "summary.csv")
         self.rows, self.columns, self.rows_note = [], [], None
         try:
@@ -57,25 +78,6 @@ class SweepContext:
             target = os.path.join("..", "cases", c.name, "report", "index.html") if os.path.isfile(rep) \
                 else os.path.join("..", "cases", c.name, "")
             self.case_links.append((f"{c.name}: {100 * c.speed:.0f} % speed, {100 * c.fill:.0f} % fill", target))
-
-    def _scan_cases(self):
-        out = {}
-        root = os.path.join(self.dir, "cases")
-        if not os.path.isdir(root):
-            return out
-        for name in sorted(os.listdir(root)):
-            path = os.path.join(root, name)
-            # DONE is the sweep's only proof that a case finished (simulate and
-            # analyze): a running, interrupted or failed case must not feed a figure
-            if not os.path.isfile(os.path.join(path, "DONE")):
-                continue
-            try:
-                s = rio.read_json(os.path.join(path, "summary.json"))
-                c = Case(name, path, s)
-            except (rio.MissingInput, KeyError, TypeError, ValueError):
-                continue  # unfinished or foreign folder
-            out[(key(c.speed), key(c.fill))] = c
-        return out
 
     def _rows_from_cases(self):
         """No summary.csv: the same columns from each case's summary.json and analysis.json."""
