@@ -1,6 +1,7 @@
 #include "sweep/sweep_spec.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -179,14 +180,16 @@ std::vector<SweepCase> run_order(const SweepSpec& s, std::vector<SweepCase> case
     const int n_fills = static_cast<int>(s.fills_frac.size());
     const std::vector<int> ls = bisection_levels(static_cast<int>(s.speeds_frac.size())),
                            lf = bisection_levels(n_fills);
-    const auto priority = [&](const SweepCase& c) {
-        return std::max(ls[static_cast<std::size_t>(c.index / n_fills)],
-                        lf[static_cast<std::size_t>(c.index % n_fills)]);
+    // The paper's figures are curves against speed, one per fill: within a
+    // refinement level, the speed axis of the fills already run is refined
+    // before new fills start (coarser fills first, then coarser speeds).
+    const auto key = [&](const SweepCase& c) {
+        const int l_speed = ls[static_cast<std::size_t>(c.index / n_fills)],
+                  l_fill = lf[static_cast<std::size_t>(c.index % n_fills)];
+        return std::array<int, 4>{std::max(l_speed, l_fill), l_fill, l_speed, c.index};
     };
-    std::stable_sort(cases.begin(), cases.end(), [&](const SweepCase& x, const SweepCase& y) {
-        const int px = priority(x), py = priority(y);
-        return px != py ? px < py : x.index < y.index;
-    });
+    std::sort(cases.begin(), cases.end(),
+              [&](const SweepCase& x, const SweepCase& y) { return key(x) < key(y); });
     return cases;
 }
 

@@ -67,9 +67,11 @@ io::CaseSpec load_sweep_case(const SweepSpec& s, const SweepCase& c);
 std::vector<int> bisection_levels(int n);
 
 /// `cases` (a subset of sweep_cases(s)) in the order they should run, as
-/// set by s.order. "coarse_first" sorts by the larger of the two axis levels,
-/// then by index, so every prefix of the list is the most even coverage of
-/// the grid available at its length.
+/// set by s.order. "coarse_first" sorts by the larger of the two axis levels
+/// (3 x 3, then 5 x 5, ...), then by the fill's level, the speed's level and
+/// the index: within a level the speed curves of the fills already covered are
+/// completed before new fills start (on Table 1, cases 26-45 are the other
+/// four speeds at the 5 coarse fills).
 std::vector<SweepCase> run_order(const SweepSpec& s, std::vector<SweepCase> cases);
 
 /// --shard i/n: this process runs the cases with index % n == i.

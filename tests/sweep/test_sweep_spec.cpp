@@ -139,6 +139,24 @@ TEST(SweepSpec, CoarseFirstOrderRefinesTheGrid) {
                     on(c.fill_frac, {0.25, 0.30, 0.35, 0.40, 0.45}))
             << c.name;
     }
+    // then the other four speeds at those 5 fills (the speed curves completed, the
+    // extreme fills 25 and 45 % first, then 35 %), then the 4 new fills, at 55 and
+    // 95 % first
+    for (std::size_t k = 25; k < 81; ++k) {
+        const SweepCase& c = ordered[k];
+        const bool coarse_fill = on(c.fill_frac, {0.25, 0.30, 0.35, 0.40, 0.45});
+        EXPECT_EQ(coarse_fill, k < 45) << k << " " << c.name;
+        if (k < 45) {
+            EXPECT_TRUE(on(c.speed_frac, {0.60, 0.70, 0.80, 0.90})) << c.name;
+        }
+        if (k < 33) {
+            EXPECT_TRUE(on(c.fill_frac, {0.25, 0.45})) << c.name;
+        } else if (k < 37) {
+            EXPECT_TRUE(on(c.fill_frac, {0.35})) << c.name;
+        } else if (k >= 45 && k < 53) {
+            EXPECT_TRUE(on(c.speed_frac, {0.55, 0.95})) << c.name;
+        }
+    }
     EXPECT_EQ(run_order(parse(""), all)[10].index, 10); // "grid" keeps the index order
 }
 
