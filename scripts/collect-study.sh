@@ -20,7 +20,8 @@ BIN=${MILLSENSE:-build/millsense}
 mkdir -p "$DEST/report"
 cp "$SWEEP/summary.csv" "$SWEEP/summary.json" "$DEST/"
 find "$DEST/report" -maxdepth 1 -type f -delete
-for f in "$SWEEP"/report/*.png "$SWEEP"/report/*.svg "$SWEEP"/report/index.html "$SWEEP"/report/findings.json; do
+for f in "$SWEEP"/report/*.png "$SWEEP"/report/*.svg "$SWEEP"/report/index.html "$SWEEP"/report/findings.json \
+  "$SWEEP"/report/summary_errors.csv; do
   [ -f "$f" ] && cp "$f" "$DEST/report/"
 done
 

@@ -140,12 +140,11 @@ def report_sweep(sweep_dir, out_dir):
     for name, title, caption, fn in rs.SWEEP_FIGURES:
         draw(page, outcome, name, title, caption, lambda fn=fn: fn(sw, out_dir))
     if sw.rows:
-        import json
         import report_findings as rf
 
         f = rf.findings(sw)
-        with open(os.path.join(out_dir, "findings.json"), "w") as fh:
-            json.dump(f, fh, indent=2)
+        rio.write_json(os.path.join(out_dir, "findings.json"), f)
+        rs.write_errors_csv(sw, out_dir)
         fh_header, fh_rows = rf.table(f)
         page.table("Findings: power and torque vs speed (paper §6)", fh_header, fh_rows,
                    "Peaks from the parabola through the largest value and its neighbours; '(edge)': the largest "
@@ -155,6 +154,11 @@ def report_sweep(sweep_dir, out_dir):
     header, rows = sw.table_rows()
     if rows:
         page.table("Summary table", header, rows, sw.rows_note or "summary.csv, shown with fewer digits.")
+    if sw.rows:
+        page.links("Data", [("summary.csv: one row per condition", os.path.join("..", "summary.csv")),
+                            ("summary_errors.csv: powers and torques with their standard errors",
+                             "summary_errors.csv"),
+                            ("findings.json: the §6 findings with their standard errors", "findings.json")])
     if sw.case_links:
         page.links("Case folders", sw.case_links)
     return page, outcome

@@ -8,7 +8,6 @@ uncertainty), figures (PNG 300 dpi + SVG) and DIR/index.html. The first run
 is the baseline. Usage and the meaning of every column: docs/compare.md.
 """
 
-import csv
 import hashlib
 import html
 import json
@@ -186,25 +185,6 @@ def operating_notes(rows):
     return notes
 
 
-def write_csv(path, rows):
-    tmp = path + ".tmp"
-    with open(tmp, "w", newline="", encoding="utf-8") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ("nan" if isinstance(v, float) and not math.isfinite(v) else
-                            (f"{v:.10g}" if isinstance(v, float) else v)) for k, v in r.items()})
-    os.replace(tmp, path)
-
-
-def write_json(path, obj):
-    tmp = path + ".tmp"
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(rio.json_ready(obj), f, indent=2)
-        f.write("\n")
-    os.replace(tmp, path)
-
-
 # ---------------------------------------------------------------- figures
 def run_colours(n):
     # The baseline in black, the others along the sequence map: the eye reads "against the first".
@@ -346,8 +326,8 @@ def compare(run_dirs, labels, out_dir, draw):
     diff = case_differences(runs)
     chg = changes(rows)
     notes = operating_notes(rows)
-    write_csv(os.path.join(out_dir, "compare.csv"), rows)
-    write_json(os.path.join(out_dir, "compare.json"),
+    rio.write_csv(os.path.join(out_dir, "compare.csv"), rows)
+    rio.write_json(os.path.join(out_dir, "compare.json"),
                {"baseline": labels[0], "runs": rows, "case_differences": diff, "changes_vs_baseline": chg,
                 "notes": notes})
     page = report_html.IndexPage(

@@ -152,8 +152,8 @@ def compare_sweeps(sweep_dirs, labels, out_dir, draw):
     conditions, notes = read_conditions(sweep_dirs, labels)
     diff = case_differences(conditions)
     rows = [row for c in conditions for row in c.rows]
-    rc.write_csv(os.path.join(out_dir, "compare.csv"), rows)
-    rc.write_json(os.path.join(out_dir, "compare.json"), {
+    rio.write_csv(os.path.join(out_dir, "compare.csv"), rows)
+    rio.write_json(os.path.join(out_dir, "compare.json"), {
         "baseline": labels[0], "kind": "sweeps", "sweeps": dict(zip(labels, sweep_dirs)),
         "case_differences": diff, "notes": notes,
         "conditions": [{"speed_frac": c.speed, "fill_frac": c.fill, "runs": c.rows,

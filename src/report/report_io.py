@@ -8,6 +8,7 @@ report.
 
 import csv
 import json
+import math
 import os
 import re
 import xml.etree.ElementTree as ET
@@ -54,6 +55,28 @@ def json_ready(o):
     if isinstance(o, float) and not np.isfinite(o):
         return None
     return o
+
+
+def write_csv(path, rows):
+    """rows (dicts with the same keys, in column order) as CSV, atomically (temp file, rename); non-finite
+    floats as nan, floats with 10 significant digits."""
+    tmp = path + ".tmp"
+    with open(tmp, "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("nan" if isinstance(v, float) and not math.isfinite(v) else
+                            (f"{v:.10g}" if isinstance(v, float) else v)) for k, v in r.items()})
+    os.replace(tmp, path)
+
+
+def write_json(path, obj):
+    """obj as indented JSON (NaN and inf as null, json_ready), atomically."""
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(json_ready(obj), f, indent=2)
+        f.write("\n")
+    os.replace(tmp, path)
 
 
 def _header_line(path):

@@ -301,6 +301,26 @@ def fig26_front_views(sw, out_dir):
     return st.save_figure(fig, out_dir, "fig26_front_views"), notes
 
 
+# summary_errors.csv: each condition's means beside their standard errors (batch means, report_stats).
+ERROR_COLUMNS = [("p_dem_ring_w", "p_dem_ring_stderr_w"), ("p_dem_covers_w", "p_dem_covers_stderr_w"),
+                 ("p_dem_mill_w", "p_dem_mill_stderr_w"), ("p_forces_w", "p_forces_batch_stderr_w"),
+                 ("t_ff_nm", "t_ff_stderr_nm"), ("t_al_nm", "t_al_stderr_nm"), ("t_bf_nm", "t_bf_stderr_nm"),
+                 ("t_tf_nm", "t_tf_stderr_nm")]
+
+
+def write_errors_csv(sw, out_dir):
+    """out_dir/summary_errors.csv, one row per summary row (its order): speed_frac, fill_frac, then each
+    value of ERROR_COLUMNS followed by its standard error (nan where the case's signals.csv or
+    analysis/torques.csv is absent). None when there are no rows."""
+    if not sw.rows:
+        return None
+    rows = [{c: r.get(c, math.nan) for c in ("speed_frac", "fill_frac")} |
+            {c: r.get(c, math.nan) for pair in ERROR_COLUMNS for c in pair} for r in sw.rows]
+    path = os.path.join(out_dir, "summary_errors.csv")
+    rio.write_csv(path, rows)
+    return path
+
+
 SWEEP_FIGURES = [
     ("fig25ab_power_torque", "Fig. 25a-b: power and torque vs speed",
      "(a) Power drawn by the ring (shell and lifters), P_DEM,Ring, and (b) its torque T_DEM,Ring = "

@@ -205,6 +205,16 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(len({r["loaded_width_deg"] for r in ff}), 1)
         self.assertAlmostEqual(ff[4]["mean_fn_ff_loaded_n"] / ff[0]["mean_fn_ff_loaded_n"], 0.95 / 0.55, places=4)
         self.assertGreater(ff[0]["loaded_width_deg"], 0)
+        # summary_errors.csv: the summary's rows with the same standard errors as the findings
+        self.assertIn('href="summary_errors.csv"', index)
+        with open(os.path.join(sweep, "report", "summary_errors.csv")) as f:
+            errs = list(csv.DictReader(f))
+        self.assertEqual(len(errs), 10)  # one per summary row (5 x 2 conditions)
+        self.assertEqual(list(errs[0])[:4], ["speed_frac", "fill_frac", "p_dem_ring_w", "p_dem_ring_stderr_w"])
+        e35 = sorted((r for r in errs if float(r["fill_frac"]) == 0.35), key=lambda r: float(r["speed_frac"]))
+        for row, want in zip(e35, se):
+            self.assertAlmostEqual(float(row["p_dem_ring_stderr_w"]), want, places=6)
+        self.assertTrue(all(r["p_dem_ring_stderr_w"] == "nan" for r in errs if float(r["fill_frac"]) == 0.30))
 
     def test_missing_inputs(self):
         """Only summary.json and signals.csv: figures needing more are skipped with a note, no crash."""
