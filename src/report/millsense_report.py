@@ -101,6 +101,11 @@ def report_run(run_dir, out_dir):
                    "(virtual-sensor methodology).")
     else:
         page.skipped("Power and energy", "summary.json and analysis/analysis.json missing or unreadable")
+    errors = rr.errors_row(ctx)
+    if errors:
+        rio.write_csv(os.path.join(out_dir, "summary_errors.csv"), [errors])
+        page.links("Data", [("summary_errors.csv: powers and face torques with their standard errors",
+                             "summary_errors.csv")])
     outcome = Outcome()
     for name, title, caption, fn in rr.RUN_FIGURES:
         draw(page, outcome, name, title, caption, lambda fn=fn: fn(ctx, out_dir))

@@ -216,6 +216,9 @@ def power_table(ctx):
             add(f"standard error of P_DEM,{label} (batch means of signals.csv)", errs, k, "W")
     add("P_Forces (eq. 32)", a, "p_forces_w", "W")
     add("standard error of P_Forces (pulse scatter)", a, "p_forces_stderr_w", "W")
+    if s:
+        add("standard error of P_Forces (batch means of the direct torques)",
+            rstats.torque_stderrs(ctx.run_dir, s), "p_forces_batch_stderr_w", "W")
     add("diff_Forces,DEM (eq. 33)", a, "diff_forces_dem_pct", "%", 1, "{:.2f}")
     add("P_Forces from exact sheet torques", a, "p_forces_exact_w", "W")
     for face in st.FACES:
@@ -258,3 +261,17 @@ RUN_FIGURES = [
      "cross-section. (b) Time-averaged speed of the cells of front_view.csv holding load, white contour "
      "at half the dense solid fraction, toe/shoulder/impact angles from the analysis.", fig24_front_view),
 ]
+
+
+def errors_row(ctx):
+    """The run's row of summary_errors.csv (the columns of a sweep's, report_sweep.ERROR_COLUMNS): each
+    power and face torque beside its batch-means standard error; None without summary.json."""
+    import report_sweep as rs
+
+    if not ctx.summary:
+        return None
+    s, a = ctx.summary, ctx.analysis or {}
+    errs = rstats.power_stderrs(ctx.run_dir, s) | rstats.torque_stderrs(ctx.run_dir, s)
+    merged = dict(s) | dict(a) | errs
+    return {c: rio.to_float(merged.get(c)) for c in ["speed_frac", "fill_frac"] + [c for p in rs.ERROR_COLUMNS
+                                                                                  for c in p]}

@@ -102,6 +102,15 @@ class ReportTest(unittest.TestCase):
         self.assertIn(f"{p_ring:.4g}", index)
         self.assertIn("diff_Forces,DEM", index)
         self.assertIn("standard error of P_DEM,Ring (batch means of signals.csv)", index)
+        # summary_errors.csv: the run's one row, the summary's means beside their standard errors
+        self.assertIn('href="summary_errors.csv"', index)
+        with open(os.path.join(run, "report", "summary_errors.csv")) as f:
+            errs = list(csv.DictReader(f))
+        self.assertEqual(len(errs), 1)
+        self.assertAlmostEqual(float(errs[0]["p_dem_ring_w"]), p_ring, delta=1e-8 * abs(p_ring))
+        se = float(errs[0]["p_dem_ring_stderr_w"])
+        self.assertTrue(0 < se < abs(p_ring))
+        self.assertIn(f"{se:.4g}", index)  # the same number as the power table's
 
     def make_sweep(self, root, speeds, fills, missing_case=None):
         """cases/<name>/ from copies of the run, summary.csv shaped like the paper's trends."""
