@@ -85,9 +85,9 @@ def report_run(run_dir, out_dir):
     s = ctx.summary or {}
     label = []
     if isinstance(s.get("speed_frac"), (int, float)):
-        label.append(f"{100 * s['speed_frac']:.0f} % of critical speed")
+        label.append(f"{100 * s['speed_frac']:g} % of critical speed")
     if isinstance(s.get("fill_frac"), (int, float)):
-        label.append(f"{100 * s['fill_frac']:.0f} % fill")
+        label.append(f"{100 * s['fill_frac']:g} % fill")
     folder = os.path.basename(os.path.abspath(run_dir))
     page = report_html.IndexPage(f"millsense run report: {folder}",
                                  f"Run folder <code>{html.escape(folder)}</code> (the folder above this page)"

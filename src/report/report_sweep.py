@@ -77,7 +77,7 @@ class SweepContext:
             rep = os.path.join(c.path, "report", "index.html")
             target = os.path.join("..", "cases", c.name, "report", "index.html") if os.path.isfile(rep) \
                 else os.path.join("..", "cases", c.name, "")
-            self.case_links.append((f"{c.name}: {100 * c.speed:.0f} % speed, {100 * c.fill:.0f} % fill", target))
+            self.case_links.append((f"{c.name}: {100 * c.speed:g} % speed, {100 * c.fill:g} % fill", target))
 
     def _rows_from_cases(self):
         """No summary.csv: the same columns from each case's summary.json and analysis.json."""
@@ -171,7 +171,7 @@ def per_fill_panels(sw, panels, out_dir, name):
         for fill, colour in zip(fills, colours):
             x, y, e = sw.curve_with_errors(fill, ycol, transform, error[0] if error else None)
             if x.size:
-                ax.plot(x, y, "o-", color=colour, label=f"{100 * fill:.0f} %")
+                ax.plot(x, y, "o-", color=colour, label=f"{100 * fill:g} %")
                 if np.isfinite(e).any():  # two standard errors: inside them a difference is not resolved
                     ax.errorbar(x, y, yerr=np.where(np.isfinite(e), 2 * e, 0.0), fmt="none", ecolor=colour,
                                 elinewidth=0.6, capsize=1.5)
@@ -229,19 +229,19 @@ def fig25ef_forces(sw, out_dir):
             notes.append(str(e))
             continue
         for ax, col in ((axes[0, 0], "FN_FF"), (axes[0, 1], "FN_BF")):
-            ax.plot(t["theta_deg"], t[col], color=colour, lw=0.8, label=f"{100 * c.speed:.0f} %")
+            ax.plot(t["theta_deg"], t[col], color=colour, lw=0.8, label=f"{100 * c.speed:g} %")
         drawn += 1
     if not drawn:
         raise rio.MissingInput("; ".join(notes) or "no case at the chosen fill")
     for ax, face, letter in ((axes[0, 0], "FF", "e"), (axes[0, 1], "BF", "f")):
         st.angle_axis(ax, f"face position $\\theta_{{{face}}}$ (deg)")
         ax.set_ylabel(f"average normal force $F_{{N,{face}}}$ (N)")
-        ax.set_title(f"{st.FACE_NAMES[face]}, {100 * fill:.0f} % fill")
+        ax.set_title(f"{st.FACE_NAMES[face]}, {100 * fill:g} % fill")
         ax.axvspan(135, 250, color="0.93", zorder=0, lw=0)
         st.panel_label(ax, letter)
     axes[0, 1].legend(loc="center left", bbox_to_anchor=(1.0, 0.5), title="speed\n(% of critical)")
     if abs(fill - TARGET_FILL) > 1e-6:
-        notes.append(f"no case at 35 % fill: the nearest fill, {100 * fill:.0f} %, is shown")
+        notes.append(f"no case at 35 % fill: the nearest fill, {100 * fill:g} %, is shown")
     return st.save_figure(fig, out_dir, "fig25ef_normal_forces"), notes
 
 
@@ -264,8 +264,8 @@ def fig16a_diff_map(sw, out_dir):
             v = grid[i, j]
             ax.text(j, i, "–" if not np.isfinite(v) else f"{v:.1f}", ha="center", va="center", fontsize=6,
                     color="w" if np.isfinite(v) and v > 0.6 * vmax else "k")
-    ax.set_xticks(range(len(speeds)), [f"{100 * s:.0f}" for s in speeds])
-    ax.set_yticks(range(len(fills)), [f"{100 * f:.0f}" for f in fills])
+    ax.set_xticks(range(len(speeds)), [f"{100 * s:g}" for s in speeds])
+    ax.set_yticks(range(len(fills)), [f"{100 * f:g}" for f in fills])
     ax.set_xlabel("speed (% of critical)")
     ax.set_ylabel("fill level (%)")
     ax.grid(False)
@@ -284,7 +284,7 @@ def fig26_front_views(sw, out_dir):
     for ax, c, letter in zip(axes[0], chosen, "abcdefgh"):
         try:
             mappable, _, _ = fv.particles_panel(ax, c.path, c.summary, radius_m, vmax)
-            ax.set_title(f"{100 * c.speed:.0f} % speed")
+            ax.set_title(f"{100 * c.speed:g} % speed")
             st.panel_label(ax, letter)
             ax.set_xticks([-0.4, 0, 0.4])
             ax.set_yticks([-0.4, 0, 0.4])
@@ -297,7 +297,7 @@ def fig26_front_views(sw, out_dir):
         raise rio.MissingInput("; ".join(notes))
     fig.colorbar(mappable, ax=axes[0, :].tolist(), shrink=0.8, label="speed $|v|$ (m/s)", extend="max")
     if abs(fill - TARGET_FILL) > 1e-6:
-        notes.append(f"no case at 35 % fill: the nearest fill, {100 * fill:.0f} %, is shown")
+        notes.append(f"no case at 35 % fill: the nearest fill, {100 * fill:g} %, is shown")
     return st.save_figure(fig, out_dir, "fig26_front_views"), notes
 
 

@@ -394,6 +394,19 @@ class ReportTest(unittest.TestCase):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("run labels must differ", r.stderr)
 
+    def test_half_step_fills_keep_their_digit(self):
+        # Table 1's fills step by 2.5 %: 27.5 % must not be labelled 28 % (nor 32.5 % 32 %)
+        sweep = os.path.join(self.tmp, "sweep_half_steps")
+        self.make_sweep(sweep, [0.55, 0.75, 0.95], [0.275, 0.325])
+        self.report(sweep)
+        with open(os.path.join(sweep, "report", "fig25ab_power_torque.svg"), encoding="utf-8") as f:
+            svg = f.read()
+        self.assertIn("27.5 %", svg)
+        self.assertIn("32.5 %", svg)
+        self.assertNotIn("28 %", svg)
+        with open(os.path.join(sweep, "report", "fig16a_diff_forces_dem.svg"), encoding="utf-8") as f:
+            self.assertIn(">32.5<", f.read())
+
     def test_compare_sweeps(self):
         """Two sweeps, condition by condition: conditions finished in only one are named and left out."""
         root = os.path.join(self.tmp, "compare_sweeps")
