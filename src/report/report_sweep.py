@@ -216,6 +216,64 @@ def fig25cd_face_torques(sw, out_dir):
                            out_dir, "fig25cd_face_torques")
 
 
+def fig_power_by_face(sw, out_dir):
+    """Why power falls beyond its peak: (a) P_DEM,Ring over its largest value, per fill; (b) at the fill
+    nearest 35 %, each face's share omega T_face of P_Forces (eq. 32), their sum and P_DEM,Ring."""
+    sw.need("speed_frac", "fill_frac", "p_dem_ring_w", "omega_rad_s", "t_ff_nm", "t_bf_nm")
+    fills = sw.fills()
+    if not fills:
+        raise rio.MissingInput(f"{sw.source}: no finite fill_frac")
+    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 2.7, 1, 2)
+    ax = axes[0, 0]
+    drawn = 0
+    for fill, colour in zip(fills, st.sequence_colours(len(fills))):
+        x, y, e = sw.curve_with_errors(fill, "p_dem_ring_w", None, ring_power_se)
+        if x.size and np.nanmax(y) > 0:
+            top = np.nanmax(y)
+            ax.plot(x, y / top, "o-", color=colour, label=f"{100 * fill:g} %")
+            if np.isfinite(e).any():
+                ax.errorbar(x, y / top, yerr=np.where(np.isfinite(e), 2 * e / top, 0.0), fmt="none",
+                            ecolor=colour, elinewidth=0.6, capsize=1.5)
+            drawn += 1
+    if not drawn:
+        raise rio.MissingInput(f"{sw.source}: no finite ring power to plot")
+    ax.set_xlabel("speed (% of critical)")
+    ax.set_ylabel("$P_{DEM,Ring}$ / its largest value")
+    ax.legend(loc="lower center", ncol=3, title="fill level", fontsize="small", title_fontsize="small")
+    st.panel_label(ax, "a")
+
+    ax = axes[0, 1]
+    fill = min(fills, key=lambda f: abs(f - TARGET_FILL))
+    rows = sorted((r for r in sw.rows if key(r["fill_frac"]) == fill and math.isfinite(r["speed_frac"])
+                   and r["omega_rad_s"] > 0), key=lambda r: r["speed_frac"])
+    x = np.array([100 * r["speed_frac"] for r in rows])
+    om = np.array([r["omega_rad_s"] for r in rows])
+    total = np.zeros_like(x)
+    for face in st.FACES:
+        col = f"t_{face.lower()}_nm"
+        t = np.array([r.get(col, math.nan) for r in rows])
+        if not np.isfinite(t).any():
+            continue
+        se = np.array([r.get(f"t_{face.lower()}_stderr_nm", math.nan) for r in rows])
+        ax.plot(x, om * t, "o-", ms=3, color=st.FACE_COLOURS[face], label=f"$\\omega \\bar{{T}}_{{{face}}}$")
+        if np.isfinite(se).any():
+            ax.errorbar(x, om * t, yerr=np.where(np.isfinite(se), 2 * om * se, 0.0), fmt="none",
+                        ecolor=st.FACE_COLOURS[face], elinewidth=0.6, capsize=1.5)
+        total = total + np.nan_to_num(t)
+    ax.plot(x, om * total, "k-", lw=1.4, label="sum: $P_{Forces}$")
+    ring = np.array([r["p_dem_ring_w"] for r in rows])
+    ax.plot(x, ring, "s--", ms=3, color="0.45", lw=0.9, label="$P_{DEM,Ring}$")
+    ax.axhline(0, color="0.6", lw=0.6)
+    ax.set_xlabel("speed (% of critical)")
+    ax.set_ylabel("power (W)")
+    ax.set_title(f"{100 * fill:g} % fill")
+    ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5))
+    st.panel_label(ax, "b")
+    notes = [] if abs(fill - TARGET_FILL) < 1e-6 else [f"no case at 35 % fill: the nearest fill, "
+                                                          f"{100 * fill:g} %, is shown"]
+    return st.save_figure(fig, out_dir, "fig_power_by_face"), notes
+
+
 def fig25ef_forces(sw, out_dir):
     fill, cases = sw.nearest_fill_cases()
     chosen = pick_speeds(cases, PAPER_PROFILE_SPEEDS, 5)
@@ -330,6 +388,12 @@ SWEEP_FIGURES = [
      "Mean torques of (c) the front faces and (d) the back faces of all lifters (eqs. 27, 29, 31), "
      "positive when resisting the rotation: a negative T_BF is a back-face load that drives the mill.",
      fig25cd_face_torques),
+    ("fig_power_by_face", "Why the power falls: the faces' shares",
+     "(a) P_DEM,Ring of each fill over its largest value: how steeply the power falls beyond its peak. "
+     "(b) At the fill nearest 35 %, each face's share ω T̄_face of the power (eq. 32; positive: the face "
+     "resists the rotation and draws power, negative: the load on it drives the mill), their sum P_Forces "
+     "and P_DEM,Ring from the ring's contact forces; error bars: two standard errors (batch means, "
+     "docs/compare.md).", fig_power_by_face),
     ("fig25ef_normal_forces", "Fig. 25e-f: F_N,FF and F_N,BF vs angle at 35 % fill",
      "Average normal forces on (e) the front face and (f) the back face against the face angle, at the fill "
      "nearest 35 %, one curve per speed (55-95 % of critical where available); grey: 135-250°, where the "
