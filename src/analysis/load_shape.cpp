@@ -99,6 +99,19 @@ LoadShape load_shape_from_front_view(const CsvTable& fv, double radius_m, double
                               ": dense load covers the whole shell (centrifuging?); no toe or shoulder");
         return ls;
     }
+    // A single free bin between two carried ones is a dip of the time-averaged
+    // occupancy (balls landing near the toe at high speed, the pocket between
+    // two lifters), not the load leaving the shell: it would cut the bed in two
+    // and move the toe or the shoulder to the gap (12 deg at 95 % speed, 30 %
+    // fill of SetupD100).
+    const std::vector<char> raw = carried;
+    for (std::size_t b = 0; b < nb; ++b)
+        if (!raw[b] && raw[(b + nb - 1) % nb] && raw[(b + 1) % nb]) carried[b] = 1, ++n_carried;
+    if (n_carried == nb) {
+        ls.warnings.push_back(fv.source +
+                              ": dense load covers the whole shell (centrifuging?); no toe or shoulder");
+        return ls;
+    }
     // Longest circular run of carried bins, walking in the rotation direction.
     std::size_t best_start = 0, best_len = 0;
     for (std::size_t s = 0; s < nb; ++s) {
@@ -128,16 +141,22 @@ LoadShape load_shape_from_front_view(const CsvTable& fv, double radius_m, double
     ls.toe_deg = edge_deg(toe_bin, dir > 0 ? -1 : +1);
     ls.shoulder_deg = edge_deg(shoulder_bin, dir > 0 ? +1 : -1);
     // Impact: first bin of the free shell, walking on from the shoulder in the
-    // rotation direction, where the inward particle flux is significant.
+    // rotation direction to the toe, where the inward particle flux is
+    // significant. Carried bins off the bed (balls still held by a lifter
+    // past the shoulder) are stepped over, not taken as the end of the free
+    // shell: the cataract lands beyond them.
+    const std::size_t n_free = nb - best_len;
+    const auto free_bin = [&](std::size_t k) { // k = 1 .. n_free: the k-th bin after the shoulder
+        return dir > 0 ? (shoulder_bin + k) % nb : (shoulder_bin + nb - k) % nb;
+    };
     double peak = 0;
-    for (std::size_t b = 0; b < nb; ++b)
-        if (!carried[b]) peak = std::max(peak, flux_in[b]);
+    for (std::size_t k = 1; k <= n_free; ++k)
+        if (!carried[free_bin(k)]) peak = std::max(peak, flux_in[free_bin(k)]);
     ls.computed = true;
     if (peak > 0) {
-        for (std::size_t k = 1; k < nb; ++k) {
-            const std::size_t b = dir > 0 ? (shoulder_bin + k) % nb : (shoulder_bin + nb - k) % nb;
-            if (carried[b]) break;
-            if (flux_in[b] >= opt.impact_fraction * peak) {
+        for (std::size_t k = 1; k <= n_free; ++k) {
+            const std::size_t b = free_bin(k);
+            if (!carried[b] && flux_in[b] >= opt.impact_fraction * peak) {
                 ls.impact_deg = (static_cast<double>(b) + 0.5) * bw;
                 return ls;
             }

@@ -28,6 +28,9 @@ ms::cli::RegisterCommand reg_sweep("sweep", [](CLI::App& app) {
     sub->add_flag("--merge-only", opt->merge_only,
                   "only build DIR/summary.{csv,json} from the finished cases");
     sub->add_flag("--dry-run", opt->dry_run, "list this process's cases and their state; run nothing");
+    sub->add_flag("--reanalyze", opt->reanalyze,
+                  "analyse every finished case again (after a change of the analysis), then merge; "
+                  "the simulations are kept");
     return std::function<int()>([opt, shard] {
         if (!shard->empty()) opt->shard = ms::sweep::parse_shard(*shard);
         if (!opt->merge_only && opt->sweep_file.empty())

@@ -159,13 +159,14 @@ def pick_speeds(cases, wanted, most):
     return [cases[i] for i in idx]
 
 
-def per_fill_panels(sw, panels, out_dir, name):
-    """One panel per (column or function, y label); one curve per fill."""
+def per_fill_panels(sw, panels, out_dir, name, height_in=2.7, decorate=None):
+    """One panel per (column or function, y label, letter[, error function]); one curve per fill.
+    decorate(ax, column) adds to a panel (a reference band) before the figure is saved."""
     fills = sw.fills()
     if not fills:
         raise rio.MissingInput(f"{sw.source}: no finite fill_frac")
     colours = st.sequence_colours(len(fills))
-    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 2.7, 1, len(panels))
+    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, height_in, 1, len(panels))
     drawn = 0
     for ax, (ycol, transform, ylabel, letter, *error) in zip(axes[0], panels):
         for fill, colour in zip(fills, colours):
@@ -179,6 +180,8 @@ def per_fill_panels(sw, panels, out_dir, name):
         ax.set_xlabel("speed (% of critical)")
         ax.set_ylabel(ylabel)
         st.panel_label(ax, letter)
+        if decorate:
+            decorate(ax, ycol)
     if not drawn:
         raise rio.MissingInput(f"{sw.source}: no finite values to plot")
     # One legend for the figure: every panel has the same fills.
@@ -272,6 +275,21 @@ def fig_power_by_face(sw, out_dir):
     notes = [] if abs(fill - TARGET_FILL) < 1e-6 else [f"no case at 35 % fill: the nearest fill, "
                                                           f"{100 * fill:g} %, is shown"]
     return st.save_figure(fig, out_dir, "fig_power_by_face"), notes
+
+
+def fig_load_shape(sw, out_dir):
+    """Toe, shoulder and impact point (analyze's load-shape angles) vs speed, one curve per fill."""
+    sw.need("speed_frac", "fill_frac", "toe_deg", "shoulder_deg")
+    panels = [("toe_deg", None, "toe $\\theta_T$ (deg)", "a"),
+              ("shoulder_deg", None, "shoulder $\\theta_S$ (deg)", "b")]
+    if "impact_deg" in sw.columns:
+        panels.append(("impact_deg", None, "impact point $\\varphi_E$ (deg)", "c"))
+
+    def arc(ax, col):
+        if col == "impact_deg":  # where the paper finds cataracting balls landing on the back faces
+            ax.axhspan(135, 250, color="0.93", zorder=0, lw=0)
+
+    return per_fill_panels(sw, panels, out_dir, "fig_load_shape", height_in=2.5, decorate=arc)
 
 
 def fig25ef_forces(sw, out_dir):
@@ -394,6 +412,12 @@ SWEEP_FIGURES = [
      "resists the rotation and draws power, negative: the load on it drives the mill), their sum P_Forces "
      "and P_DEM,Ring from the ring's contact forces; error bars: two standard errors (batch means, "
      "docs/compare.md).", fig_power_by_face),
+    ("fig_load_shape", "Load shape vs speed: toe, shoulder, impact point",
+     "(a) Toe θ_T, where the lifters start lifting the load, (b) shoulder θ_S, where the load leaves the "
+     "shell, and (c) impact point φ_E, the highest point of the free shell that falling balls reach (a shell "
+     "bin's centre, so it moves in steps of the bin width), against the speed, one curve per fill (angles counter-clockwise from +x, "
+     "the direction of rotation; docs/analysis.md, load shape). Grey: 135-250°, the arc of Fig. 25f.",
+     fig_load_shape),
     ("fig25ef_normal_forces", "Fig. 25e-f: F_N,FF and F_N,BF vs angle at 35 % fill",
      "Average normal forces on (e) the front face and (f) the back face against the face angle, at the fill "
      "nearest 35 %, one curve per speed (55-95 % of critical where available); grey: 135-250°, where the "

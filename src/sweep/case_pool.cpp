@@ -172,8 +172,8 @@ namespace {
 /// The pool: up to `jobs` cases at a time, each one simulate (or resume) then analyze.
 class CasePool {
   public:
-    CasePool(const SweepSpec& s, std::string dir, int jobs, int threads, SweepLog& log)
-        : spec_(s), dir_(std::move(dir)), jobs_(jobs), threads_(threads), log_(log) {}
+    CasePool(const SweepSpec& s, std::string dir, int jobs, int threads, bool reanalyze, SweepLog& log)
+        : spec_(s), dir_(std::move(dir)), jobs_(jobs), threads_(threads), reanalyze_(reanalyze), log_(log) {}
 
     PoolResult run(const std::vector<SweepCase>& todo) {
         total_ = static_cast<int>(todo.size());
@@ -225,6 +225,7 @@ class CasePool {
     const SweepSpec& spec_;
     std::string dir_;
     int jobs_, threads_;
+    bool reanalyze_; // --reanalyze: finished cases, analyze only
     SweepLog& log_;
     std::list<RunningCase> running_; // list: erasing never moves a running case
     int total_ = 0, done_ = 0, failed_ = 0, busy_ = 0;
@@ -287,6 +288,10 @@ class CasePool {
                 log_.line(fmt::format("{} skipped: another sweep is running it right now", c.name));
                 return;
             }
+            if (reanalyze_) {
+                start_reanalysis(c, std::move(lock));
+                return;
+            }
             if (case_done(dir_, c.name)) { // finished by another process since the list was made
                 ++done_;
                 return;
@@ -313,6 +318,30 @@ class CasePool {
                      e) { // ms::Error, and filesystem or JSON errors: this case fails, not the sweep
             fail({c.name, "start", "could not start", e.what()});
         }
+    }
+
+    /// --reanalyze: a finished case loses its DONE while analyze rewrites
+    /// analysis/, so a reanalysis that is killed or fails leaves a completed
+    /// simulation without DONE, which the next sweep analyses again (never a
+    /// DONE beside a half-written analysis). The simulate wall time is kept.
+    void start_reanalysis(const SweepCase& c, CaseLock lock) {
+        const std::string cdir = case_dir(dir_, c.name);
+        if (!case_done(dir_, c.name) || !simulation_completed(cdir)) {
+            log_.line(fmt::format("{} not reanalysed: it is not finished", c.name));
+            return;
+        }
+        double simulate_wall_s = 0;
+        try {
+            simulate_wall_s =
+                nlohmann::json::parse(io::read_file(done_path(dir_, c.name))).value("simulate_wall_s", 0.0);
+        } catch (const std::exception&) {
+            // an unreadable DONE still marks a finished case; its wall time is lost
+        }
+        fs::remove(done_path(dir_, c.name));
+        fs::remove(failed_path(dir_, c.name));
+        RunningCase r{c, std::move(lock), {}, "analyze", Clock::now(), Clock::now(), simulate_wall_s, 0, 0};
+        launch(r, analyze_args(spec_, cdir));
+        running_.push_back(std::move(r));
     }
 
     void launch(RunningCase& r, const std::vector<std::string>& args) {
@@ -433,8 +462,8 @@ class CasePool {
 } // namespace
 
 PoolResult run_cases(const SweepSpec& spec, const std::string& sweep_dir, const std::vector<SweepCase>& todo,
-                     int jobs, int threads, SweepLog& log) {
-    CasePool pool(spec, sweep_dir, jobs, threads, log);
+                     int jobs, int threads, SweepLog& log, bool reanalyze) {
+    CasePool pool(spec, sweep_dir, jobs, threads, reanalyze, log);
     return pool.run(todo);
 }
 

@@ -40,9 +40,10 @@ struct PoolResult {
 
 /// Run the cases (none of them finished yet) with `jobs` at a time and
 /// `threads` OpenMP threads each. Must run on the main thread (child death
-/// signals follow the thread that forked).
+/// signals follow the thread that forked). reanalyze: the cases are finished
+/// ones, analysed again (analyze only, DONE rewritten after it succeeds).
 PoolResult run_cases(const SweepSpec& spec, const std::string& sweep_dir, const std::vector<SweepCase>& todo,
-                     int jobs, int threads, SweepLog& log);
+                     int jobs, int threads, SweepLog& log, bool reanalyze = false);
 
 /// Every condition must be a valid case before anything starts. Throws ms::Error naming the condition.
 void validate_cases(const SweepSpec& s, const std::vector<SweepCase>& cases);

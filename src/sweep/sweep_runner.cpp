@@ -63,7 +63,7 @@ int run_sweep(const SweepOptions& opt) {
         if (in_shard(c.index, shard) && k++ % mpi.size() == mpi.rank()) mine.push_back(c);
     std::vector<SweepCase> todo;
     for (const auto& c : mine)
-        if (!case_done(opt.out_dir, c.name)) todo.push_back(c);
+        if (case_done(opt.out_dir, c.name) == opt.reanalyze) todo.push_back(c);
     todo = run_order(spec, std::move(todo));
 
     if (opt.dry_run) {
@@ -88,11 +88,16 @@ int run_sweep(const SweepOptions& opt) {
     std::string where = mpi.prefix();
     if (opt.shard) where += fmt::format("shard {}/{} ", shard.index, shard.count);
     SweepLog log(opt.out_dir, where);
-    log.line(fmt::format(
-        "{} conditions in {}, {} here: {} already done, {} to run, {} at a time x {} threads", all.size(),
-        opt.out_dir, mine.size(), mine.size() - todo.size(), todo.size(), jobs, threads));
+    if (opt.reanalyze)
+        log.line(fmt::format("{} conditions in {}, {} here: {} finished, analysed again {} at a time "
+                             "(the simulations are kept)",
+                             all.size(), opt.out_dir, mine.size(), todo.size(), jobs));
+    else
+        log.line(fmt::format(
+            "{} conditions in {}, {} here: {} already done, {} to run, {} at a time x {} threads", all.size(),
+            opt.out_dir, mine.size(), mine.size() - todo.size(), todo.size(), jobs, threads));
     const StopSignals stop_signals;
-    const PoolResult result = run_cases(spec, opt.out_dir, todo, jobs, threads, log);
+    const PoolResult result = run_cases(spec, opt.out_dir, todo, jobs, threads, log, opt.reanalyze);
     if (result.stopped_by) {
         log.line(fmt::format("stopped by signal {} ({} done, {} failed); run the same command to continue",
                              result.stopped_by, result.done, result.failed));

@@ -18,6 +18,7 @@ struct SweepOptions {
     std::optional<Shard> shard; // --shard i/n
     bool merge_only = false;    // only build the summary from the finished cases
     bool dry_run = false;       // list this process's cases and their state; run and write nothing
+    bool reanalyze = false;     // analyse this process's finished cases again (simulations kept)
 };
 
 /// Exit code: 0 if every case of this process (all ranks under MPI) finished, 1 otherwise.

@@ -18,8 +18,10 @@ bool in_arc(double deg, double from, double to) { // CCW arc from -> to
 // Bed co-rotating on the arc [toe, shoulder] (CCW), a dilute cataract stream
 // hitting the free shell from `impact` to 200 deg, nothing elsewhere.
 // taper_deg > 0: the bed thins out linearly over the last taper_deg before the shoulder.
+// gap_deg: the bed is empty on [gap_deg, gap_deg + 2.5] (one whole 2 deg bin), patch_deg: a dense
+// co-rotating patch of balls on [patch_deg, patch_deg + 6] off the bed (still held by a lifter).
 CsvTable front_view(double toe, double shoulder, double impact, bool stream, double bed_occ = 0.55,
-                    double taper_deg = 0) {
+                    double taper_deg = 0, double gap_deg = -1, double patch_deg = -1) {
     CsvTable t;
     t.source = "front_view.csv";
     t.columns = {"x_m", "y_m", "occupancy", "vx_m_s", "vy_m_s"};
@@ -32,7 +34,10 @@ CsvTable front_view(double toe, double shoulder, double impact, bool stream, dou
             double deg = std::atan2(y, x) * 180 / kPiL;
             if (deg < 0) deg += 360;
             double occ = 0, vx = 0, vy = 0;
-            if (r > 0.2 && in_arc(deg, toe, shoulder)) {
+            const bool in_gap = gap_deg >= 0 && in_arc(deg, gap_deg, gap_deg + 2.5);
+            const bool in_patch = patch_deg >= 0 && r > 0.4 && in_arc(deg, patch_deg, patch_deg + 6);
+            if (in_gap) {
+            } else if ((r > 0.2 && in_arc(deg, toe, shoulder)) || in_patch) {
                 occ = bed_occ, vx = -kOmega * y, vy = kOmega * x; // rigid rotation with the drum
                 if (taper_deg > 0) occ *= std::min(1.0, std::fmod(shoulder - deg + 720.0, 360.0) / taper_deg);
             } else if (stream && r > 0.3 && in_arc(deg, impact, 200)) {
@@ -76,6 +81,31 @@ TEST(LoadShape, AnglesMoveContinuouslyWithTheLoad) {
         prev = ls.shoulder_deg;
     }
     EXPECT_GE(distinct, 6); // of 8 steps: not stuck on bin edges
+}
+
+// A one-bin dip of the bed's occupancy 30 deg past the toe (seen near the toe
+// at 95 % speed in the SetupD100 study) does not cut the bed: the toe stays
+// at 200 deg instead of jumping to the gap at 232.
+TEST(LoadShape, AOneBinGapDoesNotCutTheBed) {
+    const LoadShape ls =
+        load_shape_from_front_view(front_view(200, 40, 150, true, 0.55, 0, 229.5), kR, kH, kOmega);
+    ASSERT_TRUE(ls.computed);
+    EXPECT_NEAR(ls.toe_deg, 200, 3);
+    EXPECT_NEAR(ls.shoulder_deg, 40, 3);
+    EXPECT_NEAR(ls.impact_deg, 150, 3);
+}
+
+// Balls still held by a lifter a few degrees past the shoulder (a dense,
+// co-rotating patch off the bed) are not the end of the free shell: the
+// impact is found beyond them (at 95 % speed, 25 % fill of SetupD100 such a
+// patch made the impact fall back to the toe).
+TEST(LoadShape, AHeldPatchPastTheShoulderDoesNotHideTheImpact) {
+    const LoadShape ls =
+        load_shape_from_front_view(front_view(220, 40, 150, true, 0.55, 0, -1, 48), kR, kH, kOmega);
+    ASSERT_TRUE(ls.computed);
+    EXPECT_NEAR(ls.shoulder_deg, 40, 3); // the patch is 8 deg away: not bridged into the bed
+    EXPECT_NEAR(ls.impact_deg, 150, 3);
+    EXPECT_FALSE(ls.impact_is_toe);
 }
 
 TEST(LoadShape, NoCataractMeansImpactAtToe) {

@@ -223,6 +223,40 @@ TEST(SweepRuns, CompletedSimulationIsOnlyAnalysedAgain) {
     EXPECT_EQ(count("== millsense sweep: millsense analyze"), 2) << log;
 }
 
+// --reanalyze (a newer analysis on a finished study): every finished case is
+// analysed again, its simulation and simulate wall time kept, DONE rewritten
+// after the analysis, the summary rebuilt; a case without DONE is left alone.
+TEST(SweepRuns, ReanalyzeKeepsTheSimulations) {
+    TempDir t;
+    const std::string file = write_sweep_file(t.path, "[0.95]", "[0.25, 0.30]");
+    const fs::path out = t.path / "out", c = out / "cases/c95-j25", other = out / "cases/c95-j30";
+    ASSERT_EQ(run(sweep_args(file, out, {}), t.path / "first.log"), 0) << slurp(t.path / "first.log");
+    const auto done0 = nlohmann::json::parse(slurp(c / "DONE"));
+    const auto summary_time = mtime(c / "summary.json"), analysis_time = mtime(c / "analysis/analysis.json");
+    const std::string analysis0 = slurp(c / "analysis/analysis.json");
+    fs::remove(other / "DONE"); // not finished: --reanalyze must not touch it
+    const auto other_time = mtime(other / "analysis/analysis.json");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20)); // mtimes must be able to differ
+    EXPECT_EQ(run(sweep_args(file, out, {"--reanalyze"}), t.path / "second.log"), 1)
+        << slurp(t.path / "second.log"); // 1: the merge finds c95-j30 unfinished
+    const std::string log2 = slurp(t.path / "second.log");
+    EXPECT_NE(log2.find("1 finished, analysed again"), std::string::npos) << log2;
+    ASSERT_TRUE(fs::exists(c / "DONE"));
+    const auto done1 = nlohmann::json::parse(slurp(c / "DONE"));
+    EXPECT_EQ(done1["simulate_wall_s"], done0["simulate_wall_s"]);
+    EXPECT_EQ(mtime(c / "summary.json"), summary_time) << "the simulation ran again";
+    EXPECT_GT(mtime(c / "analysis/analysis.json"), analysis_time);
+    EXPECT_EQ(slurp(c / "analysis/analysis.json"), analysis0); // the same analysis, the same numbers
+    EXPECT_EQ(mtime(other / "analysis/analysis.json"), other_time);
+    EXPECT_FALSE(fs::exists(other / "DONE"));
+    const auto lines = csv_lines(out / "summary.csv");
+    ASSERT_EQ(lines.size(), 2u); // header + the one finished case
+    const std::string log = slurp(c / "sweep.log");
+    EXPECT_EQ(log.find("== millsense sweep: millsense simulate", log.find("millsense analyze")),
+              std::string::npos)
+        << log; // nothing simulated after the first analysis
+}
+
 // A case whose simulate fails is recorded (FAILED with the log tail), listed
 // in summary.json, and makes the sweep exit non-zero; it is retried on rerun.
 TEST(SweepRuns, RecordsFailures) {
