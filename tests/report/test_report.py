@@ -27,8 +27,8 @@ import run_fixture  # noqa: E402
 MILLSENSE = None  # set by main()
 RUN_FIGURES = ["fig11_local_forces", "fig12_pulses", "fig13_decomposition", "fig15_torques",
                "fig21_average_forces", "fig24_front_view"]
-SWEEP_FIGURES = ["fig25ab_power_torque", "fig25cd_face_torques", "fig_power_by_face", "fig25ef_normal_forces",
-                 "fig16a_diff_forces_dem", "fig26_front_views"]
+SWEEP_FIGURES = ["fig25ab_power_torque", "fig25cd_face_torques", "fig_power_by_face", "fig_load_shape",
+                 "fig25ef_normal_forces", "fig16a_diff_forces_dem", "fig26_front_views"]
 SUMMARY_COLUMNS = ["speed_frac", "omega_rad_s", "fill_frac", "load_mass_kg", "ball_count", "p_dem_ring_w",
                    "p_dem_covers_w", "p_dem_mill_w", "p_forces_w", "diff_forces_dem_pct", "t_ff_nm", "t_al_nm",
                    "t_bf_nm", "t_tf_nm", "toe_deg", "shoulder_deg", "energy_balance_rel_err", "wall_s"]
@@ -164,7 +164,7 @@ class ReportTest(unittest.TestCase):
             shutil.copy(os.path.join(self.run_dir, "signals.csv"),
                         os.path.join(sweep, "cases", f"s{round(100 * speed)}_f35"))
         r = self.report(sweep)
-        self.assertIn("6 figures, 0 skipped, 0 failed", r.stdout)
+        self.assertIn("7 figures, 0 skipped, 0 failed", r.stdout)
         index = self.assert_figures(sweep, SWEEP_FIGURES)
         self.assertIn("Summary table", index)
         self.assertIn("cases/s95_f35/", index)  # link to each case folder
@@ -250,7 +250,7 @@ class ReportTest(unittest.TestCase):
             w.writerows(rows)
         os.remove(os.path.join(sweep, "cases", "s65_f25", "vtk", "particles_final.vtp"))
         r = self.report(sweep)
-        self.assertIn("5 figures, 1 skipped, 0 failed", r.stdout)
+        self.assertIn("6 figures, 1 skipped, 0 failed", r.stdout)
         with open(os.path.join(sweep, "report", "index.html"), encoding="utf-8") as f:
             index = f.read()
         self.assertIn("missing column(s) diff_forces_dem_pct", index)
