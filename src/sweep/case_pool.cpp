@@ -267,9 +267,14 @@ class CasePool {
     /// case that does not resolve here fails later with its own message) the
     /// ETA counts cases.
     void prepare_eta(const std::vector<SweepCase>& todo) {
+        // a reanalysis costs seconds per case, unrelated to the simulate cost
+        // model: its ETA is the mean time of the cases analysed so far
+        costs_.clear();
         try {
-            costs_ = expected_case_costs(spec_, todo);
-            eta_before_ = eta_from_finished(dir_, sweep_schedule(spec_));
+            if (!reanalyze_) {
+                costs_ = expected_case_costs(spec_, todo);
+                eta_before_ = eta_from_finished(dir_, sweep_schedule(spec_));
+            }
         } catch (const std::exception&) {
             costs_.clear();
         }
