@@ -200,9 +200,29 @@ def front_face_interval(sw):
     return {"fill_pct": round(100 * fill, 3), "loaded_fraction": LOADED_FRACTION, "by_speed": rows} if rows else None
 
 
+def load_shape(sw):
+    """Toe, shoulder and impact point per speed at the fill nearest 35 % (summary rows), and how far the
+    impact lies above the toe (against the rotation: the falling balls land on the free shell before the
+    toe, where the back faces of the rising lifters meet them)."""
+    fills = sw.fills()
+    if not fills or "toe_deg" not in sw.columns:
+        return None
+    fill = min(fills, key=lambda f: abs(f - rs.TARGET_FILL))
+    rows = []
+    for r in sorted((r for r in sw.rows if rs.key(r["fill_frac"]) == fill), key=lambda r: r["speed_frac"]):
+        toe, sh, imp = (r.get(k, math.nan) for k in ("toe_deg", "shoulder_deg", "impact_deg"))
+        if not math.isfinite(r["speed_frac"]) or not math.isfinite(toe):
+            continue
+        rows.append({"speed_pct": round(100 * r["speed_frac"], 3), "toe_deg": toe, "shoulder_deg": sh,
+                     "impact_deg": imp,
+                     "impact_above_toe_deg": (toe - imp) % 360 if math.isfinite(imp) else math.nan})
+    return {"fill_pct": round(100 * fill, 3), "by_speed": rows} if rows else None
+
+
 def findings(sw):
     return rio.json_ready({"per_fill": per_fill(sw), "back_face_arc": back_face_arc(sw),
-                  "front_face_interval": front_face_interval(sw), "conditions": len(sw.rows)})
+                           "front_face_interval": front_face_interval(sw), "load_shape": load_shape(sw),
+                           "conditions": len(sw.rows)})
 
 
 def table(f):

@@ -214,6 +214,12 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(len({r["loaded_width_deg"] for r in ff}), 1)
         self.assertAlmostEqual(ff[4]["mean_fn_ff_loaded_n"] / ff[0]["mean_fn_ff_loaded_n"], 0.95 / 0.55, places=4)
         self.assertGreater(ff[0]["loaded_width_deg"], 0)
+        # load shape at 35 %: the summary's angles per speed (the fixture has no impact_deg column)
+        shape = found["load_shape"]
+        self.assertEqual(shape["fill_pct"], 35)
+        self.assertEqual([r["speed_pct"] for r in shape["by_speed"]], [55, 65, 75, 85, 95])
+        self.assertAlmostEqual(shape["by_speed"][4]["shoulder_deg"], 50 + 20 * 0.95, places=9)
+        self.assertIsNone(shape["by_speed"][0]["impact_above_toe_deg"])
         # summary_errors.csv: the summary's rows with the same standard errors as the findings
         self.assertIn('href="summary_errors.csv"', index)
         with open(os.path.join(sweep, "report", "summary_errors.csv")) as f:
