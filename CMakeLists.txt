@@ -42,8 +42,15 @@ function(millsense_module name)
 endfunction()
 
 configure_file(${CMAKE_SOURCE_DIR}/src/common/version.hpp.in ${CMAKE_BINARY_DIR}/generated/common/version.hpp @ONLY)
+# The git commit of every build, for the results' provenance (cmake/commit.cmake).
+add_custom_target(millsense_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/common/commit.hpp
+          -P ${CMAKE_SOURCE_DIR}/cmake/commit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/common/commit.hpp
+  COMMENT "millsense: recording the git commit")
 file(GLOB common_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/common/*.cpp)
 add_library(ms_common STATIC ${common_srcs})
+add_dependencies(ms_common millsense_commit)
 target_include_directories(ms_common PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(ms_common PUBLIC fmt::fmt)
 

@@ -5,6 +5,7 @@
 
 #include "analysis/csv_table.hpp"
 #include "analysis/experiment.hpp"
+#include "common/build_info.hpp"
 #include "common/error.hpp"
 
 namespace ms::analysis {
@@ -60,6 +61,7 @@ json ExperimentAnalysis::to_json() const {
         j["p_dem_mill_w"] = dem->p_dem_mill_w ? json(*dem->p_dem_mill_w) : json(nullptr);
         j["diff_exp_dem_pct"] = num(diff_exp_dem_pct);
     }
+    j["millsense"] = {{"version", kMillsenseVersion}, {"commit", millsense_commit()}};
     j["warnings"] = warnings;
     return j;
 }

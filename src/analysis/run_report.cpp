@@ -3,6 +3,7 @@
 
 #include "analysis/csv_table.hpp"
 #include "analysis/run_analysis.hpp"
+#include "common/build_info.hpp"
 #include "common/error.hpp"
 #include "common/vec3.hpp"
 
@@ -104,6 +105,7 @@ json RunAnalysis::to_json() const {
                            {"band_outer_m", load_shape.band_outer_m},
                            {"bin_deg", load_shape.bin_deg},
                            {"impact_is_toe", load_shape.impact_is_toe}};
+    j["millsense"] = {{"version", kMillsenseVersion}, {"commit", millsense_commit()}};
     j["warnings"] = warnings;
     return j;
 }

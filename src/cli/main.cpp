@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "cli/command_registry.hpp"
+#include "common/build_info.hpp"
 #include "common/error.hpp"
 #include "common/version.hpp"
 
@@ -19,7 +20,8 @@ std::vector<std::pair<std::string, CommandSetup>>& command_registry() {
 int main(int argc, char** argv) {
     CLI::App app{"millsense: DEM simulation of tumbling mills and virtual-sensor analysis of lifter forces"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", std::string("millsense ") + ms::kMillsenseVersion);
+    app.set_version_flag("--version", std::string("millsense ") + ms::kMillsenseVersion + " (git " +
+                                          ms::millsense_commit() + ")");
     auto& reg = ms::cli::command_registry();
     std::sort(reg.begin(), reg.end(), [](auto& a, auto& b) { return a.first < b.first; });
     std::map<std::string, std::function<int()>> runners;

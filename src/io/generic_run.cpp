@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "common/build_info.hpp"
 #include "common/error.hpp"
 #include "common/stop_signals.hpp"
 #include "dem/world.hpp"
@@ -259,6 +260,7 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
     nlohmann::json j = world_summary(c, w);
     const dem::EnergyReport e = w.energy();
     j["status"] = "completed";
+    j["millsense"] = {{"version", kMillsenseVersion}, {"commit", millsense_commit()}};
     j["steps"] = w.step_count();
     j["steps_this_session"] = steps_run;
     j["time_s"] = w.time();

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include "common/build_info.hpp"
 #include "common/error.hpp"
 #include "common/stop_signals.hpp"
 #include "dem/contact_models.hpp"
@@ -157,6 +158,7 @@ nlohmann::json completed_summary(const io::CaseSpec& spec, const MillScene& sc, 
     const double omega = sc.op.omega_rad_s;
     nlohmann::json s = condition_json(spec, sc, w.dt());
     s["status"] = "completed";
+    s["millsense"] = {{"version", kMillsenseVersion}, {"commit", millsense_commit()}};
     s["resumed"] = resume;
     s["steps"] = w.step_count();
     s["wall_s"] = wall_before + wall_s; // every sitting of the run

@@ -244,6 +244,14 @@ TEST(SweepRuns, ReanalyzeKeepsTheSimulations) {
     ASSERT_TRUE(fs::exists(c / "DONE"));
     const auto done1 = nlohmann::json::parse(slurp(c / "DONE"));
     EXPECT_EQ(done1["simulate_wall_s"], done0["simulate_wall_s"]);
+    // every step records the build that made it (version and git commit)
+    const auto summary = nlohmann::json::parse(slurp(c / "summary.json"));
+    const auto analysis = nlohmann::json::parse(slurp(c / "analysis/analysis.json"));
+    for (const auto* j : {&done1, &summary, &analysis}) {
+        ASSERT_TRUE(j->contains("millsense")) << j->dump();
+        EXPECT_FALSE((*j)["millsense"]["version"].get<std::string>().empty());
+        EXPECT_EQ((*j)["millsense"]["commit"], done1["millsense"]["commit"]);
+    }
     EXPECT_EQ(mtime(c / "summary.json"), summary_time) << "the simulation ran again";
     EXPECT_GT(mtime(c / "analysis/analysis.json"), analysis_time);
     EXPECT_EQ(slurp(c / "analysis/analysis.json"), analysis0); // the same analysis, the same numbers
