@@ -102,7 +102,7 @@ LoadShape load_shape_from_front_view(const CsvTable& fv, double radius_m, double
     // A single free bin between two carried ones is a dip of the time-averaged
     // occupancy (balls landing near the toe at high speed, the pocket between
     // two lifters), not the load leaving the shell: it would cut the bed in two
-    // and move the toe or the shoulder to the gap (12 deg at 95 % speed, 30 %
+    // and move the toe or the shoulder to the gap (10 deg at 95 % speed, 25-30 %
     // fill of SetupD100).
     const std::vector<char> raw = carried;
     for (std::size_t b = 0; b < nb; ++b)

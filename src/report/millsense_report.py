@@ -160,10 +160,11 @@ def report_sweep(sweep_dir, out_dir):
     if rows:
         page.table("Summary table", header, rows, sw.rows_note or "summary.csv, shown with fewer digits.")
     if sw.rows:
-        page.links("Data", [("summary.csv: one row per condition", os.path.join("..", "summary.csv")),
-                            ("summary_errors.csv: powers and torques with their standard errors",
-                             "summary_errors.csv"),
-                            ("findings.json: the §6 findings with their standard errors", "findings.json")])
+        data = [("summary.csv: one row per condition", os.path.join("..", "summary.csv"))] \
+            if os.path.isfile(sw.source) else []
+        page.links("Data", data + [("summary_errors.csv: powers and torques with their standard errors",
+                                    "summary_errors.csv"),
+                                   ("findings.json: the §6 findings with their standard errors", "findings.json")])
     if sw.case_links:
         page.links("Case folders", sw.case_links)
     return page, outcome

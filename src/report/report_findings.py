@@ -203,7 +203,8 @@ def front_face_interval(sw):
 def load_shape(sw):
     """Toe, shoulder and impact point per speed at the fill nearest 35 % (summary rows), and how far the
     impact lies above the toe (against the rotation: the falling balls land on the free shell before the
-    toe, where the back faces of the rising lifters meet them)."""
+    toe, where the back faces of the rising lifters meet them). Angles counter-clockwise, the rotation of
+    the paper's mill; 0 where analyze found no flux into the free shell and set the impact at the toe."""
     fills = sw.fills()
     if not fills or "toe_deg" not in sw.columns:
         return None

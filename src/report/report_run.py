@@ -210,15 +210,15 @@ def power_table(ctx):
     add("P_DEM,Covers", s, "p_dem_covers_w", "W")
     add("P_DEM,Mill", s, "p_dem_mill_w", "W")
     if s:  # the window means' own noise, to read the differences below against (docs/compare.md)
-        errs = rstats.power_stderrs(ctx.run_dir, s)
+        errs = run_errors(ctx)
         for label, k in (("Ring", "p_dem_ring_stderr_w"), ("Covers", "p_dem_covers_stderr_w"),
                          ("Mill", "p_dem_mill_stderr_w")):
             add(f"standard error of P_DEM,{label} (batch means of signals.csv)", errs, k, "W")
     add("P_Forces (eq. 32)", a, "p_forces_w", "W")
     add("standard error of P_Forces (pulse scatter)", a, "p_forces_stderr_w", "W")
     if s:
-        add("standard error of P_Forces (batch means of the direct torques)",
-            rstats.torque_stderrs(ctx.run_dir, s), "p_forces_batch_stderr_w", "W")
+        add("standard error of P_Forces (batch means of the direct torques)", run_errors(ctx),
+            "p_forces_batch_stderr_w", "W")
     add("diff_Forces,DEM (eq. 33)", a, "diff_forces_dem_pct", "%", 1, "{:.2f}")
     add("P_Forces from exact sheet torques", a, "p_forces_exact_w", "W")
     for face in st.FACES:
@@ -271,7 +271,15 @@ def errors_row(ctx):
     if not ctx.summary:
         return None
     s, a = ctx.summary, ctx.analysis or {}
-    errs = rstats.power_stderrs(ctx.run_dir, s) | rstats.torque_stderrs(ctx.run_dir, s)
-    merged = dict(s) | dict(a) | errs
+    merged = dict(s) | dict(a) | run_errors(ctx)
     return {c: rio.to_float(merged.get(c)) for c in ["speed_frac", "fill_frac"] + [c for p in rs.ERROR_COLUMNS
                                                                                   for c in p]}
+
+
+def run_errors(ctx):
+    """The run's batch-means standard errors (report_stats.power_stderrs | torque_stderrs), computed once
+    per report (they read signals.csv and analysis/torques.csv)."""
+    if getattr(ctx, "_errors", None) is None:
+        ctx._errors = rstats.power_stderrs(ctx.run_dir, ctx.summary) | rstats.torque_stderrs(ctx.run_dir,
+                                                                                              ctx.summary)
+    return ctx._errors

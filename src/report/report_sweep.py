@@ -251,10 +251,11 @@ def fig_power_by_face(sw, out_dir):
                    and r["omega_rad_s"] > 0), key=lambda r: r["speed_frac"])
     x = np.array([100 * r["speed_frac"] for r in rows])
     om = np.array([r["omega_rad_s"] for r in rows])
-    total = np.zeros_like(x)
+    total = np.zeros_like(x)  # NaN where a face's torque is unknown: the sum is then no P_Forces
     for face in st.FACES:
         col = f"t_{face.lower()}_nm"
         t = np.array([r.get(col, math.nan) for r in rows])
+        total = total + t
         if not np.isfinite(t).any():
             continue
         se = np.array([r.get(f"t_{face.lower()}_stderr_nm", math.nan) for r in rows])
@@ -262,7 +263,6 @@ def fig_power_by_face(sw, out_dir):
         if np.isfinite(se).any():
             ax.errorbar(x, om * t, yerr=np.where(np.isfinite(se), 2 * om * se, 0.0), fmt="none",
                         ecolor=st.FACE_COLOURS[face], elinewidth=0.6, capsize=1.5)
-        total = total + np.nan_to_num(t)
     ax.plot(x, om * total, "k-", lw=1.4, label="sum: $P_{Forces}$")
     ring = np.array([r["p_dem_ring_w"] for r in rows])
     ax.plot(x, ring, "s--", ms=3, color="0.45", lw=0.9, label="$P_{DEM,Ring}$")

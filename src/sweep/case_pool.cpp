@@ -119,17 +119,15 @@ std::vector<std::string> simulate_args(const SweepSpec& s, const SweepCase& c, c
     return a;
 }
 
-/// The case's simulate finished: its summary.json says "completed". (It is
-/// written last, atomically, after every other output of the run.)
-bool simulation_completed(const std::string& cdir) {
-    const fs::path p = fs::path(cdir) / "summary.json";
-    std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) return false;
+/// The simulation's own wall time over all its sittings (summary.json
+/// `wall_s`), for a DONE written without the sweep having timed the simulate
+/// (an analysis-only retry, a reanalysis); 0 if unreadable.
+double simulation_wall_s(const std::string& cdir) {
     try {
-        const nlohmann::json j = nlohmann::json::parse(io::read_file(p.string()));
-        return j.value("status", std::string()) == "completed";
+        return nlohmann::json::parse(io::read_file((fs::path(cdir) / "summary.json").string()))
+            .value("wall_s", 0.0);
     } catch (const std::exception&) {
-        return false; // unreadable: not a finished run
+        return 0.0;
     }
 }
 
@@ -310,6 +308,7 @@ class CasePool {
             // An interrupted run with a checkpoint continues from it; anything
             // else starts afresh.
             if (simulation_completed(cdir)) {
+                r.simulate_wall_s = simulation_wall_s(cdir);
                 launch(r, analyze_args(spec_, cdir));
             } else if (fs::exists(sensors::checkpoint_path(cdir))) {
                 r.earlier_wall_s = sensors::checkpoint_wall_s(cdir);
@@ -327,20 +326,24 @@ class CasePool {
 
     /// --reanalyze: a finished case loses its DONE while analyze rewrites
     /// analysis/, so a reanalysis that is killed or fails leaves a completed
-    /// simulation without DONE, which the next sweep analyses again (never a
-    /// DONE beside a half-written analysis). The simulate wall time is kept.
+    /// simulation without DONE (never a DONE beside a half-written analysis),
+    /// which the next sweep, or the same --reanalyze, analyses again. The
+    /// simulate wall time is kept (from DONE, else from summary.json).
     void start_reanalysis(const SweepCase& c, CaseLock lock) {
         const std::string cdir = case_dir(dir_, c.name);
-        if (!case_done(dir_, c.name) || !simulation_completed(cdir)) {
-            log_.line(fmt::format("{} not reanalysed: it is not finished", c.name));
+        if (!simulation_completed(cdir)) { // changed since the list was made
+            ++busy_;
+            log_.line(fmt::format("{} not analysed again: its simulation is not complete", c.name));
             return;
         }
-        double simulate_wall_s = 0;
-        try {
-            simulate_wall_s =
-                nlohmann::json::parse(io::read_file(done_path(dir_, c.name))).value("simulate_wall_s", 0.0);
-        } catch (const std::exception&) {
-            // an unreadable DONE still marks a finished case; its wall time is lost
+        double simulate_wall_s = simulation_wall_s(cdir);
+        if (case_done(dir_, c.name)) {
+            try {
+                simulate_wall_s = nlohmann::json::parse(io::read_file(done_path(dir_, c.name)))
+                                      .value("simulate_wall_s", simulate_wall_s);
+            } catch (const std::exception&) {
+                // an unreadable DONE still marks a finished case: summary.json's time stands
+            }
         }
         fs::remove(done_path(dir_, c.name));
         fs::remove(failed_path(dir_, c.name));
@@ -426,6 +429,7 @@ class CasePool {
     /// Fraction of a running case's simulation done (its progress.json; -1
     /// before the first report); 1 once it has reached analyze.
     double fraction_done(const RunningCase& r) const {
+        if (reanalyze_) return -1; // an analysis reports no progress: no "100 %" while it runs
         return r.step == "analyze" ? 1.0 : io::progress_fraction(case_dir(dir_, r.c.name));
     }
 

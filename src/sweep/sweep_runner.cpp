@@ -51,6 +51,9 @@ int merge_sweep(const std::string& sweep_dir) {
 
 int run_sweep(const SweepOptions& opt) {
     if (opt.out_dir.empty()) throw Error("sweep: --out DIR is required");
+    if (opt.reanalyze && (opt.merge_only || opt.dry_run))
+        throw Error("sweep: --reanalyze runs analyze on the finished cases; it does not combine with "
+                    "--merge-only or --dry-run");
     if (opt.merge_only) return merge_sweep(opt.out_dir);
     const SweepSpec spec = load_sweep(opt.sweep_file);
     const std::vector<SweepCase> all = sweep_cases(spec);
@@ -61,9 +64,14 @@ int run_sweep(const SweepOptions& opt) {
     int k = 0;
     for (const auto& c : all)
         if (in_shard(c.index, shard) && k++ % mpi.size() == mpi.rank()) mine.push_back(c);
+    // --reanalyze: the finished cases, and the completed simulations without
+    // DONE (a reanalysis or an analyze that was stopped or failed)
     std::vector<SweepCase> todo;
     for (const auto& c : mine)
-        if (case_done(opt.out_dir, c.name) == opt.reanalyze) todo.push_back(c);
+        if (opt.reanalyze
+                ? case_done(opt.out_dir, c.name) || simulation_completed(case_dir(opt.out_dir, c.name))
+                : !case_done(opt.out_dir, c.name))
+            todo.push_back(c);
     todo = run_order(spec, std::move(todo));
 
     if (opt.dry_run) {

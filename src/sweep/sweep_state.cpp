@@ -133,4 +133,18 @@ void record_done(const std::string& sweep_dir, const SweepCase& c, double simula
     io::write_file_atomic(done_path(sweep_dir, c.name), j.dump(2) + "\n");
 }
 
+/// The case's simulate finished: its summary.json says "completed". (It is
+/// written last, atomically, after every other output of the run.)
+bool simulation_completed(const std::string& cdir) {
+    const fs::path p = fs::path(cdir) / "summary.json";
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) return false;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(io::read_file(p.string()));
+        return j.value("status", std::string()) == "completed";
+    } catch (const std::exception&) {
+        return false; // unreadable: not a finished run
+    }
+}
+
 } // namespace ms::sweep

@@ -22,6 +22,9 @@ std::string case_log_path(const std::string& sweep_dir, const std::string& name)
 std::string manifest_path(const std::string& sweep_dir);
 
 bool case_done(const std::string& sweep_dir, const std::string& name);
+/// The case's simulate finished: its summary.json says "completed" (written
+/// last, atomically, after every other output of the run). cdir: case_dir(...).
+bool simulation_completed(const std::string& cdir);
 
 /// The manifest of a sweep: spec (base case, overrides) and its case list.
 nlohmann::json manifest_json(const SweepSpec& s, const std::vector<SweepCase>& cases);

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "common/build_info.hpp"
 #include "common/error.hpp"
 #include "io/file_util.hpp"
 
@@ -56,6 +57,13 @@ SummaryRow read_summary_row(const std::string& sweep_dir, const SweepCase& c) {
         const char* col = kSummaryColumns[i];
         r.values[i] = number_or_nan(from_analysis(col) ? ana : run, col);
     }
+    // provenance: a study continued over several builds, or analysed again, says which made what
+    const auto commit = [](const nlohmann::json& j) {
+        const auto it = j.find("millsense");
+        return it != j.end() && it->is_object() ? it->value("commit", std::string()) : std::string();
+    };
+    r.simulated_by = commit(run);
+    r.analysed_by = commit(ana);
     return r;
 }
 
@@ -94,6 +102,7 @@ std::string summary_csv(const SweepSummary& s) {
 void write_summary(const std::string& sweep_dir, const SweepSummary& s, const std::string& base_case) {
     nlohmann::json j;
     j["base_case"] = base_case;
+    j["millsense"] = {{"version", kMillsenseVersion}, {"commit", millsense_commit()}}; // the merge's build
     j["cases_total"] = s.total;
     j["cases_done"] = s.rows.size();
     j["complete"] = s.complete();
@@ -104,6 +113,8 @@ void write_summary(const std::string& sweep_dir, const SweepSummary& s, const st
         for (std::size_t i = 0; i < r.values.size(); ++i)
             row[kSummaryColumns[i]] =
                 std::isfinite(r.values[i]) ? nlohmann::json(r.values[i]) : nlohmann::json();
+        row["simulated_by"] = r.simulated_by.empty() ? nlohmann::json() : nlohmann::json(r.simulated_by);
+        row["analysed_by"] = r.analysed_by.empty() ? nlohmann::json() : nlohmann::json(r.analysed_by);
         rows.push_back(row);
     }
     auto& failed = j["failed"] = nlohmann::json::array();

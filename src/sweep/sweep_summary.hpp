@@ -22,6 +22,7 @@ inline constexpr std::array<const char*, 21> kSummaryColumns{
 struct SummaryRow {
     SweepCase c;
     std::array<double, kSummaryColumns.size()> values{}; // NaN where a run did not report the value
+    std::string simulated_by, analysed_by; // git commit of the build of each step ("" if not recorded)
 };
 
 /// The row of a finished case. Throws ms::Error if its JSON files are missing or unreadable.

@@ -108,6 +108,21 @@ TEST(LoadShape, AHeldPatchPastTheShoulderDoesNotHideTheImpact) {
     EXPECT_FALSE(ls.impact_is_toe);
 }
 
+// The same view mirrored (y -> -y) turns clockwise: every angle mirrors
+// (theta -> 360 - theta), with the gap bridged and the held patch stepped over.
+TEST(LoadShape, ClockwiseRotationMirrorsTheAngles) {
+    CsvTable t = front_view(200, 40, 150, true, 0.55, 0, 229.5, 48);
+    for (auto* col : {&t.data[1], &t.data[4]})
+        for (double& v : *col)
+            v = -v;
+    const LoadShape ls = load_shape_from_front_view(t, kR, kH, -kOmega);
+    ASSERT_TRUE(ls.computed);
+    EXPECT_NEAR(ls.toe_deg, 360 - 200, 3);
+    EXPECT_NEAR(ls.shoulder_deg, 360 - 40, 3);
+    EXPECT_NEAR(ls.impact_deg, 360 - 150, 3);
+    EXPECT_FALSE(ls.impact_is_toe);
+}
+
 TEST(LoadShape, NoCataractMeansImpactAtToe) {
     const LoadShape ls = load_shape_from_front_view(front_view(230, 30, 0, false), kR, kH, kOmega);
     ASSERT_TRUE(ls.computed);

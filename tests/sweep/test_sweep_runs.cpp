@@ -234,7 +234,8 @@ TEST(SweepRuns, ReanalyzeKeepsTheSimulations) {
     const auto done0 = nlohmann::json::parse(slurp(c / "DONE"));
     const auto summary_time = mtime(c / "summary.json"), analysis_time = mtime(c / "analysis/analysis.json");
     const std::string analysis0 = slurp(c / "analysis/analysis.json");
-    fs::remove(other / "DONE"); // not finished: --reanalyze must not touch it
+    fs::remove(other / "DONE"); // a simulation that never completed: --reanalyze must not touch it
+    fs::remove(other / "summary.json");
     const auto other_time = mtime(other / "analysis/analysis.json");
     std::this_thread::sleep_for(std::chrono::milliseconds(20)); // mtimes must be able to differ
     EXPECT_EQ(run(sweep_args(file, out, {"--reanalyze"}), t.path / "second.log"), 1)
@@ -259,6 +260,21 @@ TEST(SweepRuns, ReanalyzeKeepsTheSimulations) {
     EXPECT_FALSE(fs::exists(other / "DONE"));
     const auto lines = csv_lines(out / "summary.csv");
     ASSERT_EQ(lines.size(), 2u); // header + the one finished case
+    const auto merged = nlohmann::json::parse(slurp(out / "summary.json"));
+    EXPECT_EQ(merged["rows"][0]["analysed_by"], done1["millsense"]["commit"]);
+    EXPECT_EQ(merged["rows"][0]["simulated_by"], done1["millsense"]["commit"]);
+
+    // A reanalysis stopped while analyze ran leaves the simulation without DONE:
+    // the same command picks it up again, the wall time from summary.json.
+    fs::remove(c / "DONE");
+    EXPECT_EQ(run(sweep_args(file, out, {"--reanalyze"}), t.path / "third.log"), 1)
+        << slurp(t.path / "third.log");
+    ASSERT_TRUE(fs::exists(c / "DONE"));
+    EXPECT_EQ(nlohmann::json::parse(slurp(c / "DONE"))["simulate_wall_s"], summary["wall_s"]);
+    EXPECT_FALSE(fs::exists(other / "DONE"));
+    EXPECT_NE(slurp(t.path / "third.log").find("1 finished, analysed again"), std::string::npos)
+        << slurp(t.path / "third.log");
+    EXPECT_NE(run(sweep_args(file, out, {"--reanalyze", "--dry-run"}), t.path / "fourth.log"), 0);
     const std::string log = slurp(c / "sweep.log");
     EXPECT_EQ(log.find("== millsense sweep: millsense simulate", log.find("millsense analyze")),
               std::string::npos)
