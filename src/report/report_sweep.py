@@ -228,9 +228,12 @@ def fig_power_by_face(sw, out_dir):
         raise rio.MissingInput(f"{sw.source}: no finite fill_frac")
     fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 2.7, 1, 2)
     ax = axes[0, 0]
-    drawn = 0
+    drawn, short = 0, []
     for fill, colour in zip(fills, st.sequence_colours(len(fills))):
         x, y, e = sw.curve_with_errors(fill, "p_dem_ring_w", None, ring_power_se)
+        if 0 < x.size < 3:  # its largest value need not be a peak: over it, the curve would mislead
+            short.append(f"{100 * fill:g} %")
+            continue
         if x.size and np.nanmax(y) > 0:
             top = np.nanmax(y)
             ax.plot(x, y / top, "o-", color=colour, label=f"{100 * fill:g} %")
@@ -274,6 +277,8 @@ def fig_power_by_face(sw, out_dir):
     st.panel_label(ax, "b")
     notes = [] if abs(fill - TARGET_FILL) < 1e-6 else [f"no case at 35 % fill: the nearest fill, "
                                                           f"{100 * fill:g} %, is shown"]
+    if short:
+        notes.append(f"(a) leaves out the fills with fewer than 3 speeds: {', '.join(short)}")
     return st.save_figure(fig, out_dir, "fig_power_by_face"), notes
 
 
