@@ -139,12 +139,13 @@ for c in manifest["cases"]:
         f(s.get("t_dem_ring_nm"), "{:.2f}"), f(a.get("t_ff_nm"), "{:.1f}"), f(a.get("t_bf_nm"), "{:.1f}"),
         f(a.get("p_forces_w"), "{:.1f}"), f(a.get("diff_forces_dem_pct"), "{:.2f}"),
         f(a.get("diff_forces_exact_dem_pct"), "{:.2f}"), f(a.get("toe_deg"), "{:.1f}"),
-        f(a.get("shoulder_deg"), "{:.1f}"), f(100 * s.get("energy_balance_rel_err", float("nan")), "{:+.2f}"),
+        f(a.get("shoulder_deg"), "{:.1f}"), f(a.get("impact_deg"), "{:.1f}"),
+        f(100 * s.get("energy_balance_rel_err", float("nan")), "{:+.2f}"),
         f(s.get("wall_s"), "{:.0f}")]) + " |")
 head = ("| speed % | fill % | balls | P_DEM,Ring W | ± W (standard error) | P_DEM,Covers W | P_DEM,Mill W | "
         "T_DEM,Ring N m | T_FF N m | T_BF N m | P_Forces W | diff % | diff exact % | toe ° | shoulder ° | "
-        "energy bal. % | wall s |\n"
-        "|" + "---|" * 17 + "\n")
+        "impact ° | energy bal. % | wall s |\n"
+        "|" + "---|" * 18 + "\n")
 open(os.path.join(os.path.dirname(out), "conditions.md"), "w").write(
     "<!-- written by scripts/collect-study.sh -->\n" + head + "\n".join(rows) + "\n")
 EOF
