@@ -156,6 +156,19 @@ def report_sweep(sweep_dir, out_dir):
                    "value is at the end of the speed range. Slopes of the torque magnitudes: least squares over "
                    "55-70 % and over 70 % and above. All numbers in findings.json, with the mean "
                    "F_N,BF over 135-250° per speed at the fill nearest 35 %.")
+        arc, shape = f.get("back_face_arc"), f.get("load_shape")
+        if arc and shape:
+            fn_bf = {r["speed_pct"]: r for r in arc["by_speed"]}
+            page.table(f"Where the cataract lands, {shape['fill_pct']:g} % fill",
+                       ["speed (% crit.)", "toe θ_T (°)", "shoulder θ_S (°)", "impact φ_E (°)",
+                        "impact above the toe (°)", "mean F_N,BF on 135-250° (N)"],
+                       [[f"{r['speed_pct']:g}"] + ["–" if r[k] is None else f"{r[k]:.1f}" for k in
+                                                   ("toe_deg", "shoulder_deg", "impact_deg", "impact_above_toe_deg")]
+                        + ["–" if fn_bf.get(r["speed_pct"], {}).get("mean_fn_bf_n") is None
+                           else f"{fn_bf[r['speed_pct']]['mean_fn_bf_n']:.2f}"] for r in shape["by_speed"]],
+                       "As the impact point moves up the free shell ahead of the toe, the falling balls meet the "
+                       "back faces of the rising lifters: F_N,BF on 135-250° (Fig. 25f) grows with it. "
+                       "findings.json: load_shape, back_face_arc.")
     header, rows = sw.table_rows()
     if rows:
         page.table("Summary table", header, rows, sw.rows_note or "summary.csv, shown with fewer digits.")

@@ -220,6 +220,7 @@ class ReportTest(unittest.TestCase):
         self.assertEqual([r["speed_pct"] for r in shape["by_speed"]], [55, 65, 75, 85, 95])
         self.assertAlmostEqual(shape["by_speed"][4]["shoulder_deg"], 50 + 20 * 0.95, places=9)
         self.assertIsNone(shape["by_speed"][0]["impact_above_toe_deg"])
+        self.assertIn("Where the cataract lands, 35 % fill", index)  # load shape beside F_N,BF on the arc
         # summary_errors.csv: the summary's rows with the same standard errors as the findings
         self.assertIn('href="summary_errors.csv"', index)
         with open(os.path.join(sweep, "report", "summary_errors.csv")) as f:
