@@ -241,17 +241,20 @@ def fig_power_by_face(sw, out_dir):
                 ax.errorbar(x, y / top, yerr=np.where(np.isfinite(e), 2 * e / top, 0.0), fmt="none",
                             ecolor=colour, elinewidth=0.6, capsize=1.5)
             drawn += 1
-    if not drawn:
-        raise rio.MissingInput(f"{sw.source}: no finite ring power to plot")
     ax.set_xlabel("speed (% of critical)")
     ax.set_ylabel("$P_{DEM,Ring}$ / its largest value")
-    ax.legend(loc="lower center", ncol=3, title="fill level", fontsize="small", title_fontsize="small")
+    if drawn:
+        ax.legend(loc="lower center", ncol=3, title="fill level", fontsize="small", title_fontsize="small")
+    else:
+        ax.text(0.5, 0.5, "no fill with 3 or more speeds", transform=ax.transAxes, ha="center", va="center")
     st.panel_label(ax, "a")
 
     ax = axes[0, 1]
     fill = min(fills, key=lambda f: abs(f - TARGET_FILL))
     rows = sorted((r for r in sw.rows if key(r["fill_frac"]) == fill and math.isfinite(r["speed_frac"])
                    and r["omega_rad_s"] > 0), key=lambda r: r["speed_frac"])
+    if not rows and not drawn:
+        raise rio.MissingInput(f"{sw.source}: no finite ring power to plot")
     x = np.array([100 * r["speed_frac"] for r in rows])
     om = np.array([r["omega_rad_s"] for r in rows])
     total = np.zeros_like(x)  # NaN where a face's torque is unknown: the sum is then no P_Forces
