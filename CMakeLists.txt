@@ -52,7 +52,7 @@ file(GLOB common_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/common/*.cpp)
 add_library(ms_common STATIC ${common_srcs})
 add_dependencies(ms_common millsense_commit)
 target_include_directories(ms_common PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(ms_common PUBLIC fmt::fmt)
+target_link_libraries(ms_common PUBLIC fmt::fmt nlohmann_json::nlohmann_json)
 
 millsense_module(dem ms_common OpenMP::OpenMP_CXX)
 millsense_module(mill ms_dem)

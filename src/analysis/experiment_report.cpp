@@ -61,7 +61,7 @@ json ExperimentAnalysis::to_json() const {
         j["p_dem_mill_w"] = dem->p_dem_mill_w ? json(*dem->p_dem_mill_w) : json(nullptr);
         j["diff_exp_dem_pct"] = num(diff_exp_dem_pct);
     }
-    j["millsense"] = {{"version", kMillsenseVersion}, {"commit", millsense_commit()}};
+    j["millsense"] = build_json();
     j["warnings"] = warnings;
     return j;
 }

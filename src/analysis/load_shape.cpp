@@ -94,11 +94,6 @@ LoadShape load_shape_from_front_view(const CsvTable& fv, double radius_m, double
                               ": no dense load in contact with the shell; load-shape angles not computed");
         return ls;
     }
-    if (n_carried == nb) {
-        ls.warnings.push_back(fv.source +
-                              ": dense load covers the whole shell (centrifuging?); no toe or shoulder");
-        return ls;
-    }
     // A single free bin between two carried ones is a dip of the time-averaged
     // occupancy (balls landing near the toe at high speed, the pocket between
     // two lifters), not the load leaving the shell: it would cut the bed in two

@@ -105,7 +105,7 @@ json RunAnalysis::to_json() const {
                            {"band_outer_m", load_shape.band_outer_m},
                            {"bin_deg", load_shape.bin_deg},
                            {"impact_is_toe", load_shape.impact_is_toe}};
-    j["millsense"] = {{"version", kMillsenseVersion}, {"commit", millsense_commit()}};
+    j["millsense"] = build_json();
     j["warnings"] = warnings;
     return j;
 }

@@ -260,7 +260,7 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
     nlohmann::json j = world_summary(c, w);
     const dem::EnergyReport e = w.energy();
     j["status"] = "completed";
-    j["millsense"] = {{"version", kMillsenseVersion}, {"commit", millsense_commit()}};
+    j["millsense"] = build_json();
     j["steps"] = w.step_count();
     j["steps_this_session"] = steps_run;
     j["time_s"] = w.time();

@@ -270,10 +270,7 @@ def errors_row(ctx):
 
     if not ctx.summary:
         return None
-    s, a = ctx.summary, ctx.analysis or {}
-    merged = dict(s) | dict(a) | run_errors(ctx)
-    return {c: rio.to_float(merged.get(c)) for c in ["speed_frac", "fill_frac"] + [c for p in rs.ERROR_COLUMNS
-                                                                                  for c in p]}
+    return rs.errors_row(dict(ctx.summary) | dict(ctx.analysis or {}) | run_errors(ctx))
 
 
 def run_errors(ctx):

@@ -392,14 +392,19 @@ ERROR_COLUMNS = [("p_dem_ring_w", "p_dem_ring_stderr_w"), ("p_dem_covers_w", "p_
                  ("t_tf_nm", "t_tf_stderr_nm")]
 
 
+def errors_row(values):
+    """A row of summary_errors.csv from a dict holding (some of) its columns: speed_frac, fill_frac, then
+    each value of ERROR_COLUMNS followed by its standard error; NaN where absent."""
+    return {c: rio.to_float(values.get(c)) for c in ["speed_frac", "fill_frac"] + [c for p in ERROR_COLUMNS
+                                                                                  for c in p]}
+
+
 def write_errors_csv(sw, out_dir):
-    """out_dir/summary_errors.csv, one row per summary row (its order): speed_frac, fill_frac, then each
-    value of ERROR_COLUMNS followed by its standard error (nan where the case's signals.csv or
-    analysis/torques.csv is absent). None when there are no rows."""
+    """out_dir/summary_errors.csv, one row per summary row (its order) (nan where the case's signals.csv
+    or analysis/torques.csv is absent). None when there are no rows."""
     if not sw.rows:
         return None
-    rows = [{c: r.get(c, math.nan) for c in ("speed_frac", "fill_frac")} |
-            {c: r.get(c, math.nan) for pair in ERROR_COLUMNS for c in pair} for r in sw.rows]
+    rows = [errors_row(r) for r in sw.rows]
     path = os.path.join(out_dir, "summary_errors.csv")
     rio.write_csv(path, rows)
     return path

@@ -158,7 +158,7 @@ nlohmann::json completed_summary(const io::CaseSpec& spec, const MillScene& sc, 
     const double omega = sc.op.omega_rad_s;
     nlohmann::json s = condition_json(spec, sc, w.dt());
     s["status"] = "completed";
-    s["millsense"] = {{"version", kMillsenseVersion}, {"commit", millsense_commit()}};
+    s["millsense"] = build_json();
     s["resumed"] = resume;
     s["steps"] = w.step_count();
     s["wall_s"] = wall_before + wall_s; // every sitting of the run

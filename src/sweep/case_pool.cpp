@@ -291,9 +291,20 @@ class CasePool {
                 log_.line(fmt::format("{} skipped: another sweep is running it right now", c.name));
                 return;
             }
+            // --reanalyze: the case loses its DONE while analyze rewrites
+            // analysis/ (never a DONE beside a half-written analysis) and then
+            // takes the analysis-only path below; stopped or failed, it is a
+            // completed simulation without DONE, which the next sweep or the
+            // same --reanalyze analyses again. The simulate wall time of DONE is kept.
+            double kept_simulate_wall_s = -1;
             if (reanalyze_) {
-                start_reanalysis(c, std::move(lock));
-                return;
+                if (!simulation_completed(cdir)) { // changed since the list was made
+                    ++busy_;
+                    log_.line(fmt::format("{} not analysed again: its simulation is not complete", c.name));
+                    return;
+                }
+                kept_simulate_wall_s = done_simulate_wall_s(c.name);
+                fs::remove(done_path(dir_, c.name));
             }
             if (case_done(dir_, c.name)) { // finished by another process since the list was made
                 ++done_;
@@ -308,7 +319,8 @@ class CasePool {
             // An interrupted run with a checkpoint continues from it; anything
             // else starts afresh.
             if (simulation_completed(cdir)) {
-                r.simulate_wall_s = simulation_wall_s(cdir);
+                r.simulate_wall_s =
+                    kept_simulate_wall_s >= 0 ? kept_simulate_wall_s : simulation_wall_s(cdir);
                 launch(r, analyze_args(spec_, cdir));
             } else if (fs::exists(sensors::checkpoint_path(cdir))) {
                 r.earlier_wall_s = sensors::checkpoint_wall_s(cdir);
@@ -324,32 +336,14 @@ class CasePool {
         }
     }
 
-    /// --reanalyze: a finished case loses its DONE while analyze rewrites
-    /// analysis/, so a reanalysis that is killed or fails leaves a completed
-    /// simulation without DONE (never a DONE beside a half-written analysis),
-    /// which the next sweep, or the same --reanalyze, analyses again. The
-    /// simulate wall time is kept (from DONE, else from summary.json).
-    void start_reanalysis(const SweepCase& c, CaseLock lock) {
-        const std::string cdir = case_dir(dir_, c.name);
-        if (!simulation_completed(cdir)) { // changed since the list was made
-            ++busy_;
-            log_.line(fmt::format("{} not analysed again: its simulation is not complete", c.name));
-            return;
+    /// DONE's simulate wall time, -1 without a readable DONE.
+    double done_simulate_wall_s(const std::string& name) const {
+        if (!case_done(dir_, name)) return -1;
+        try {
+            return nlohmann::json::parse(io::read_file(done_path(dir_, name))).value("simulate_wall_s", -1.0);
+        } catch (const std::exception&) {
+            return -1; // an unreadable DONE still marked a finished case: summary.json's time stands
         }
-        double simulate_wall_s = simulation_wall_s(cdir);
-        if (case_done(dir_, c.name)) {
-            try {
-                simulate_wall_s = nlohmann::json::parse(io::read_file(done_path(dir_, c.name)))
-                                      .value("simulate_wall_s", simulate_wall_s);
-            } catch (const std::exception&) {
-                // an unreadable DONE still marks a finished case: summary.json's time stands
-            }
-        }
-        fs::remove(done_path(dir_, c.name));
-        fs::remove(failed_path(dir_, c.name));
-        RunningCase r{c, std::move(lock), {}, "analyze", Clock::now(), Clock::now(), simulate_wall_s, 0, 0};
-        launch(r, analyze_args(spec_, cdir));
-        running_.push_back(std::move(r));
     }
 
     void launch(RunningCase& r, const std::vector<std::string>& args) {

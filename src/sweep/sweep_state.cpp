@@ -128,7 +128,7 @@ void record_done(const std::string& sweep_dir, const SweepCase& c, double simula
                            {"simulate_wall_s", simulate_wall_s},
                            {"analyze_wall_s", analyze_wall_s},
                            {"host", host},
-                           {"millsense", {{"version", kMillsenseVersion}, {"commit", millsense_commit()}}},
+                           {"millsense", build_json()},
                            {"finished_unix_s", static_cast<long long>(now)}};
     io::write_file_atomic(done_path(sweep_dir, c.name), j.dump(2) + "\n");
 }

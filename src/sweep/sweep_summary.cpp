@@ -102,7 +102,7 @@ std::string summary_csv(const SweepSummary& s) {
 void write_summary(const std::string& sweep_dir, const SweepSummary& s, const std::string& base_case) {
     nlohmann::json j;
     j["base_case"] = base_case;
-    j["millsense"] = {{"version", kMillsenseVersion}, {"commit", millsense_commit()}}; // the merge's build
+    j["millsense"] = build_json(); // the merge's build
     j["cases_total"] = s.total;
     j["cases_done"] = s.rows.size();
     j["complete"] = s.complete();
