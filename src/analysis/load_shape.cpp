@@ -151,10 +151,20 @@ LoadShape load_shape_from_front_view(const CsvTable& fv, double radius_m, double
     if (peak > 0) {
         for (std::size_t k = 1; k <= n_free; ++k) {
             const std::size_t b = free_bin(k);
-            if (!carried[b] && flux_in[b] >= opt.impact_fraction * peak) {
-                ls.impact_deg = (static_cast<double>(b) + 0.5) * bw;
-                return ls;
+            const double threshold = opt.impact_fraction * peak;
+            if (carried[b] || flux_in[b] < threshold) continue;
+            // Where the flux crosses the threshold, linearly between the centre
+            // of the free bin before (below it) and this one, as for the toe and
+            // shoulder: else the impact point moves in whole bins and reads the
+            // same at neighbouring conditions.
+            double a = static_cast<double>(b) + 0.5;
+            const std::size_t before = k > 1 ? free_bin(k - 1) : b;
+            if (before != b && !carried[before]) {
+                const double w = (threshold - flux_in[before]) / (flux_in[b] - flux_in[before]);
+                a = static_cast<double>(before) + 0.5 + dir * std::clamp(w, 0.0, 1.0);
             }
+            ls.impact_deg = std::fmod(a * bw + 360.0, 360.0);
+            return ls;
         }
     }
     ls.impact_deg = ls.toe_deg;

@@ -20,8 +20,9 @@ bool in_arc(double deg, double from, double to) { // CCW arc from -> to
 // taper_deg > 0: the bed thins out linearly over the last taper_deg before the shoulder.
 // gap_deg: the bed is empty on [gap_deg, gap_deg + 2.5] (one whole 2 deg bin), patch_deg: a dense
 // co-rotating patch of balls on [patch_deg, patch_deg + 6] off the bed (still held by a lifter).
+// ramp_deg > 0: the stream's occupancy grows linearly over its first ramp_deg.
 CsvTable front_view(double toe, double shoulder, double impact, bool stream, double bed_occ = 0.55,
-                    double taper_deg = 0, double gap_deg = -1, double patch_deg = -1) {
+                    double taper_deg = 0, double gap_deg = -1, double patch_deg = -1, double ramp_deg = 0) {
     CsvTable t;
     t.source = "front_view.csv";
     t.columns = {"x_m", "y_m", "occupancy", "vx_m_s", "vy_m_s"};
@@ -41,7 +42,8 @@ CsvTable front_view(double toe, double shoulder, double impact, bool stream, dou
                 occ = bed_occ, vx = -kOmega * y, vy = kOmega * x; // rigid rotation with the drum
                 if (taper_deg > 0) occ *= std::min(1.0, std::fmod(shoulder - deg + 720.0, 360.0) / taper_deg);
             } else if (stream && r > 0.3 && in_arc(deg, impact, 200)) {
-                occ = 0.05, vx = -2.0, vy = -2.0; // falling down-left: outward on the left shell
+                occ = 0.05, vx = 2.0 * x / r, vy = 2.0 * y / r; // landing on the shell: 2 m/s outward
+                if (ramp_deg > 0) occ *= std::min(1.0, std::fmod(deg - impact + 720.0, 360.0) / ramp_deg);
             }
             t.data[0].push_back(x), t.data[1].push_back(y), t.data[2].push_back(occ), t.data[3].push_back(vx),
                 t.data[4].push_back(vy);
@@ -83,6 +85,29 @@ TEST(LoadShape, AnglesMoveContinuouslyWithTheLoad) {
     EXPECT_GE(distinct, 6); // of 8 steps: not stuck on bin edges
 }
 
+// A stream whose flux grows over its first 10 deg crosses a tenth of its
+// peak 1 deg in. The crossing is interpolated between 2 deg bin centres, so
+// the impact point follows a 0.25 deg shift of the stream instead of moving
+// in whole bins; the straight line between the centres runs up to 0.5 deg
+// late where the ramp starts inside a bin, hence 0.75 deg.
+TEST(LoadShape, ImpactPointMovesContinuouslyWithTheStream) {
+    double prev = -1;
+    int distinct = 0;
+    for (double im = 150.0; im <= 152.01; im += 0.25) {
+        const LoadShape ls =
+            load_shape_from_front_view(front_view(220, 40, im, true, 0.55, 0, -1, -1, 10.0), kR, kH, kOmega);
+        ASSERT_TRUE(ls.computed);
+        ASSERT_FALSE(ls.impact_is_toe);
+        EXPECT_NEAR(ls.impact_deg, im + 1.0, 0.75) << im;
+        if (prev >= 0) {
+            EXPECT_GE(ls.impact_deg, prev - 0.3) << im;
+            distinct += std::abs(ls.impact_deg - prev) > 1e-6;
+        }
+        prev = ls.impact_deg;
+    }
+    EXPECT_GE(distinct, 6);
+}
+
 // A one-bin dip of the bed's occupancy 30 deg past the toe (seen near the toe
 // at 95 % speed in the SetupD100 study) does not cut the bed: the toe stays
 // at 200 deg instead of jumping to the gap at 232.
@@ -111,7 +136,7 @@ TEST(LoadShape, AHeldPatchPastTheShoulderDoesNotHideTheImpact) {
 // The same view mirrored (y -> -y) turns clockwise: every angle mirrors
 // (theta -> 360 - theta), with the gap bridged and the held patch stepped over.
 TEST(LoadShape, ClockwiseRotationMirrorsTheAngles) {
-    CsvTable t = front_view(200, 40, 150, true, 0.55, 0, 229.5, 48);
+    CsvTable t = front_view(200, 40, 150, true, 0.55, 0, 229.5, 48, 10.0);
     for (auto* col : {&t.data[1], &t.data[4]})
         for (double& v : *col)
             v = -v;
@@ -119,7 +144,7 @@ TEST(LoadShape, ClockwiseRotationMirrorsTheAngles) {
     ASSERT_TRUE(ls.computed);
     EXPECT_NEAR(ls.toe_deg, 360 - 200, 3);
     EXPECT_NEAR(ls.shoulder_deg, 360 - 40, 3);
-    EXPECT_NEAR(ls.impact_deg, 360 - 150, 3);
+    EXPECT_NEAR(ls.impact_deg, 360 - 151, 1); // interpolated against the rotation too
     EXPECT_FALSE(ls.impact_is_toe);
 }
 
