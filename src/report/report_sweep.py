@@ -219,6 +219,19 @@ def fig25cd_face_torques(sw, out_dir):
                            out_dir, "fig25cd_face_torques")
 
 
+def ratio_se(y, e, i_top):
+    """Standard error of y / y[i_top] with independent errors e (each condition is its own
+    simulation): relative errors add in quadrature; the reference point itself is 1 exactly.
+    Unknown errors draw no bar (0)."""
+    y, e = np.asarray(y, float), np.asarray(e, float)
+    top, e_top = y[i_top], e[i_top] if np.isfinite(e[i_top]) else 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        se = np.abs(y / top) * np.sqrt((e / y) ** 2 + (e_top / top) ** 2)
+    se = np.where(np.isfinite(se), se, 0.0)
+    se[i_top] = 0.0
+    return se
+
+
 def fig_power_by_face(sw, out_dir):
     """Why power falls beyond its peak: (a) P_DEM,Ring over its largest value, per fill; (b) at the fill
     nearest 35 %, each face's share omega T_face of P_Forces (eq. 32), their sum and P_DEM,Ring."""
@@ -235,11 +248,12 @@ def fig_power_by_face(sw, out_dir):
             short.append(f"{100 * fill:g} %")
             continue
         if x.size and np.nanmax(y) > 0:
-            top = np.nanmax(y)
+            i_top = int(np.nanargmax(y))
+            top = y[i_top]
             ax.plot(x, y / top, "o-", color=colour, label=f"{100 * fill:g} %")
             if np.isfinite(e).any():
-                ax.errorbar(x, y / top, yerr=np.where(np.isfinite(e), 2 * e / top, 0.0), fmt="none",
-                            ecolor=colour, elinewidth=0.6, capsize=1.5)
+                ax.errorbar(x, y / top, yerr=2 * ratio_se(y, e, i_top), fmt="none", ecolor=colour,
+                            elinewidth=0.6, capsize=1.5)
             drawn += 1
     ax.set_xlabel("speed (% of critical)")
     ax.set_ylabel("$P_{DEM,Ring}$ / its largest value")

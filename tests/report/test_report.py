@@ -520,6 +520,14 @@ class ReportTest(unittest.TestCase):
         self.assertAlmostEqual(e, 0.5 / 20.0, places=12)
         self.assertTrue(np.isnan(rf.slope_with_error(np.array([70.0, 80.0]), np.array([1.0, 3.0]),
                                                      np.array([0.3, np.nan]), 70.0)[1]))
+        # fig_power_by_face (a): y / y_max with independent errors, relative errors in quadrature,
+        # 0 at the reference point itself (its ratio is 1 exactly) and where an error is unknown.
+        import report_sweep as rs
+
+        se = rs.ratio_se([100.0, 200.0, 150.0], [3.0, 4.0, np.nan], 1)
+        self.assertAlmostEqual(se[0], 0.5 * (0.03 ** 2 + 0.02 ** 2) ** 0.5, places=12)
+        self.assertEqual(se[1], 0.0)
+        self.assertEqual(se[2], 0.0)
 
     def test_real_run(self):
         """A copy of a simulated run (MILLSENSE_REPORT_REAL_RUN, e.g. the end-to-end quick run)."""
