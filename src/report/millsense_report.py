@@ -169,6 +169,18 @@ def report_sweep(sweep_dir, out_dir):
                        "As the impact point moves up the free shell ahead of the toe, the falling balls meet the "
                        "back faces of the rising lifters: F_N,BF on 135-250° (Fig. 25f) grows with it. "
                        "findings.json: load_shape, back_face_arc.")
+        check = f.get("error_check")
+        if check:
+            page.table("Are the error bars honest?",
+                       ["fill (%)", "quantity", "speeds", "χ²/dof", "95 % range", "median standard error (%)"],
+                       [[f"{r['fill_pct']:g}", r["quantity"], str(r["speeds"]), f"{r['chi2_per_dof']:.2f}",
+                         f"{r['range95_lo']:.2f}-{r['range95_hi']:.2f}", f"{100 * r['median_rel_stderr']:.2f}"]
+                        for r in check["by_fill"]],
+                       f"Each condition is its own simulation: a fill's values should scatter about a smooth "
+                       f"curve in speed (here a weighted polynomial of degree {check['degree']}) as much as their "
+                       "standard errors say, χ²/dof within the range about 1. Above it the errors are too small "
+                       "(the load's slow fluctuations outlast the batch-means blocks), below it too large. "
+                       "findings.json: error_check.")
     header, rows = sw.table_rows()
     if rows:
         page.table("Summary table", header, rows, sw.rows_note or "summary.csv, shown with fewer digits.")

@@ -220,10 +220,60 @@ def load_shape(sw):
     return {"fill_pct": round(100 * fill, 3), "by_speed": rows} if rows else None
 
 
+# Are the standard errors honest? Each condition is its own simulation, so
+# the scatter of a fill's values about a smooth curve in speed should match
+# their batch-means errors: chi^2 / dof near 1. A quartic follows the power's
+# rise, peak and fall without following the noise (7 or more speeds: 2 or
+# more degrees of freedom).
+ERROR_CHECK_DEGREE = 4
+ERROR_CHECK_MIN_SPEEDS = 7
+
+
+def chi2_range(dof, z=1.959964):
+    """The central 95 % range of chi^2 / dof for dof degrees of freedom (Wilson-Hilferty: within 0.01 of
+    the exact quantiles from 4 degrees of freedom, 0.03 at 2)."""
+    h = 2.0 / (9.0 * dof)
+    return tuple(max(0.0, 1.0 - h + s * z * math.sqrt(h)) ** 3 for s in (-1.0, 1.0))
+
+
+def smooth_fit_chi2(x, y, se, degree=ERROR_CHECK_DEGREE):
+    """(chi^2, dof) of the weighted least-squares polynomial of the given degree through (x, y) with
+    standard errors se; (nan, dof) when an error is unknown or not positive, or dof < 1."""
+    dof = int(x.size) - degree - 1
+    if dof < 1 or not (np.isfinite(se).all() and (se > 0).all()):
+        return float("nan"), dof
+    u = (x - x.mean()) / (np.ptp(x) or 1.0)  # centred, scaled: a well-conditioned fit
+    c = np.polyfit(u, y, degree, w=1.0 / se)
+    return float(np.sum(((y - np.polyval(c, u)) / se) ** 2)), dof
+
+
+def error_check(sw):
+    """Per fill with ERROR_CHECK_MIN_SPEEDS or more speeds and per quantity of summary_errors.csv: chi^2
+    / dof of a quartic in speed against the batch-means standard errors, with its central 95 % range.
+    Well above the range: the errors are too small (correlations longer than the blocks); well below: too
+    large. None without such a fill."""
+    rows = []
+    for fill in sw.fills():
+        for value, err in rs.ERROR_COLUMNS:
+            if value not in sw.columns:
+                continue
+            x, y, se = sw.curve_with_errors(fill, value, error=lambda r, err=err: r.get(err, math.nan))
+            if x.size < ERROR_CHECK_MIN_SPEEDS:
+                continue
+            chi2, dof = smooth_fit_chi2(x, y, se)
+            if not math.isfinite(chi2):
+                continue
+            lo, hi = chi2_range(dof)
+            rows.append({"fill_pct": round(100 * fill, 3), "quantity": value, "speeds": int(x.size),
+                         "chi2_per_dof": chi2 / dof, "dof": dof, "range95_lo": lo, "range95_hi": hi,
+                         "median_rel_stderr": float(np.median(se / np.abs(y)))})
+    return {"degree": ERROR_CHECK_DEGREE, "by_fill": rows} if rows else None
+
+
 def findings(sw):
     return rio.json_ready({"per_fill": per_fill(sw), "back_face_arc": back_face_arc(sw),
                            "front_face_interval": front_face_interval(sw), "load_shape": load_shape(sw),
-                           "conditions": len(sw.rows)})
+                           "error_check": error_check(sw), "conditions": len(sw.rows)})
 
 
 def table(f):

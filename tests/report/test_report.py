@@ -524,6 +524,22 @@ class ReportTest(unittest.TestCase):
         # 0 at the reference point itself (its ratio is 1 exactly) and where an error is unknown.
         import report_sweep as rs
 
+        # error_check: the chi^2 / dof range against the exact quantiles (scipy: 0.1211, 2.7858 at 4
+        # dof); a quartic through an exact quartic leaves chi^2 = 0; Gaussian scatter of the stated size
+        # gives chi^2 / dof = 1 (sd sqrt(2 / 395) = 0.07 at 400 points: 0.25 is 3.5 sd).
+        lo, hi = rf.chi2_range(4)
+        self.assertAlmostEqual(lo, 0.1211, delta=0.01)
+        self.assertAlmostEqual(hi, 2.7858, delta=0.01)
+        xs = np.linspace(55.0, 95.0, 9)
+        quartic = 1e-4 * (xs - 50.0) ** 4 - 0.3 * xs ** 2 + 40 * xs
+        chi2, dof = rf.smooth_fit_chi2(xs, quartic, np.full(9, 0.5))
+        self.assertEqual(dof, 4)
+        self.assertLess(chi2, 1e-12)
+        xs = np.linspace(55.0, 95.0, 400)
+        se = np.full(400, 2.0)
+        chi2, dof = rf.smooth_fit_chi2(xs, 40 * xs + rng.normal(0.0, 2.0, 400), se)
+        self.assertAlmostEqual(chi2 / dof, 1.0, delta=0.25)
+        self.assertTrue(np.isnan(rf.smooth_fit_chi2(xs[:9], xs[:9], np.r_[np.full(8, 1.0), np.nan])[0]))
         se = rs.ratio_se([100.0, 200.0, 150.0], [3.0, 4.0, np.nan], 1)
         self.assertAlmostEqual(se[0], 0.5 * (0.03 ** 2 + 0.02 ** 2) ** 0.5, places=12)
         self.assertEqual(se[1], 0.0)
