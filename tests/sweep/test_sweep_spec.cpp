@@ -103,6 +103,13 @@ TEST(SweepSpec, PresetsParse) {
     const SweepSpec quick = load_sweep(kSrc + "/cases/quick-sweep.toml");
     EXPECT_EQ(sweep_cases(quick).size(), 6u);
     EXPECT_EQ(fs::path(quick.base_case).filename(), "quick.toml");
+    // the replicates: the study's set lines and another seed, on three of its conditions
+    const SweepSpec rep = load_sweep(kSrc + "/cases/setupd100-replicates.toml");
+    EXPECT_EQ(sweep_cases(rep).size(), 3u);
+    EXPECT_EQ(fs::path(rep.base_case).filename(), "setupd100.toml");
+    std::vector<std::string> study_sets = full.sets;
+    study_sets.push_back("schedule.seed=2");
+    EXPECT_EQ(rep.sets, study_sets);
 }
 
 TEST(SweepSpec, CoarseFirstOrderRefinesTheGrid) {
