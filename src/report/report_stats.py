@@ -20,19 +20,35 @@ BLOCK_REVOLUTIONS = (1 / 16, 1 / 8, 1 / 4, 1 / 2)  # block lengths of the batch-
 MIN_BLOCKS = 5
 
 
+def block_length_s(frac, revolution_s, n_lifters=None):
+    """About frac of a revolution, a whole number of lifter periods when n_lifters is given (so a
+    lifter's periodic passage averages out inside every block)."""
+    if not n_lifters:
+        return frac * revolution_s
+    period = revolution_s / int(n_lifters)
+    return max(1, round(frac * revolution_s / period)) * period
+
+
+def block_means(x, dt, block_s):
+    """Means of consecutive blocks of block_s (samples dt apart), None when fewer than MIN_BLOCKS fit. A
+    window that is a whole number of blocks but for rounding (5441 samples for 6 blocks of 907.3) is cut
+    into that many blocks, one sample shorter each, rather than losing a block."""
+    nb = int(round(x.size * dt / block_s))
+    if nb < MIN_BLOCKS:
+        return None
+    length = min(max(1, int(round(block_s / dt))), x.size // nb)
+    return x[:nb * length].reshape(nb, length).mean(axis=1)
+
+
 def mean_stderr(t, x, revolution_s, n_lifters=None):
     """Standard error of the time mean of x (samples at times t) by batch means: the largest estimate
-    over blocks of about 1/16, 1/8, 1/4 and 1/2 revolution, each a whole number of lifter periods when
-    n_lifters is given (so a lifter's periodic passage averages out inside every block), that leave at
-    least MIN_BLOCKS blocks.
+    over blocks of about 1/16, 1/8, 1/4 and 1/2 revolution (block_length_s) that leave at least
+    MIN_BLOCKS blocks.
 
     The samples are correlated (the load's slow surges): the estimate grows with the block length until
     blocks are longer than the correlation; on the SetupD100 runs it still grows up to half a revolution
     (c75-j35, ring power: 0.85 W with blocks of 1/30 revolution, 1.9 W with 1/4, 2.1 W with 1/2), so the
-    largest
-    estimate is taken. A window that is a whole number of blocks but for rounding (5441 samples for 6
-    blocks of 907.3) is cut into that many blocks, one sample shorter each, rather than losing a block.
-    NaN when even the shortest block leaves fewer than MIN_BLOCKS blocks."""
+    largest estimate is taken. NaN when even the shortest block leaves fewer than MIN_BLOCKS blocks."""
     t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
     ok = np.isfinite(t) & np.isfinite(x)
     t, x = t[ok], x[ok]
@@ -41,19 +57,30 @@ def mean_stderr(t, x, revolution_s, n_lifters=None):
     dt = float(np.median(np.diff(t)))
     best = float("nan")
     for frac in BLOCK_REVOLUTIONS:
-        if n_lifters:
-            period = revolution_s / int(n_lifters)
-            block_s = max(1, round(frac * revolution_s / period)) * period
-        else:
-            block_s = frac * revolution_s
-        nb = int(round(x.size * dt / block_s))
-        if nb < MIN_BLOCKS:
+        means = block_means(x, dt, block_length_s(frac, revolution_s, n_lifters))
+        if means is None:
             continue
-        length = min(max(1, int(round(block_s / dt))), x.size // nb)
-        means = x[:nb * length].reshape(nb, length).mean(axis=1)
-        se = float(means.std(ddof=1) / math.sqrt(nb))
+        se = float(means.std(ddof=1) / math.sqrt(means.size))
         best = se if not finite(best) else max(best, se)
     return best
+
+
+def block_correlation(t, x, y, revolution_s, n_lifters=None, frac=1 / 8):
+    """Correlation of the block means of x and y (blocks of about frac of a revolution, whole lifter
+    periods): near -1 when x and y trade a common total on that time scale, as the ring and the covers
+    do (their sum, the mill's power, is then far more precise than either). NaN with fewer than
+    MIN_BLOCKS blocks or a constant signal."""
+    t, x, y = (np.asarray(v, dtype=float) for v in (t, x, y))
+    ok = np.isfinite(t) & np.isfinite(x) & np.isfinite(y)
+    t, x, y = t[ok], x[ok], y[ok]
+    if x.size < 2 or not finite(revolution_s) or revolution_s <= 0:
+        return float("nan")
+    dt = float(np.median(np.diff(t)))
+    block_s = block_length_s(frac, revolution_s, n_lifters)
+    mx, my = block_means(x, dt, block_s), block_means(y, dt, block_s)
+    if mx is None or mx.std() == 0 or my.std() == 0:
+        return float("nan")
+    return float(np.corrcoef(mx, my)[0, 1])
 
 
 def n_lifters(summary):
@@ -67,7 +94,7 @@ def power_stderrs(run_dir, summary):
     """Standard errors of P_DEM,Ring, P_DEM,Covers and P_DEM,Mill over the summary's window, from the
     wall torques of signals.csv (P = -T_z omega per sample); NaN where the file or a column is absent."""
     nan = {"p_dem_ring_stderr_w": float("nan"), "p_dem_covers_stderr_w": float("nan"),
-           "p_dem_mill_stderr_w": float("nan")}
+           "p_dem_mill_stderr_w": float("nan"), "ring_covers_block_corr": float("nan")}
     omega, t0, t1 = (summary.get(k) for k in ("omega_rad_s", "window_start_s", "window_end_s"))
     if not (finite(omega) and finite(t0) and finite(t1)) or omega == 0:
         return nan
@@ -82,7 +109,8 @@ def power_stderrs(run_dir, summary):
     rev, nl = 2 * math.pi / abs(omega), n_lifters(summary)
     return {"p_dem_ring_stderr_w": mean_stderr(t[w], -ring * om, rev, nl),
             "p_dem_covers_stderr_w": mean_stderr(t[w], -covers * om, rev, nl),
-            "p_dem_mill_stderr_w": mean_stderr(t[w], -(ring + covers) * om, rev, nl)}
+            "p_dem_mill_stderr_w": mean_stderr(t[w], -(ring + covers) * om, rev, nl),
+            "ring_covers_block_corr": block_correlation(t[w], -ring * om, -covers * om, rev, nl)}
 
 
 def torque_stderrs(run_dir, summary):

@@ -408,9 +408,11 @@ ERROR_COLUMNS = [("p_dem_ring_w", "p_dem_ring_stderr_w"), ("p_dem_covers_w", "p_
 
 def errors_row(values):
     """A row of summary_errors.csv from a dict holding (some of) its columns: speed_frac, fill_frac, then
-    each value of ERROR_COLUMNS followed by its standard error; NaN where absent."""
+    each value of ERROR_COLUMNS followed by its standard error, then ring_covers_block_corr (why the
+    mill's power is more precise than the ring's and the covers'); NaN where absent."""
     return {c: rio.to_float(values.get(c)) for c in ["speed_frac", "fill_frac"] + [c for p in ERROR_COLUMNS
-                                                                                  for c in p]}
+                                                                                  for c in p]
+            + ["ring_covers_block_corr"]}
 
 
 def write_errors_csv(sw, out_dir):

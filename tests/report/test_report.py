@@ -231,6 +231,9 @@ class ReportTest(unittest.TestCase):
         for row, want in zip(e35, se):
             self.assertAlmostEqual(float(row["p_dem_ring_stderr_w"]), want, places=6)
         self.assertTrue(all(r["p_dem_ring_stderr_w"] == "nan" for r in errs if float(r["fill_frac"]) == 0.30))
+        self.assertEqual(list(errs[0])[-1], "ring_covers_block_corr")
+        self.assertTrue(all(r["ring_covers_block_corr"] == "nan" for r in e35))  # the fixture's covers carry 0
+        self.assertIn("error_check", json.load(open(os.path.join(sweep, "report", "findings.json"))))
 
     def test_missing_inputs(self):
         """Only summary.json and signals.csv: figures needing more are skipped with a note, no crash."""
@@ -506,8 +509,22 @@ class ReportTest(unittest.TestCase):
             y[i] = phi * y[i - 1] + e[i]
         closed = (1 - phi ** 2) ** -0.5 * ((1 + phi) / ((1 - phi) * n)) ** 0.5
         self.assertAlmostEqual(rc.mean_stderr(t, y, rev, n_lifters) / closed, 1.0, delta=0.25)
+        # Two signals that trade a slow common total (a = slow + noise, b = -slow + noise, noise sd 5): the
+        # block means (30 blocks of 266 samples, 4 lifter periods ~ 1/8 revolution) are anti-correlated by
+        # -var(slow) / (var(slow) + 25 / 266) = -0.91 (sampling sd ~0.03 with 30 blocks: 0.1), while the
+        # samples hardly are (-1 / 26). Independent signals: 0 (sd 1 / sqrt(29) = 0.19: 0.6).
+        length = int(rc.block_length_s(1 / 8, rev, n_lifters) * rate)
+        self.assertEqual(length, 266)
+        slow = np.repeat(rng.normal(0.0, 1.0, n // length + 1), length)[:n]
+        a, b = slow + rng.normal(0.0, 5.0, n), -slow + rng.normal(0.0, 5.0, n)
+        corr = rc.block_correlation(t, a, b, rev, n_lifters)
+        self.assertAlmostEqual(corr, -1.0 / (1.0 + 25.0 / 266), delta=0.1)
+        self.assertLess(abs(np.corrcoef(a, b)[0, 1]), 0.1)
+        self.assertLess(abs(rc.block_correlation(t, x, rng.normal(0.0, 1.0, n), rev, n_lifters)), 0.6)
+        self.assertTrue(np.isnan(rc.block_correlation(t, x, np.ones(n), rev, n_lifters)))
         # Too short for 5 blocks of 1/16 revolution: no estimate rather than a wrong one.
         self.assertTrue(np.isnan(rc.mean_stderr(t[:200], x[:200], rev, n_lifters)))
+        self.assertTrue(np.isnan(rc.block_correlation(t[:200], x[:200], x[:200], rev, n_lifters)))
         # The findings' slope error: two points give (y2 - y1) / (x2 - x1) +- hypot(se1, se2) / (x2 - x1);
         # three equally spaced ones weigh the middle point zero: hypot(se1, se3) / (x3 - x1).
         import report_findings as rf
