@@ -90,11 +90,30 @@ def n_lifters(summary):
         else None
 
 
+def block_lag1_autocorrelation(t, x, revolution_s, n_lifters=None, frac=1 / 8):
+    """Lag-1 autocorrelation of the block means of x (blocks as in block_correlation). Batch means
+    takes block means as independent: a negative value says neighbouring blocks give back what the one
+    before took (the mill's power is the load's dissipation plus the rate of change of its mechanical
+    energy), so the batch-means error is too large; a positive one, that longer blocks are needed. NaN
+    with fewer than MIN_BLOCKS blocks or a constant signal. Biased by about -1 / (number of blocks)."""
+    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+    ok = np.isfinite(t) & np.isfinite(x)
+    t, x = t[ok], x[ok]
+    if x.size < 2 or not finite(revolution_s) or revolution_s <= 0:
+        return float("nan")
+    m = block_means(x, float(np.median(np.diff(t))), block_length_s(frac, revolution_s, n_lifters))
+    if m is None or m.std() == 0:
+        return float("nan")
+    m = m - m.mean()
+    return float(np.sum(m[:-1] * m[1:]) / np.sum(m * m))
+
+
 def power_stderrs(run_dir, summary):
     """Standard errors of P_DEM,Ring, P_DEM,Covers and P_DEM,Mill over the summary's window, from the
     wall torques of signals.csv (P = -T_z omega per sample); NaN where the file or a column is absent."""
     nan = {"p_dem_ring_stderr_w": float("nan"), "p_dem_covers_stderr_w": float("nan"),
-           "p_dem_mill_stderr_w": float("nan"), "ring_covers_block_corr": float("nan")}
+           "p_dem_mill_stderr_w": float("nan"), "ring_covers_block_corr": float("nan"),
+           "p_dem_ring_block_lag1_corr": float("nan"), "p_dem_mill_block_lag1_corr": float("nan")}
     omega, t0, t1 = (summary.get(k) for k in ("omega_rad_s", "window_start_s", "window_end_s"))
     if not (finite(omega) and finite(t0) and finite(t1)) or omega == 0:
         return nan
@@ -110,7 +129,9 @@ def power_stderrs(run_dir, summary):
     return {"p_dem_ring_stderr_w": mean_stderr(t[w], -ring * om, rev, nl),
             "p_dem_covers_stderr_w": mean_stderr(t[w], -covers * om, rev, nl),
             "p_dem_mill_stderr_w": mean_stderr(t[w], -(ring + covers) * om, rev, nl),
-            "ring_covers_block_corr": block_correlation(t[w], -ring * om, -covers * om, rev, nl)}
+            "ring_covers_block_corr": block_correlation(t[w], -ring * om, -covers * om, rev, nl),
+            "p_dem_ring_block_lag1_corr": block_lag1_autocorrelation(t[w], -ring * om, rev, nl),
+            "p_dem_mill_block_lag1_corr": block_lag1_autocorrelation(t[w], -(ring + covers) * om, rev, nl)}
 
 
 def torque_stderrs(run_dir, summary):

@@ -406,13 +406,18 @@ ERROR_COLUMNS = [("p_dem_ring_w", "p_dem_ring_stderr_w"), ("p_dem_covers_w", "p_
                  ("t_tf_nm", "t_tf_stderr_nm")]
 
 
+# How far the errors can be taken at their word (report_stats): the ring and the covers trading load
+# (why the mill's power is more precise than either), and the lag-1 correlation of neighbouring
+# blocks (negative: the batch-means error is too large).
+DIAGNOSTIC_COLUMNS = ["ring_covers_block_corr", "p_dem_ring_block_lag1_corr", "p_dem_mill_block_lag1_corr"]
+
+
 def errors_row(values):
     """A row of summary_errors.csv from a dict holding (some of) its columns: speed_frac, fill_frac, then
-    each value of ERROR_COLUMNS followed by its standard error, then ring_covers_block_corr (why the
-    mill's power is more precise than the ring's and the covers'); NaN where absent."""
+    each value of ERROR_COLUMNS followed by its standard error, then DIAGNOSTIC_COLUMNS; NaN where absent."""
     return {c: rio.to_float(values.get(c)) for c in ["speed_frac", "fill_frac"] + [c for p in ERROR_COLUMNS
                                                                                   for c in p]
-            + ["ring_covers_block_corr"]}
+            + DIAGNOSTIC_COLUMNS}
 
 
 def write_errors_csv(sw, out_dir):

@@ -231,7 +231,8 @@ class ReportTest(unittest.TestCase):
         for row, want in zip(e35, se):
             self.assertAlmostEqual(float(row["p_dem_ring_stderr_w"]), want, places=6)
         self.assertTrue(all(r["p_dem_ring_stderr_w"] == "nan" for r in errs if float(r["fill_frac"]) == 0.30))
-        self.assertEqual(list(errs[0])[-1], "ring_covers_block_corr")
+        self.assertEqual(list(errs[0])[-3:], ["ring_covers_block_corr", "p_dem_ring_block_lag1_corr",
+                                              "p_dem_mill_block_lag1_corr"])
         self.assertTrue(all(r["ring_covers_block_corr"] == "nan" for r in e35))  # the fixture's covers carry 0
         self.assertIn("error_check", json.load(open(os.path.join(sweep, "report", "findings.json"))))
 
@@ -522,6 +523,13 @@ class ReportTest(unittest.TestCase):
         self.assertLess(abs(np.corrcoef(a, b)[0, 1]), 0.1)
         self.assertLess(abs(rc.block_correlation(t, x, rng.normal(0.0, 1.0, n), rev, n_lifters)), 0.6)
         self.assertTrue(np.isnan(rc.block_correlation(t, x, np.ones(n), rev, n_lifters)))
+        # Lag 1 of the block means: white noise 0 (bias -1/30, sd 0.18: 0.55); the rate of change of a
+        # random level, d = diff(level), -1/2 (a block's rise is the next one's fall: blocks of one level
+        # each, the block means e_k - e_{k-1}; sd ~0.15 with 30 blocks: 0.3).
+        self.assertLess(abs(rc.block_lag1_autocorrelation(t, x, rev, n_lifters)), 0.55)
+        level = np.repeat(rng.normal(0.0, 1.0, n // length + 2), length)[:n + 1]
+        self.assertAlmostEqual(rc.block_lag1_autocorrelation(t, np.diff(level) * length, rev, n_lifters), -0.5,
+                               delta=0.3)
         # Too short for 5 blocks of 1/16 revolution: no estimate rather than a wrong one.
         self.assertTrue(np.isnan(rc.mean_stderr(t[:200], x[:200], rev, n_lifters)))
         self.assertTrue(np.isnan(rc.block_correlation(t[:200], x[:200], x[:200], rev, n_lifters)))
