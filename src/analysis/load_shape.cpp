@@ -149,9 +149,9 @@ LoadShape load_shape_from_front_view(const CsvTable& fv, double radius_m, double
         if (!carried[free_bin(k)]) peak = std::max(peak, flux_in[free_bin(k)]);
     ls.computed = true;
     if (peak > 0) {
+        const double threshold = opt.impact_fraction * peak;
         for (std::size_t k = 1; k <= n_free; ++k) {
             const std::size_t b = free_bin(k);
-            const double threshold = opt.impact_fraction * peak;
             if (carried[b] || flux_in[b] < threshold) continue;
             // Where the flux crosses the threshold, linearly between the centre
             // of the free bin before (below it) and this one, as for the toe and

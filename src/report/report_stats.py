@@ -40,6 +40,19 @@ def block_means(x, dt, block_s):
     return x[:nb * length].reshape(nb, length).mean(axis=1)
 
 
+def finite_samples(t, revolution_s, *series):
+    """(sample spacing, series...) over the instants where t and every series are finite; None with
+    fewer than 2 such samples or without a positive revolution time."""
+    t = np.asarray(t, dtype=float)
+    series = [np.asarray(v, dtype=float) for v in series]
+    ok = np.isfinite(t)
+    for v in series:
+        ok &= np.isfinite(v)
+    if ok.sum() < 2 or not finite(revolution_s) or revolution_s <= 0:
+        return None
+    return (float(np.median(np.diff(t[ok]))), *(v[ok] for v in series))
+
+
 def mean_stderr(t, x, revolution_s, n_lifters=None):
     """Standard error of the time mean of x (samples at times t) by batch means: the largest estimate
     over blocks of about 1/16, 1/8, 1/4 and 1/2 revolution (block_length_s) that leave at least
@@ -49,12 +62,10 @@ def mean_stderr(t, x, revolution_s, n_lifters=None):
     blocks are longer than the correlation; on the SetupD100 runs it still grows up to half a revolution
     (c75-j35, ring power: 0.85 W with blocks of 1/30 revolution, 1.9 W with 1/4, 2.1 W with 1/2), so the
     largest estimate is taken. NaN when even the shortest block leaves fewer than MIN_BLOCKS blocks."""
-    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
-    ok = np.isfinite(t) & np.isfinite(x)
-    t, x = t[ok], x[ok]
-    if x.size < 2 or not finite(revolution_s) or revolution_s <= 0:
+    clean = finite_samples(t, revolution_s, x)
+    if clean is None:
         return float("nan")
-    dt = float(np.median(np.diff(t)))
+    dt, x = clean
     best = float("nan")
     for frac in BLOCK_REVOLUTIONS:
         means = block_means(x, dt, block_length_s(frac, revolution_s, n_lifters))
@@ -70,24 +81,15 @@ def block_correlation(t, x, y, revolution_s, n_lifters=None, frac=1 / 8):
     periods): near -1 when x and y trade a common total on that time scale, as the ring and the covers
     do (their sum, the mill's power, is then far more precise than either). NaN with fewer than
     MIN_BLOCKS blocks or a constant signal."""
-    t, x, y = (np.asarray(v, dtype=float) for v in (t, x, y))
-    ok = np.isfinite(t) & np.isfinite(x) & np.isfinite(y)
-    t, x, y = t[ok], x[ok], y[ok]
-    if x.size < 2 or not finite(revolution_s) or revolution_s <= 0:
+    clean = finite_samples(t, revolution_s, x, y)
+    if clean is None:
         return float("nan")
-    dt = float(np.median(np.diff(t)))
+    dt, x, y = clean
     block_s = block_length_s(frac, revolution_s, n_lifters)
     mx, my = block_means(x, dt, block_s), block_means(y, dt, block_s)
     if mx is None or mx.std() == 0 or my.std() == 0:
         return float("nan")
     return float(np.corrcoef(mx, my)[0, 1])
-
-
-def n_lifters(summary):
-    """The run's lifter count (summary.json geometry), None when it does not say."""
-    g = summary.get("geometry", {})
-    return int(g["n_lifters"]) if isinstance(g, dict) and finite(g.get("n_lifters")) and g["n_lifters"] >= 1 \
-        else None
 
 
 def block_lag1_autocorrelation(t, x, revolution_s, n_lifters=None, frac=1 / 8):
@@ -96,16 +98,22 @@ def block_lag1_autocorrelation(t, x, revolution_s, n_lifters=None, frac=1 / 8):
     before took (the mill's power is the load's dissipation plus the rate of change of its mechanical
     energy), so the batch-means error is too large; a positive one, that longer blocks are needed. NaN
     with fewer than MIN_BLOCKS blocks or a constant signal. Biased by about -1 / (number of blocks)."""
-    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
-    ok = np.isfinite(t) & np.isfinite(x)
-    t, x = t[ok], x[ok]
-    if x.size < 2 or not finite(revolution_s) or revolution_s <= 0:
+    clean = finite_samples(t, revolution_s, x)
+    if clean is None:
         return float("nan")
-    m = block_means(x, float(np.median(np.diff(t))), block_length_s(frac, revolution_s, n_lifters))
+    dt, x = clean
+    m = block_means(x, dt, block_length_s(frac, revolution_s, n_lifters))
     if m is None or m.std() == 0:
         return float("nan")
     m = m - m.mean()
     return float(np.sum(m[:-1] * m[1:]) / np.sum(m * m))
+
+
+def n_lifters(summary):
+    """The run's lifter count (summary.json geometry), None when it does not say."""
+    g = summary.get("geometry", {})
+    return int(g["n_lifters"]) if isinstance(g, dict) and finite(g.get("n_lifters")) and g["n_lifters"] >= 1 \
+        else None
 
 
 def power_stderrs(run_dir, summary):
