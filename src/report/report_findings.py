@@ -21,6 +21,7 @@ import os
 import numpy as np
 
 import report_io as rio
+import report_stats as rstats
 import report_sweep as rs
 
 BF_ARC_DEG = (135.0, 250.0)
@@ -28,20 +29,6 @@ BF_ARC_DEG = (135.0, 250.0)
 # the curve's peak: 5 % leaves out the tail of single stray impacts.
 LOADED_FRACTION = 0.05
 ABOVE_SPEED_PCT = 70.0
-
-
-def peak(x, y):
-    """(x of the maximum, its value, interior?) of samples y(x), x increasing."""
-    if x.size == 0:
-        return float("nan"), float("nan"), False
-    i = int(np.argmax(y))
-    if i == 0 or i == x.size - 1 or x.size < 3:
-        return round(float(x[i]), 6), float(y[i]), False
-    a, b, c = np.polyfit(x[i - 1:i + 2], y[i - 1:i + 2], 2)
-    if a >= 0:  # flat or convex triple: keep the sample
-        return round(float(x[i]), 6), float(y[i]), True
-    xv = -b / (2 * a)
-    return round(float(xv), 6), float(c - b * b / (4 * a)), True
 
 
 def slope_with_error(x, y, se, x_min, x_max=math.inf):
@@ -88,8 +75,13 @@ def per_fill(sw):
                 b, e = slope_with_error(xs, np.abs(ys), es, lo, hi)
                 slopes[f"abs_t_{name}_slope_{rng}_nm_per_pct"] = b
                 slopes[f"abs_t_{name}_slope_{rng}_stderr_nm_per_pct"] = e
-        sp, pv, interior = peak(x, p)
-        st_, tv, t_interior = peak(xt, t)
+        sp, pv, interior = rstats.peak(x, p)
+        # the drive's power, ring + covers: what the motor delivers, and per kilogram of load
+        xm, pm, _ = sw.curve_with_errors(fill, "p_dem_mill_w") if "p_dem_mill_w" in sw.columns else empty
+        msp, mpv, m_interior = rstats.peak(xm, pm)
+        mass = [r["load_mass_kg"] for r in sw.rows if rs.key(r["fill_frac"]) == fill
+                and math.isfinite(r.get("load_mass_kg", math.nan))]
+        st_, tv, t_interior = rstats.peak(xt, t)
         fall = 100 * (pv - p[-1]) / pv if p.size and interior and pv > 0 else float("nan")
         # Is the fall resolved? The largest sample against the top-speed sample, in standard errors of
         # their difference (the parabola's peak has no error of its own here; its sample's is used).
@@ -104,6 +96,8 @@ def per_fill(sw):
             "power_stderr_w": [float(v) for v in se.tolist()],
             "power_fall_largest_to_top_speed_w": fall_w, "power_fall_stderr_w": fall_se,
             "power_fall_in_stderrs": fall_w / fall_se if math.isfinite(fall_se) and fall_se > 0 else float("nan"),
+            "mill_power_peak_speed_pct": msp, "mill_power_peak_w": mpv, "mill_power_peak_interior": m_interior,
+            "mill_specific_power_peak_w_per_kg": mpv / float(np.mean(mass)) if mass else float("nan"),
             "torque_peak_speed_pct": st_, "torque_peak_nm": tv, "torque_peak_interior": t_interior,
             "torque_stderr_nm": [float(v) for v in tse.tolist()],
             "torque_peak_above_neighbours_in_stderrs": above_neighbours(t, tse),

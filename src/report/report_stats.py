@@ -16,6 +16,20 @@ def finite(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
+def peak(x, y):
+    """(x of the maximum, its value, interior?) of samples y(x), x increasing."""
+    if x.size == 0:
+        return float("nan"), float("nan"), False
+    i = int(np.argmax(y))
+    if i == 0 or i == x.size - 1 or x.size < 3:
+        return round(float(x[i]), 6), float(y[i]), False
+    a, b, c = np.polyfit(x[i - 1:i + 2], y[i - 1:i + 2], 2)
+    if a >= 0:  # flat or convex triple: keep the sample
+        return round(float(x[i]), 6), float(y[i]), True
+    xv = -b / (2 * a)
+    return round(float(xv), 6), float(c - b * b / (4 * a)), True
+
+
 BLOCK_REVOLUTIONS = (1 / 16, 1 / 8, 1 / 4, 1 / 2)  # block lengths of the batch-means error
 MIN_BLOCKS = 5
 

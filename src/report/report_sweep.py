@@ -343,32 +343,84 @@ def fig25ef_forces(sw, out_dir):
     return st.save_figure(fig, out_dir, "fig25ef_normal_forces"), notes
 
 
-def fig16a_diff_map(sw, out_dir):
-    sw.need("speed_frac", "fill_frac", "diff_forces_dem_pct")
+def condition_grid(sw, value):
+    """(speeds, fills, grid[fill, speed]) of value(row) over the sweep's conditions; NaN where a condition
+    has no row or no finite value."""
     speeds = sorted({key(r["speed_frac"]) for r in sw.rows if math.isfinite(r["speed_frac"])})
     fills = sw.fills()
     grid = np.full((len(fills), len(speeds)), np.nan)
     for r in sw.rows:
         if math.isfinite(r["speed_frac"]) and math.isfinite(r["fill_frac"]):
-            grid[fills.index(key(r["fill_frac"])), speeds.index(key(r["speed_frac"]))] = r["diff_forces_dem_pct"]
-    if not np.isfinite(grid).any():
-        raise rio.MissingInput(f"{sw.source}: diff_forces_dem_pct has no finite value")
-    fig, axes = st.new_figure(st.SINGLE_COLUMN_IN, 2.9)
-    ax = axes[0, 0]
-    vmax = max(float(np.nanmax(grid)), 1e-9)
-    im = ax.imshow(np.ma.masked_invalid(grid), origin="lower", cmap="YlOrRd", vmin=0, vmax=vmax, aspect="auto")
+            grid[fills.index(key(r["fill_frac"])), speeds.index(key(r["speed_frac"]))] = value(r)
+    return speeds, fills, grid
+
+
+def heatmap(ax, grid, speeds, fills, fmt, cmap, vmin, vmax, dark_at_top=True):
+    """One cell per condition, its value written in it (– where unknown); white text on the dark end of
+    cmap (its top when dark_at_top)."""
+    im = ax.imshow(np.ma.masked_invalid(grid), origin="lower", cmap=cmap, vmin=vmin, vmax=vmax, aspect="auto")
+    span = max(vmax - vmin, 1e-12)
     for i in range(len(fills)):
         for j in range(len(speeds)):
             v = grid[i, j]
-            ax.text(j, i, "–" if not np.isfinite(v) else f"{v:.1f}", ha="center", va="center", fontsize=6,
-                    color="w" if np.isfinite(v) and v > 0.6 * vmax else "k")
+            u = (v - vmin) / span if np.isfinite(v) else 0.5
+            dark = u > 0.6 if dark_at_top else u < 0.4
+            ax.text(j, i, "–" if not np.isfinite(v) else fmt.format(v), ha="center", va="center", fontsize=5.5,
+                    color="w" if np.isfinite(v) and dark else "k")
     ax.set_xticks(range(len(speeds)), [f"{100 * s:g}" for s in speeds])
     ax.set_yticks(range(len(fills)), [f"{100 * f:g}" for f in fills])
     ax.set_xlabel("speed (% of critical)")
     ax.set_ylabel("fill level (%)")
     ax.grid(False)
-    fig.colorbar(im, ax=ax, label="diff$_{Forces,DEM}$ (%), eq. 33")
+    return im
+
+
+def fig16a_diff_map(sw, out_dir):
+    sw.need("speed_frac", "fill_frac", "diff_forces_dem_pct")
+    speeds, fills, grid = condition_grid(sw, lambda r: r["diff_forces_dem_pct"])
+    if not np.isfinite(grid).any():
+        raise rio.MissingInput(f"{sw.source}: diff_forces_dem_pct has no finite value")
+    fig, axes = st.new_figure(st.SINGLE_COLUMN_IN, 2.9)
+    im = heatmap(axes[0, 0], grid, speeds, fills, "{:.1f}", "YlOrRd", 0.0, max(float(np.nanmax(grid)), 1e-9))
+    fig.colorbar(im, ax=axes[0, 0], label="diff$_{Forces,DEM}$ (%), eq. 33")
     return st.save_figure(fig, out_dir, "fig16a_diff_forces_dem")
+
+
+def specific_power(r):
+    """P_DEM,Mill per kilogram of load (W/kg; NaN without a positive load mass)."""
+    m = r.get("load_mass_kg", math.nan)
+    return r["p_dem_mill_w"] / m if math.isfinite(m) and m > 0 else math.nan
+
+
+def fig_power_map(sw, out_dir):
+    """What the motor delivers over the grid: (a) P_DEM,Mill = ring + covers, (b) the same per kilogram
+    of load, with each fill's power peak (the parabola through its largest value and neighbours)."""
+    sw.need("speed_frac", "fill_frac", "p_dem_mill_w", "load_mass_kg")
+    speeds, fills, mill = condition_grid(sw, lambda r: r["p_dem_mill_w"])
+    _, _, specific = condition_grid(sw, specific_power)
+    if not np.isfinite(mill).any():
+        raise rio.MissingInput(f"{sw.source}: p_dem_mill_w has no finite value")
+    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 2.9, 1, 2)
+    peaks = []  # (speed index, fill index) of each fill's interior peak
+    for i, fill in enumerate(fills):
+        x, y = sw.curve(fill, "p_dem_mill_w")
+        sp, _, interior = rstats.peak(x, y)
+        if interior:
+            peaks.append((float(np.interp(sp / 100, speeds, range(len(speeds)))), i))
+    for ax, grid, fmt, label, letter in ((axes[0, 0], mill, "{:.0f}", "$P_{DEM,Mill}$ (W)", "a"),
+                                         (axes[0, 1], specific, "{:.2f}", "$P_{DEM,Mill}$ / load mass (W/kg)",
+                                          "b")):
+        finite = grid[np.isfinite(grid)]
+        lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+        im = heatmap(ax, grid, speeds, fills, fmt, "viridis", lo, hi, dark_at_top=False)
+        if peaks:  # on the top edge of each fill's row, clear of the values
+            ax.plot([p[0] for p in peaks], [p[1] + 0.36 for p in peaks], "v", color="w", mec="k", mew=0.6, ms=4,
+                    clip_on=False)
+            ax.set_title("▼ each fill's peak power", fontsize="small")
+        fig.colorbar(im, ax=ax, label=label)
+        st.panel_label(ax, letter)
+    notes = [] if peaks else ["no fill has an interior power peak (3 or more speeds around it): none marked"]
+    return st.save_figure(fig, out_dir, "fig_power_map"), notes
 
 
 def fig26_front_views(sw, out_dir):
@@ -448,14 +500,19 @@ SWEEP_FIGURES = [
      "docs/compare.md).", fig_power_by_face),
     ("fig_load_shape", "Load shape vs speed: toe, shoulder, impact point",
      "(a) Toe θ_T, where the lifters start lifting the load, (b) shoulder θ_S, where the load leaves the "
-     "shell, and (c) impact point φ_E, the highest point of the free shell that falling balls reach (a shell "
-     "bin's centre, so it moves in steps of the bin width), against the speed, one curve per fill (angles counter-clockwise from +x, "
+     "shell, and (c) impact point φ_E, the highest point of the free shell that falling balls reach (where "
+     "their inward flux crosses 10 % of its peak, between 2° shell bins), against the speed, one curve per fill (angles counter-clockwise from +x, "
      "the direction of rotation; docs/analysis.md, load shape). Grey: 135-250°, the arc of Fig. 25f.",
      fig_load_shape),
     ("fig25ef_normal_forces", "Fig. 25e-f: F_N,FF and F_N,BF vs angle at 35 % fill",
      "Average normal forces on (e) the front face and (f) the back face against the face angle, at the fill "
      "nearest 35 %, one curve per speed (55-95 % of critical where available); grey: 135-250°, where the "
      "paper finds cataracting balls landing on the back faces above the toe.", fig25ef_forces),
+    ("fig_power_map", "Power map: what the motor delivers",
+     "(a) P_DEM,Mill = P_DEM,Ring + P_DEM,Covers (eqs. 2-7), the power the drive delivers to the load, and (b) "
+     "the same per kilogram of load, for each operating condition (– : no value); ▼: each fill's "
+     "peak power (parabola through its largest value and neighbours, between the speeds sampled).",
+     fig_power_map),
     ("fig16a_diff_forces_dem", "Fig. 16a: diff_Forces,DEM over the grid",
      "|P_Forces − P_DEM,Ring| / P_DEM,Ring (eq. 33) in % for each operating condition; – : no value.",
      fig16a_diff_map),

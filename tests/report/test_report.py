@@ -28,7 +28,7 @@ MILLSENSE = None  # set by main()
 RUN_FIGURES = ["fig11_local_forces", "fig12_pulses", "fig13_decomposition", "fig15_torques",
                "fig21_average_forces", "fig24_front_view"]
 SWEEP_FIGURES = ["fig25ab_power_torque", "fig25cd_face_torques", "fig_power_by_face", "fig_load_shape",
-                 "fig25ef_normal_forces", "fig16a_diff_forces_dem", "fig26_front_views"]
+                 "fig25ef_normal_forces", "fig_power_map", "fig16a_diff_forces_dem", "fig26_front_views"]
 SUMMARY_COLUMNS = ["speed_frac", "omega_rad_s", "fill_frac", "load_mass_kg", "ball_count", "p_dem_ring_w",
                    "p_dem_covers_w", "p_dem_mill_w", "p_forces_w", "diff_forces_dem_pct", "t_ff_nm", "t_al_nm",
                    "t_bf_nm", "t_tf_nm", "toe_deg", "shoulder_deg", "energy_balance_rel_err", "wall_s"]
@@ -164,7 +164,7 @@ class ReportTest(unittest.TestCase):
             shutil.copy(os.path.join(self.run_dir, "signals.csv"),
                         os.path.join(sweep, "cases", f"s{round(100 * speed)}_f35"))
         r = self.report(sweep)
-        self.assertIn("7 figures, 0 skipped, 0 failed", r.stdout)
+        self.assertIn("8 figures, 0 skipped, 0 failed", r.stdout)
         index = self.assert_figures(sweep, SWEEP_FIGURES)
         self.assertIn("Summary table", index)
         self.assertIn("cases/s95_f35/", index)  # link to each case folder
@@ -179,6 +179,11 @@ class ReportTest(unittest.TestCase):
         self.assertAlmostEqual(f35["power_peak_speed_pct"], 80.0, places=6)
         self.assertAlmostEqual(f35["power_peak_w"], 350.0, places=6)
         self.assertTrue(f35["power_peak_interior"])
+        # the mill's power is 1.3 times the ring's: the same peak, 455 W, over 185 x 0.35 kg of load
+        self.assertAlmostEqual(f35["mill_power_peak_speed_pct"], 80.0, places=6)
+        self.assertAlmostEqual(f35["mill_power_peak_w"], 455.0, places=6)
+        self.assertTrue(f35["mill_power_peak_interior"])
+        self.assertAlmostEqual(f35["mill_specific_power_peak_w_per_kg"], 455.0 / (185 * 0.35), places=9)
         self.assertAlmostEqual(f35["power_fall_peak_to_top_speed_pct"], 100 * 2.5 * 0.15 ** 2, places=6)
         # The 35 % cases have standard errors (the same signals, blocks cut by each case's own speed);
         # the fall is from the largest sample (75 %, tied with 85 %: the first) to 95 %:
@@ -261,9 +266,10 @@ class ReportTest(unittest.TestCase):
             w.writerows(rows)
         os.remove(os.path.join(sweep, "cases", "s65_f25", "vtk", "particles_final.vtp"))
         r = self.report(sweep)
-        self.assertIn("6 figures, 1 skipped, 0 failed", r.stdout)
+        self.assertIn("7 figures, 1 skipped, 0 failed", r.stdout)
         with open(os.path.join(sweep, "report", "index.html"), encoding="utf-8") as f:
             index = f.read()
+        self.assertIn("no fill has an interior power peak", index)  # two speeds per fill: the map, no peaks
         self.assertIn("missing column(s) diff_forces_dem_pct", index)
         self.assertIn("the nearest fill, 25 %, is shown", index)
         self.assertIn("s65_f25: ", index)  # the front view without its particle file
