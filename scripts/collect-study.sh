@@ -21,7 +21,7 @@ mkdir -p "$DEST/report"
 cp "$SWEEP/summary.csv" "$SWEEP/summary.json" "$DEST/"
 find "$DEST/report" -maxdepth 1 -type f -delete
 for f in "$SWEEP"/report/*.png "$SWEEP"/report/*.svg "$SWEEP"/report/index.html "$SWEEP"/report/findings.json \
-  "$SWEEP"/report/summary_errors.csv; do
+  "$SWEEP"/report/summary_errors.csv "$SWEEP"/report/average_forces_all.csv; do
   [ -f "$f" ] && cp "$f" "$DEST/report/"
 done
 

@@ -142,6 +142,7 @@ def report_sweep(sweep_dir, out_dir):
                                  "one row of summary.csv per operating condition. Torques: positive when they resist the "
                                  "rotation.", sweep_dir)
     outcome = Outcome()
+    all_forces, all_forces_notes = None, []
     for name, title, caption, fn in rs.SWEEP_FIGURES:
         draw(page, outcome, name, title, caption, lambda fn=fn: fn(sw, out_dir))
     if sw.rows:
@@ -150,6 +151,7 @@ def report_sweep(sweep_dir, out_dir):
         f = rf.findings(sw)
         rio.write_json(os.path.join(out_dir, "findings.json"), f)
         rs.write_errors_csv(sw, out_dir)
+        all_forces, all_forces_notes = rs.write_average_forces_csv(sw, out_dir)
         fh_header, fh_rows = rf.table(f)
         page.table("Findings: power and torque vs speed (paper §6)", fh_header, fh_rows,
                    "Peaks from the parabola through the largest value and its neighbours; '(edge)': the largest "
@@ -187,9 +189,14 @@ def report_sweep(sweep_dir, out_dir):
     if sw.rows:
         data = [("summary.csv: one row per condition", os.path.join("..", "summary.csv"))] \
             if os.path.isfile(sw.source) else []
-        page.links("Data", data + [("summary_errors.csv: powers and torques with their standard errors",
-                                    "summary_errors.csv"),
-                                   ("findings.json: the §6 findings with their standard errors", "findings.json")])
+        data += [("summary_errors.csv: powers and torques with their standard errors", "summary_errors.csv"),
+                 ("findings.json: the §6 findings with their standard errors", "findings.json")]
+        if all_forces:
+            data.append((f"average_forces_all.csv: every condition's average face forces vs angle "
+                         f"({rs.ALL_FORCES_BIN_DEG:g}° bins)", "average_forces_all.csv"))
+        page.links("Data", data)
+        if all_forces_notes:
+            page.note("Cases left out of average_forces_all.csv", "; ".join(all_forces_notes))
     if sw.case_links:
         page.links("Case folders", sw.case_links)
     return page, outcome

@@ -483,6 +483,51 @@ def write_errors_csv(sw, out_dir):
     return path
 
 
+# average_forces_all.csv: every condition's average face forces vs angle in one file (the data of Figs.
+# 21 and 25e-f for the whole grid), at this resolution to keep the file small.
+ALL_FORCES_BIN_DEG = 2.0
+
+
+def rebin(theta, columns, bin_deg):
+    """(theta, columns) with groups of k consecutive bins averaged, k = bin_deg / the native bin when it
+    divides the turn evenly (else the native bins): the means of the groups keep every curve's mean over
+    the turn, and theta is each group's centre."""
+    native = float(np.median(np.diff(theta))) if theta.size > 1 else bin_deg
+    k = int(round(bin_deg / native)) if native > 0 else 1
+    if k <= 1 or abs(k * native - bin_deg) > 1e-9 or theta.size % k:
+        return theta, columns
+    return theta.reshape(-1, k).mean(axis=1), {c: v.reshape(-1, k).mean(axis=1) for c, v in columns.items()}
+
+
+def write_average_forces_csv(sw, out_dir):
+    """out_dir/average_forces_all.csv: speed_frac, fill_frac, theta_deg and each case's average-force
+    columns (analysis/average_forces.csv: F_N and F_P of every face, N) in bins of ALL_FORCES_BIN_DEG, one
+    block of rows per finished case (by fill, then speed), 4 significant digits. Returns (path or None,
+    notes about cases left out)."""
+    rows, notes, columns = [], [], None
+    for c in sorted(sw.cases.values(), key=lambda c: (c.fill, c.speed)):
+        try:
+            t = rio.Table(os.path.join(c.path, "analysis", "average_forces.csv"))
+        except rio.MissingInput as e:
+            notes.append(str(e))
+            continue
+        names = [n for n in t.names if n != "theta_deg"]
+        if columns is None:
+            columns = names
+        elif names != columns:
+            notes.append(f"{c.name}: average_forces.csv has other columns ({', '.join(names)}): left out")
+            continue
+        theta, vals = rebin(t["theta_deg"], {n: t[n] for n in names}, ALL_FORCES_BIN_DEG)
+        for i in range(theta.size):
+            rows.append({"speed_frac": f"{c.speed:g}", "fill_frac": f"{c.fill:g}", "theta_deg": f"{theta[i]:g}"}
+                        | {n: f"{vals[n][i]:.4g}" for n in names})
+    if not rows:
+        return None, notes
+    path = os.path.join(out_dir, "average_forces_all.csv")
+    rio.write_csv(path, rows)
+    return path, notes
+
+
 SWEEP_FIGURES = [
     ("fig25ab_power_torque", "Fig. 25a-b: power and torque vs speed",
      "(a) Power drawn by the ring (shell and lifters), P_DEM,Ring, and (b) its torque T_DEM,Ring = "

@@ -172,6 +172,22 @@ class ReportTest(unittest.TestCase):
         # findings: the fixture's power is 300 (fill/0.3) (1 - 2.5 (s - 0.8)^2), a parabola peaking at 80 %;
         # its torque P/omega falls over the whole range, so its maximum is the 55 % edge
         self.assertIn("Findings: power and torque vs speed", index)
+        # every condition's average forces in one file, 2-degree bins that keep each curve's mean over the turn
+        self.assertIn("average_forces_all.csv", index)
+        with open(os.path.join(sweep, "report", "average_forces_all.csv")) as f:
+            all_rows = list(csv.DictReader(f))
+        case = os.path.join(sweep, "cases", "s75_f35", "analysis", "average_forces.csv")
+        with open(case) as f:
+            native = list(csv.DictReader(f))
+        mine = [r for r in all_rows if r["speed_frac"] == "0.75" and r["fill_frac"] == "0.35"]
+        bin_deg = float(native[1]["theta_deg"]) - float(native[0]["theta_deg"])
+        self.assertEqual(len(mine), round(len(native) * bin_deg / 2.0))
+        self.assertEqual(len(all_rows), 9 * len(mine))  # the 9 finished cases of the 10 conditions
+        self.assertAlmostEqual(float(mine[1]["theta_deg"]) - float(mine[0]["theta_deg"]), 2.0, places=9)
+        for col in ("FN_FF", "FN_BF"):
+            native_mean = sum(float(r[col]) for r in native) / len(native)
+            self.assertAlmostEqual(sum(float(r[col]) for r in mine) / len(mine), native_mean,
+                                   delta=1e-3 * abs(native_mean))  # 4 significant digits per bin
         with open(os.path.join(sweep, "report", "findings.json")) as f:
             found = json.load(f)
         by_fill = {r["fill_pct"]: r for r in found["per_fill"]}
