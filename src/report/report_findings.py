@@ -77,10 +77,9 @@ def per_fill(sw):
                 slopes[f"abs_t_{name}_slope_{rng}_stderr_nm_per_pct"] = e
         sp, pv, interior = rstats.peak(x, p)
         # the drive's power, ring + covers: what the motor delivers, and per kilogram of load
-        xm, pm, _ = sw.curve_with_errors(fill, "p_dem_mill_w") if "p_dem_mill_w" in sw.columns else empty
+        xm, pm = sw.curve(fill, "p_dem_mill_w") if "p_dem_mill_w" in sw.columns else empty[:2]
         msp, mpv, m_interior = rstats.peak(xm, pm)
-        mass = [r["load_mass_kg"] for r in sw.rows if rs.key(r["fill_frac"]) == fill
-                and math.isfinite(r.get("load_mass_kg", math.nan))]
+        _, mass = sw.curve(fill, "load_mass_kg") if "load_mass_kg" in sw.columns else empty[:2]
         st_, tv, t_interior = rstats.peak(xt, t)
         fall = 100 * (pv - p[-1]) / pv if p.size and interior and pv > 0 else float("nan")
         # Is the fall resolved? The largest sample against the top-speed sample, in standard errors of
@@ -97,7 +96,7 @@ def per_fill(sw):
             "power_fall_largest_to_top_speed_w": fall_w, "power_fall_stderr_w": fall_se,
             "power_fall_in_stderrs": fall_w / fall_se if math.isfinite(fall_se) and fall_se > 0 else float("nan"),
             "mill_power_peak_speed_pct": msp, "mill_power_peak_w": mpv, "mill_power_peak_interior": m_interior,
-            "mill_specific_power_peak_w_per_kg": mpv / float(np.mean(mass)) if mass else float("nan"),
+            "mill_specific_power_peak_w_per_kg": mpv / float(np.mean(mass)) if mass.size else float("nan"),
             "torque_peak_speed_pct": st_, "torque_peak_nm": tv, "torque_peak_interior": t_interior,
             "torque_stderr_nm": [float(v) for v in tse.tolist()],
             "torque_peak_above_neighbours_in_stderrs": above_neighbours(t, tse),
