@@ -1,49 +1,63 @@
 #!/usr/bin/env bash
-# Copies what a reader needs from a sweep folder into the repository:
+# Adds what a reader needs from a sweep folder to the collected study in the repository:
 #   scripts/collect-study.sh [SWEEP_DIR] [DEST]   (defaults: runs/sweep docs/results/setupd100)
-# Runs sweep-merge (summary of the finished conditions) and the report, then
-# copies summary.csv/json, the report figures (PNG + SVG) and index.html, and
-# writes progress.json: conditions done, their simulate/analyze wall time and
-# the machine. Safe to run while the sweep is still running: it only reads the
-# finished cases (DONE markers). Large per-case files (signals, VTK) stay out.
+# Runs sweep-merge (summary of the finished conditions), joins them to the
+# conditions DEST already holds (scripts/study_merge.py: a condition in both is
+# the sweep's), reports the union and copies summary.csv/json, the report
+# figures (PNG + SVG), index.html and its tables, progress.json (conditions
+# done, their simulate/analyze wall time, the machine) and conditions.md. So a
+# study spans sittings on machines that do not keep their run folders: a later
+# sweep over the missing conditions is collected into the same DEST. Safe to run
+# while the sweep is still running: it only reads the finished cases (DONE
+# markers). Large per-case files (signals, VTK) stay out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SWEEP=${1:-runs/sweep}
 DEST=${2:-docs/results/setupd100}
 BIN=${MILLSENSE:-build/millsense}
+PY=${PYTHON:-/usr/bin/python3}
 [ -x "$BIN" ] || { echo "collect-study: $BIN not built (scripts/setup.sh)" >&2; exit 2; }
 [ -f "$SWEEP/sweep.json" ] || { echo "collect-study: $SWEEP is not a sweep folder (no sweep.json)" >&2; exit 2; }
+mkdir -p "$DEST/report"
+STAGE=$(mktemp -d "${TMPDIR:-/tmp}/collect-study.XXXXXX")
+trap 'rm -rf "$STAGE"' EXIT
 
 "$BIN" sweep-merge "$SWEEP" || true # exit 1 while conditions are missing; the summary is written anyway
-"$BIN" report "$SWEEP" || echo "collect-study: report exited $? (see $SWEEP/report/index.html)" >&2
+"$PY" scripts/study_merge.py stage "$SWEEP" "$DEST" "$STAGE/study"
+"$BIN" report "$STAGE/study" || echo "collect-study: report exited $?" >&2
 
-mkdir -p "$DEST/report"
-cp "$SWEEP/summary.csv" "$SWEEP/summary.json" "$DEST/"
+cp "$STAGE/study/summary.csv" "$STAGE/study/summary.json" "$DEST/"
 find "$DEST/report" -maxdepth 1 -type f -delete
-for f in "$SWEEP"/report/*.png "$SWEEP"/report/*.svg "$SWEEP"/report/index.html "$SWEEP"/report/findings.json \
-  "$SWEEP"/report/summary_errors.csv "$SWEEP"/report/average_forces_all.csv; do
+for f in "$STAGE"/study/report/*.png "$STAGE"/study/report/*.svg "$STAGE"/study/report/index.html \
+  "$STAGE"/study/report/findings.json "$STAGE"/study/report/summary_errors.csv \
+  "$STAGE"/study/report/average_forces_all.csv; do
   [ -f "$f" ] && cp "$f" "$DEST/report/"
 done
 
 # One condition's run report (Figs. 11-15, 21, 24) goes along, so the sweep
 # index's link to it works in the repository: the finished case nearest
-# 75 % speed / 35 % fill, the middle of Table 1, unless REPRESENTATIVE names one.
-REP=${REPRESENTATIVE:-$(/usr/bin/env python3 - "$SWEEP" <<'EOF'
-import json, os, sys
-sweep = sys.argv[1]
+# 75 % speed / 35 % fill, the middle of Table 1, unless REPRESENTATIVE names one
+# or the one DEST already holds is as near (a sweep over other conditions).
+REP=${REPRESENTATIVE:-$("$PY" - "$SWEEP" "$DEST" <<'PYEOF'
+import glob, json, os, sys
+sweep, dest = sys.argv[1:]
+def dist(s):
+    return abs(s["speed_frac"] - 0.75) + abs(s["fill_frac"] - 0.35)
 best = None
 for c in json.load(open(os.path.join(sweep, "sweep.json")))["cases"]:
     d = os.path.join(sweep, "cases", c["name"])
     if not os.path.isfile(os.path.join(d, "DONE")):
         continue
     s = json.load(open(os.path.join(d, "summary.json")))
-    dist = abs(s["speed_frac"] - 0.75) + abs(s["fill_frac"] - 0.35)
-    if best is None or dist < best[0]:
-        best = (dist, c["name"])
+    if best is None or dist(s) < best[0]:
+        best = (dist(s), c["name"])
+for p in glob.glob(os.path.join(dest, "cases", "*", "summary.json")):
+    if best is not None and dist(json.load(open(p))) <= best[0]:
+        best = None  # DEST keeps its own
+        break
 print(best[1] if best else "")
-EOF
+PYEOF
 )}
-rm -rf "$DEST/cases"
 if [ -n "$REP" ]; then
   # (re)made when missing or older than the case's analysis (a case analysed again)
   if [ ! -f "$SWEEP/cases/$REP/report/index.html" ] ||
@@ -51,6 +65,7 @@ if [ -n "$REP" ]; then
     "$BIN" report "$SWEEP/cases/$REP" || echo "collect-study: report of $REP exited $?" >&2
   fi
   if [ -f "$SWEEP/cases/$REP/report/index.html" ]; then
+    rm -rf "$DEST/cases"
     mkdir -p "$DEST/cases/$REP/report"
     cp "$SWEEP/cases/$REP"/report/*.png "$SWEEP/cases/$REP"/report/*.svg "$SWEEP/cases/$REP/report/index.html" \
       "$DEST/cases/$REP/report/"
@@ -78,7 +93,7 @@ if os.path.isfile(page):
     open(page, "w").write(text)
 EOF
 
-/usr/bin/env python3 - "$SWEEP" "$DEST/progress.json" <<'EOF'
+"$PY" - "$SWEEP" "$STAGE/study/progress.json" <<'EOF'
 import json, os, platform, sys
 sweep, out = sys.argv[1], sys.argv[2]
 manifest = json.load(open(os.path.join(sweep, "sweep.json")))
@@ -108,7 +123,7 @@ json.dump({"conditions_total": len(manifest["cases"]), "conditions_done": len(do
            "note": "simulate wall times of every sitting of each case (summary.json wall_s), summed",
            "machine": {"cpu": cpu, "cores": os.cpu_count(), "system": platform.platform()}},
           open(out, "w"), indent=2)
-print(f"collect-study: {len(done)} of {len(manifest['cases'])} conditions in {out}")
+print(f"collect-study: {len(done)} of {len(manifest['cases'])} conditions finished in {sweep}")
 
 # conditions.md: one row per finished condition, in grid order, for the README, with the standard
 # error of P_DEM,Ring the report computed (findings.json: per fill, per speed; docs/compare.md)
@@ -149,3 +164,4 @@ head = ("| speed % | fill % | balls | P_DEM,Ring W | ± W (standard error) | P_D
 open(os.path.join(os.path.dirname(out), "conditions.md"), "w").write(
     "<!-- written by scripts/collect-study.sh -->\n" + head + "\n".join(rows) + "\n")
 EOF
+"$PY" scripts/study_merge.py finish "$SWEEP" "$DEST" "$STAGE/study"

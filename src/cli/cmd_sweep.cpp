@@ -25,6 +25,9 @@ ms::cli::RegisterCommand reg_sweep("sweep", [](CLI::App& app) {
     sub->add_option("--shard", *shard,
                     "run only the cases with index % n == i, as i/n (Slurm array: "
                     "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT); then `millsense sweep-merge DIR`");
+    sub->add_option("--skip-collected", opt->skip_collected,
+                    "do not run the conditions of DIR/summary.csv (a collected study: a study continued "
+                    "on a machine without its runs; then scripts/collect-study.sh adds the new ones)");
     sub->add_flag("--merge-only", opt->merge_only,
                   "only build DIR/summary.{csv,json} from the finished cases");
     sub->add_flag("--dry-run", opt->dry_run, "list this process's cases and their state; run nothing");

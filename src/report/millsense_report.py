@@ -60,7 +60,17 @@ class Outcome:
         self.drawn, self.skipped, self.failed = [], [], []
 
 
-def draw(page, outcome, name, title, caption, make):
+def draw(page, outcome, name, title, caption, make, keep_earlier_in=None):
+    """keep_earlier_in: the report folder, for a figure whose runs are gone (a collected study): the files
+    an earlier report drew there from those runs stay, said so on the page; drawn anew without them."""
+    earlier = [f"{name}.{ext}" for ext in ("png", "svg")
+               if os.path.isfile(os.path.join(keep_earlier_in, f"{name}.{ext}"))] if keep_earlier_in else []
+    if earlier:
+        why = "the runs it is drawn from are not in this folder (a collected study keeps their tables)"
+        page.figure(title, caption, earlier, kept=why)
+        outcome.drawn.append((name, earlier))
+        print(f"{PROG}: note: {name} kept from an earlier report: {why}", file=sys.stderr)
+        return
     try:
         result = make()
     except rio.MissingInput as e:
@@ -144,11 +154,12 @@ def report_sweep(sweep_dir, out_dir):
     outcome = Outcome()
     all_forces, all_forces_notes = None, []
     for name, title, caption, fn in rs.SWEEP_FIGURES:
-        draw(page, outcome, name, title, caption, lambda fn=fn: fn(sw, out_dir))
+        draw(page, outcome, name, title, caption, lambda fn=fn: fn(sw, out_dir),
+             keep_earlier_in=out_dir if name in rs.KEPT_WHEN_RUNS_GONE and not sw.runs_at_target_fill() else None)
     if sw.rows:
         import report_findings as rf
 
-        f = rf.findings(sw)
+        f = rf.findings(sw, earlier=os.path.join(out_dir, "findings.json"))
         rio.write_json(os.path.join(out_dir, "findings.json"), f)
         rs.write_errors_csv(sw, out_dir)
         all_forces, all_forces_notes = rs.write_average_forces_csv(sw, out_dir)

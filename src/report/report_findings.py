@@ -108,7 +108,8 @@ def per_fill(sw):
 
 def face_curves(sw, column):
     """(fill, [(case, theta_deg, force)]) of one average-force column at the fill nearest 35 %;
-    None without such a fill. Cases without analysis/average_forces.csv are left out."""
+    None without such a fill. Cases without analysis/average_forces.csv are left out; a collected condition
+    gives its kept curve (report_sweep.CollectedCondition)."""
     try:
         fill, cases = sw.nearest_fill_cases()
     except rio.MissingInput:
@@ -116,7 +117,7 @@ def face_curves(sw, column):
     curves = []
     for c in cases:
         try:
-            t = rio.Table(os.path.join(c.path, "analysis", "average_forces.csv"), ["theta_deg", column])
+            t = c.average_forces(["theta_deg", column])
         except rio.MissingInput:
             continue
         curves.append((c, np.asarray(t["theta_deg"]), np.asarray(t[column])))
@@ -143,7 +144,10 @@ def back_face_arc(sw):
 
 def arc_mean_stderr(case):
     """Standard error of the arc mean of F_N,BF from the scatter of the pooled pulses' own arc means
-    (analysis/pulses_BF.csv; each pulse is one lifter's passage, at its own time); NaN without them."""
+    (analysis/pulses_BF.csv; each pulse is one lifter's passage, at its own time); NaN without them (a
+    collected condition keeps no pulses)."""
+    if case.path is None:
+        return float("nan")
     try:
         t = rio.Table(os.path.join(case.path, "analysis", "pulses_BF.csv"))
     except rio.MissingInput:
@@ -263,9 +267,30 @@ def error_check(sw):
     return {"degree": ERROR_CHECK_DEGREE, "by_fill": rows} if rows else None
 
 
-def findings(sw):
-    return rio.json_ready({"per_fill": per_fill(sw), "back_face_arc": back_face_arc(sw),
-                           "front_face_interval": front_face_interval(sw), "load_shape": load_shape(sw),
+# Parts computed from the average-force curves of the fill nearest 35 % at the runs' full resolution (and
+# their single pulses): a collected study without those runs keeps them from its earlier findings.json.
+FACE_CURVE_PARTS = {"back_face_arc": back_face_arc, "front_face_interval": front_face_interval}
+
+
+def findings(sw, earlier=None):
+    """The findings of the sweep; earlier: a findings.json whose face-curve parts stay when the runs at the
+    fill nearest 35 % are not in the folder (marked kept_from_earlier_report)."""
+    old = {}
+    if earlier and not sw.runs_at_target_fill():
+        try:
+            old = rio.read_json(earlier)
+        except rio.MissingInput:
+            old = {}
+    try:
+        fill_pct = round(100 * sw.nearest_fill_cases()[0], 3)
+    except rio.MissingInput:
+        fill_pct = None
+    parts = {}
+    for name, fn in FACE_CURVE_PARTS.items():
+        kept = old.get(name) if isinstance(old, dict) else None
+        same_fill = isinstance(kept, dict) and fill_pct is not None and kept.get("fill_pct") == fill_pct
+        parts[name] = dict(kept, kept_from_earlier_report=True) if same_fill else fn(sw)
+    return rio.json_ready({"per_fill": per_fill(sw), **parts, "load_shape": load_shape(sw),
                            "error_check": error_check(sw), "conditions": len(sw.rows)})
 
 

@@ -43,7 +43,9 @@ class IndexPage:
         out.append("</table>")
         self.sections.append("\n".join(out))
 
-    def figure(self, title, caption, files, notes=()):
+    def figure(self, title, caption, files, notes=(), kept=None):
+        """kept: why the files are an earlier report's (the figure's inputs are gone), shown instead of
+        notes about this drawing."""
         png = next((f for f in files if f.endswith(".png")), None)
         links = " · ".join(f'<a href="{html.escape(f)}">{html.escape(os.path.splitext(f)[1][1:].upper())}</a>'
                            for f in files)
@@ -53,6 +55,9 @@ class IndexPage:
         out.append(f"<figcaption>{html.escape(caption)} Files: {links}.</figcaption>")
         for n in notes:
             out.append(f'<div class="skipped">Partly drawn: {html.escape(self.rel(n))}</div>')
+        if kept:
+            out.append(f'<div class="skipped">Not redrawn, kept from an earlier report: '
+                       f'{html.escape(self.rel(kept))}</div>')
         out.append("</figure>")
         self.sections.append("\n".join(out))
 

@@ -109,6 +109,13 @@ class Table:
             raise MissingInput(f"{path}: no data rows")
         self.cols = {c: data[:, k] for k, c in enumerate(wanted)}
 
+    @classmethod
+    def from_columns(cls, path, cols):
+        """A table of columns already read ({name: array}, in order); path names their source in messages."""
+        t = cls.__new__(cls)
+        t.path, t.names, t.cols = path, list(cols), dict(cols)
+        return t
+
     def __getitem__(self, name):
         if name not in self.cols:
             raise MissingInput(f"{self.path}: missing column {name}")

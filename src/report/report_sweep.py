@@ -1,6 +1,12 @@
 """Figures of a sweep folder (paper Figs. 25a-f, 16a, 26) from summary.csv
 and the run folders cases/<name>/ (matched to rows by their summary.json
-speed_frac and fill_frac, so the case naming scheme does not matter)."""
+speed_frac and fill_frac, so the case naming scheme does not matter).
+
+A collected study (scripts/collect-study.sh) keeps no run folders: for a row
+without one, the standard errors come from the folder's earlier
+report/summary_errors.csv and the average face forces from its
+report/average_forces_all.csv, so the study can be reported again, and
+extended by later sweeps, on a machine that never held its runs."""
 
 import math
 import os
@@ -35,6 +41,57 @@ class Case:
             self.analysis = rio.read_json(os.path.join(path, "analysis", "analysis.json"))
         except rio.MissingInput:
             pass
+
+    def average_forces(self, columns=None):
+        return rio.Table(os.path.join(self.path, "analysis", "average_forces.csv"), columns)
+
+
+class CollectedCondition:
+    """A condition of a collected study whose run folder is not here: its average face forces as kept in
+    report/average_forces_all.csv (ALL_FORCES_BIN_DEG bins). No path: what needs the run's own files (front
+    views, single pulses) leaves it out."""
+
+    def __init__(self, source, speed, fill, columns):
+        self.speed, self.fill, self.path, self.analysis = speed, fill, None, None
+        self.name = f"c{100 * speed:g}-j{100 * fill:g}"  # the sweep's naming (sweep_spec.cpp)
+        self.summary = {"speed_frac": speed, "fill_frac": fill}
+        self.table = rio.Table.from_columns(f"{source} ({100 * speed:g} % speed, {100 * fill:g} % fill)", columns)
+
+    def average_forces(self, columns=None):
+        for c in columns or []:
+            self.table[c]  # raises MissingInput naming the source
+        return self.table
+
+
+def collected_average_forces(sweep_dir):
+    """{(speed, fill) key: {column: array}} from sweep_dir/report/average_forces_all.csv ({} without it)."""
+    path = os.path.join(sweep_dir, "report", "average_forces_all.csv")
+    try:
+        t = rio.Table(path)
+    except rio.MissingInput:
+        return path, {}
+    if not (t.has("speed_frac") and t.has("fill_frac") and t.has("theta_deg")):
+        return path, {}
+    keys = [(key(a), key(b)) for a, b in zip(t["speed_frac"], t["fill_frac"])]
+    out = {}
+    for k in dict.fromkeys(keys):
+        m = np.array([kk == k for kk in keys])
+        out[k] = {n: t[n][m] for n in t.names if n not in ("speed_frac", "fill_frac")}
+    return path, out
+
+
+def collected_errors(sweep_dir):
+    """{(speed, fill) key: row} of sweep_dir/report/summary_errors.csv ({} without it)."""
+    try:
+        rows = rio.read_text_table(os.path.join(sweep_dir, "report", "summary_errors.csv"))
+    except rio.MissingInput:
+        return {}
+    out = {}
+    for r in rows:
+        v = {k: rio.to_float(x) for k, x in r.items()}
+        if math.isfinite(v.get("speed_frac", math.nan)) and math.isfinite(v.get("fill_frac", math.nan)):
+            out[(key(v["speed_frac"]), key(v["fill_frac"]))] = v
+    return out
 
 
 def finished_cases(sweep_dir):
@@ -71,10 +128,19 @@ class SweepContext:
         except rio.MissingInput as e:
             self.rows_note = str(e)
             self._rows_from_cases()
+        # the rows whose run folder is gone (a collected study): what an earlier report kept of them
+        row_keys = {(key(r["speed_frac"]), key(r["fill_frac"])) for r in self.rows
+                    if math.isfinite(r.get("speed_frac", math.nan)) and math.isfinite(r.get("fill_frac", math.nan))}
+        forces_path, forces = collected_average_forces(sweep_dir)
+        self.collected = {k: CollectedCondition(forces_path, k[0], k[1], cols) for k, cols in forces.items()
+                          if k in row_keys and k not in self.cases}
+        self.collected_errors = {k: v for k, v in collected_errors(sweep_dir).items()
+                                 if k in row_keys and k not in self.cases}
         self._attach_stderrs()
         self.case_links = []
-        for c in sorted(self.cases.values(), key=lambda c: (c.fill, c.speed)):
-            rep = os.path.join(c.path, "report", "index.html")
+        for c in sorted(self.conditions(), key=lambda c: (c.fill, c.speed)):
+            # a collected condition's folder holds at most its run report (scripts/collect-study.sh)
+            rep = os.path.join(c.path or os.path.join(sweep_dir, "cases", c.name), "report", "index.html")
             target = os.path.join("..", "cases", c.name, "report", "index.html") if os.path.isfile(rep) \
                 else os.path.join("..", "cases", c.name, "")
             self.case_links.append((f"{c.name}: {100 * c.speed:g} % speed, {100 * c.fill:g} % fill", target))
@@ -93,11 +159,16 @@ class SweepContext:
         signals.csv and analysis/torques.csv (report_stats; NaN without the case or those files). A column
         of summary.csv of the same name is kept."""
         for r in self.rows:
-            c = self.cases.get((key(r["speed_frac"]), key(r["fill_frac"]))) \
+            k = (key(r["speed_frac"]), key(r["fill_frac"])) \
                 if math.isfinite(r.get("speed_frac", math.nan)) and math.isfinite(r.get("fill_frac", math.nan)) \
                 else None
-            errs = (rstats.power_stderrs(c.path, c.summary) | rstats.torque_stderrs(c.path, c.summary)) if c \
-                else {}
+            c = self.cases.get(k)
+            if c:
+                errs = rstats.power_stderrs(c.path, c.summary) | rstats.torque_stderrs(c.path, c.summary)
+            else:  # a collected condition: the errors its own report computed from its run
+                kept = self.collected_errors.get(k, {})
+                errs = {n: kept.get(n, math.nan) for n in errors_row({}) if n not in ("speed_frac", "fill_frac")
+                        and n not in {v for v, _ in ERROR_COLUMNS}}
             for k, v in errs.items():
                 if not math.isfinite(r.get(k, math.nan)):
                     r[k] = v
@@ -130,13 +201,33 @@ class SweepContext:
         pts.sort()
         return tuple(np.array([p[k] for p in pts]) for k in range(3))
 
-    def nearest_fill_cases(self, target=TARGET_FILL):
-        """Cases at the available fill nearest to target, sorted by speed."""
-        if not self.cases:
-            raise rio.MissingInput(f"{os.path.join(self.dir, 'cases')}: no case folder with summary.json")
-        fills = sorted({c.fill for c in self.cases.values()})
-        best = min(fills, key=lambda f: abs(f - target))
-        return best, sorted((c for c in self.cases.values() if key(c.fill) == key(best)), key=lambda c: c.speed)
+    def runs_at_target_fill(self):
+        """Whether the fill nearest 35 % has run folders here (a collected study's have gone)."""
+        try:
+            self.nearest_fill_cases(with_files=True)
+            return True
+        except rio.MissingInput:
+            return False
+
+    def conditions(self, with_files=False):
+        """The finished cases and, unless with_files (the run's own files are needed), the collected
+        conditions."""
+        return list(self.cases.values()) + ([] if with_files else list(self.collected.values()))
+
+    def nearest_fill_cases(self, target=TARGET_FILL, with_files=False):
+        """Cases (and collected conditions, unless with_files) at the available fill nearest to target,
+        sorted by speed."""
+        everything = self.conditions()
+        if not everything:
+            raise rio.MissingInput(f"{os.path.join(self.dir, 'cases')}: no case folder with summary.json "
+                                   "and no report/average_forces_all.csv")
+        # the fill is chosen over every condition, so a collected study and its run folders agree on it
+        best = min(sorted({c.fill for c in everything}), key=lambda f: abs(f - target))
+        chosen = sorted((c for c in self.conditions(with_files) if key(c.fill) == key(best)), key=lambda c: c.speed)
+        if not chosen:
+            raise rio.MissingInput(f"{os.path.join(self.dir, 'cases')}: no run folder at {100 * best:g} % fill "
+                                   "(a collected study keeps the conditions' tables, not their runs)")
+        return best, chosen
 
     def table_rows(self):
         def cell(r, c):
@@ -322,7 +413,7 @@ def fig25ef_forces(sw, out_dir):
     notes, drawn = [], 0
     for c, colour in zip(chosen, colours):
         try:
-            t = rio.Table(os.path.join(c.path, "analysis", "average_forces.csv"), ["theta_deg", "FN_FF", "FN_BF"])
+            t = c.average_forces(["theta_deg", "FN_FF", "FN_BF"])
         except rio.MissingInput as e:
             notes.append(str(e))
             continue
@@ -424,7 +515,7 @@ def fig_power_map(sw, out_dir):
 
 
 def fig26_front_views(sw, out_dir):
-    fill, cases = sw.nearest_fill_cases()
+    fill, cases = sw.nearest_fill_cases(with_files=True)  # each run's last particle snapshot
     chosen = pick_speeds(cases, PAPER_FRONT_VIEW_SPEEDS, 4)
     radius_m = 0.5 * float(chosen[0].summary.get("geometry", {}).get("diameter_m", 0.945))
     omega_max = max(rio.json_number(c.summary, "omega_rad_s", "summary.json") for c in chosen)
@@ -505,9 +596,9 @@ def write_average_forces_csv(sw, out_dir):
     block of rows per finished case (by fill, then speed), 4 significant digits. Returns (path or None,
     notes about cases left out)."""
     rows, notes, columns = [], [], None
-    for c in sorted(sw.cases.values(), key=lambda c: (c.fill, c.speed)):
+    for c in sorted(sw.conditions(), key=lambda c: (c.fill, c.speed)):
         try:
-            t = rio.Table(os.path.join(c.path, "analysis", "average_forces.csv"))
+            t = c.average_forces()
         except rio.MissingInput as e:
             notes.append(str(e))
             continue
@@ -527,6 +618,12 @@ def write_average_forces_csv(sw, out_dir):
     rio.write_csv(path, rows)
     return path, notes
 
+
+# Figures of the fill nearest 35 % drawn from the runs' own files (particle snapshots; the average forces at
+# their full resolution), which a collected study does not keep: when those runs are gone, the files an
+# earlier report drew from them stay (millsense_report.draw); without such files, what the study kept is
+# drawn (Fig. 25e-f from its 2-degree curves).
+KEPT_WHEN_RUNS_GONE = {"fig25ef_normal_forces", "fig26_front_views"}
 
 SWEEP_FIGURES = [
     ("fig25ab_power_torque", "Fig. 25a-b: power and torque vs speed",

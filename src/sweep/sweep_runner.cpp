@@ -1,6 +1,7 @@
 #include "sweep/sweep_runner.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <thread>
 
@@ -9,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "common/csv_table.hpp"
 #include "common/error.hpp"
 #include "sensors/mill_checkpoint.hpp"
 #include "sweep/case_pool.hpp"
@@ -49,6 +51,32 @@ int merge_sweep(const std::string& sweep_dir) {
     return s.complete() ? 0 : 1;
 }
 
+std::vector<std::pair<double, double>> collected_conditions(const std::string& study_dir) {
+    const fs::path path = fs::path(study_dir) / "summary.csv";
+    if (!fs::exists(path))
+        throw Error(fmt::format("--skip-collected {}: no summary.csv there (a collected study holds one: "
+                                "scripts/collect-study.sh)",
+                                study_dir));
+    const CsvTable t = read_csv(path);
+    const auto& speed = t.col("speed_frac");
+    const auto& fill = t.col("fill_frac");
+    std::vector<std::pair<double, double>> out;
+    for (std::size_t i = 0; i < t.rows(); ++i)
+        out.emplace_back(speed[i], fill[i]);
+    return out;
+}
+
+namespace {
+
+bool is_collected(const SweepCase& c, const std::vector<std::pair<double, double>>& collected) {
+    // grid values are multiples of 0.001 or coarser; summary.csv prints them to 1e-12 or better
+    return std::any_of(collected.begin(), collected.end(), [&](const auto& p) {
+        return std::abs(p.first - c.speed_frac) < 1e-6 && std::abs(p.second - c.fill_frac) < 1e-6;
+    });
+}
+
+} // namespace
+
 int run_sweep(const SweepOptions& opt) {
     if (opt.out_dir.empty()) throw Error("sweep: --out DIR is required");
     if (opt.reanalyze && (opt.merge_only || opt.dry_run))
@@ -61,9 +89,17 @@ int run_sweep(const SweepOptions& opt) {
     // this process's share: the shard first, then round-robin among the MPI ranks
     std::vector<SweepCase> mine;
     const Shard shard = opt.shard.value_or(Shard{});
-    int k = 0;
-    for (const auto& c : all)
-        if (in_shard(c.index, shard) && k++ % mpi.size() == mpi.rank()) mine.push_back(c);
+    const auto collected = opt.skip_collected.empty() ? std::vector<std::pair<double, double>>{}
+                                                      : collected_conditions(opt.skip_collected);
+    int k = 0, skipped_collected = 0;
+    for (const auto& c : all) {
+        if (!in_shard(c.index, shard)) continue;
+        if (is_collected(c, collected)) { // the study has it; the index keeps the shard split stable
+            ++skipped_collected;
+            continue;
+        }
+        if (k++ % mpi.size() == mpi.rank()) mine.push_back(c);
+    }
     // --reanalyze: the finished cases, and the completed simulations without
     // DONE (a reanalysis or an analyze that was stopped or failed)
     std::vector<SweepCase> todo;
@@ -75,6 +111,9 @@ int run_sweep(const SweepOptions& opt) {
     todo = run_order(spec, std::move(todo));
 
     if (opt.dry_run) {
+        if (skipped_collected > 0)
+            fmt::print("{}{} conditions already collected in {}: not run\n", mpi.prefix(), skipped_collected,
+                       opt.skip_collected);
         for (const auto& c : run_order(spec, mine))
             fmt::print("{}{:>3}  {:<12} speed {:<6} fill {:<6} {}\n", mpi.prefix(), c.index, c.name,
                        c.speed_frac, c.fill_frac,
@@ -96,6 +135,9 @@ int run_sweep(const SweepOptions& opt) {
     std::string where = mpi.prefix();
     if (opt.shard) where += fmt::format("shard {}/{} ", shard.index, shard.count);
     SweepLog log(opt.out_dir, where);
+    if (skipped_collected > 0)
+        log.line(fmt::format("{} conditions already collected in {}: not run (--skip-collected)",
+                             skipped_collected, opt.skip_collected));
     if (opt.reanalyze)
         log.line(fmt::format("{} conditions in {}, {} here: {} finished, analysed again {} at a time "
                              "(the simulations are kept)",

@@ -5,6 +5,8 @@
 // finished cases. Layout and semantics: sweep_state.hpp and docs/sweep.md.
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sweep/sweep_spec.hpp"
 
@@ -19,7 +21,13 @@ struct SweepOptions {
     bool merge_only = false;    // only build the summary from the finished cases
     bool dry_run = false;       // list this process's cases and their state; run and write nothing
     bool reanalyze = false;     // analyse this process's finished cases again (simulations kept)
+    /// --skip-collected DIR: conditions with a row in DIR/summary.csv (a collected study,
+    /// scripts/collect-study.sh) are not run: a study continues on a machine without its runs.
+    std::string skip_collected;
 };
+
+/// The (speed_frac, fill_frac) pairs of a collected study's summary.csv (ms::Error without one).
+std::vector<std::pair<double, double>> collected_conditions(const std::string& study_dir);
 
 /// Exit code: 0 if every case of this process (all ranks under MPI) finished, 1 otherwise.
 int run_sweep(const SweepOptions& opt);

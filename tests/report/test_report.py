@@ -427,6 +427,80 @@ class ReportTest(unittest.TestCase):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("run labels must differ", r.stderr)
 
+    def test_collected_study(self):
+        """A collected study (summary.csv and the report's tables, no run folders) reports the same
+        findings and errors as its sweep, keeps the figures drawn from the runs, and takes a later sweep's
+        conditions (scripts/study_merge.py, as scripts/collect-study.sh runs it)."""
+        sweep = os.path.join(self.tmp, "collected-sweep")
+        speeds = [0.55, 0.65, 0.75, 0.85, 0.95]
+        self.make_sweep(sweep, speeds, [0.30, 0.35], missing_case=(0.65, 0.30))
+        for speed in speeds:
+            shutil.copy(os.path.join(self.run_dir, "signals.csv"),
+                        os.path.join(sweep, "cases", f"s{round(100 * speed)}_f35"))
+        self.report(sweep)
+        study = os.path.join(self.tmp, "collected-study")
+        os.makedirs(os.path.join(study, "report"))
+        shutil.copy(os.path.join(sweep, "summary.csv"), study)
+        sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+        import study_merge
+        kept = study_merge.KEPT_REPORT_FILES + [f"{n}.{e}" for n in study_merge.KEPT_FIGURES for e in ("png", "svg")]
+        for f in kept:
+            shutil.copy(os.path.join(sweep, "report", f), os.path.join(study, "report"))
+        r = self.report(study)
+        self.assertIn("8 figures, 0 skipped, 0 failed", r.stdout)
+        index = self.assert_figures(study, SWEEP_FIGURES)
+        self.assertEqual(index.count("Not redrawn, kept from an earlier report"), 2)  # Figs. 25e-f and 26
+
+        def read(folder, name):
+            with open(os.path.join(folder, "report", name)) as f:
+                return f.read()
+
+        # the standard errors and the curves come back as they were kept: the same files, the same findings
+        self.assertEqual(read(study, "summary_errors.csv"), read(sweep, "summary_errors.csv"))
+        self.assertEqual(read(study, "average_forces_all.csv"), read(sweep, "average_forces_all.csv"))
+        before, after = json.loads(read(sweep, "findings.json")), json.loads(read(study, "findings.json"))
+        def same(a, b, where):  # the kept errors have 10 significant digits (report_io.write_csv)
+            if isinstance(a, dict):
+                self.assertEqual(sorted(a), sorted(b), where)
+                for k in a:
+                    same(a[k], b[k], f"{where}/{k}")
+            elif isinstance(a, list):
+                self.assertEqual(len(a), len(b), where)
+                for i, (u, v) in enumerate(zip(a, b)):
+                    same(u, v, f"{where}[{i}]")
+            elif isinstance(a, float) and isinstance(b, float):
+                self.assertAlmostEqual(a, b, delta=1e-8 * max(1.0, abs(a)), msg=where)
+            else:
+                self.assertEqual(a, b, where)
+
+        for part in ("per_fill", "load_shape", "error_check", "conditions"):
+            same(after[part], before[part], part)
+        for part in ("back_face_arc", "front_face_interval"):  # from the runs' pulses and full curves
+            self.assertTrue(after[part].pop("kept_from_earlier_report"))
+            self.assertEqual(after[part], before[part])
+        self.assertIn("c75-j35: 75 % speed, 35 % fill", index)  # each collected condition, by the sweep's name
+
+        # a later sweep runs the condition that failed (65 % at 30 %): the union has it from that sweep
+        later = os.path.join(self.tmp, "collected-later")
+        self.make_sweep(later, [0.65], [0.30])
+        with open(os.path.join(later, "sweep.json"), "w") as f:
+            json.dump({"cases": [{"name": "s65_f30"}]}, f)
+        staged = os.path.join(self.tmp, "collected-stage")
+        study_merge.stage(later, study, staged)
+        self.report(staged)
+        with open(os.path.join(staged, "summary.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), 10)
+        row = next(r for r in rows if float(r["speed_frac"]) == 0.65 and float(r["fill_frac"]) == 0.30)
+        self.assertNotEqual(row["p_dem_ring_w"], "nan")  # the later sweep's value
+        merged = json.loads(read(staged, "findings.json"))
+        by_fill = {r["fill_pct"]: r for r in merged["per_fill"]}
+        self.assertEqual(by_fill[30]["speeds_pct"], [55, 65, 75, 85, 95])
+        # the 35 % fill keeps its runs' standard errors and its kept parts
+        same(by_fill[35]["power_stderr_w"], {r["fill_pct"]: r for r in before["per_fill"]}[35]["power_stderr_w"],
+             "35 % power_stderr_w")
+        self.assertTrue(merged["back_face_arc"]["kept_from_earlier_report"])
+
     def test_half_step_fills_keep_their_digit(self):
         # Table 1's fills step by 2.5 %: 27.5 % must not be labelled 28 % (nor 32.5 % 32 %)
         sweep = os.path.join(self.tmp, "sweep_half_steps")

@@ -346,6 +346,34 @@ TEST(SweepRuns, ShardsThenMergeEqualsFull) {
     EXPECT_EQ(mtime(out / "cases/c90-j25/DONE"), done_time);
 }
 
+// --skip-collected DIR: the conditions of a collected study's summary.csv are
+// not run (a study continued on a machine without its runs); a folder without
+// summary.csv is refused, naming the option.
+TEST(SweepRuns, SkipCollected) {
+    TempDir t;
+    const std::string file = write_sweep_file(t.path, "[0.90, 0.95]", "[0.25]");
+    const fs::path out = t.path / "out";
+    const fs::path study = t.path / "study";
+    fs::create_directories(study);
+    std::ofstream(study / "summary.csv")
+        << kHeader << "\n0.9,3.6,0.25,1,2,3,4,5,6,7,8,9,10,11,12,13,0.001,60,1,2,3\n";
+    ASSERT_EQ(
+        run(sweep_args(file, out, {"--skip-collected", study.string(), "--dry-run"}), t.path / "dry.log"), 0)
+        << slurp(t.path / "dry.log");
+    const std::string dry = slurp(t.path / "dry.log");
+    EXPECT_NE(dry.find("1 conditions already collected in " + study.string()), std::string::npos) << dry;
+    EXPECT_NE(dry.find("c95-j25"), std::string::npos) << dry;
+    EXPECT_EQ(dry.find("c90-j25"), std::string::npos) << dry;
+
+    const fs::path empty = t.path / "empty";
+    fs::create_directories(empty);
+    EXPECT_NE(
+        run(sweep_args(file, out, {"--skip-collected", empty.string(), "--dry-run"}), t.path / "bad.log"), 0);
+    EXPECT_NE(slurp(t.path / "bad.log").find("--skip-collected " + empty.string() + ": no summary.csv"),
+              std::string::npos)
+        << slurp(t.path / "bad.log");
+}
+
 // mpirun -n 2: each rank runs one of the two conditions (round-robin), rank 0
 // writes the summary after the barrier.
 TEST(SweepRuns, MpirunTwoRanks) {
