@@ -19,18 +19,19 @@ PY=${PYTHON:-/usr/bin/python3}
 [ -x "$BIN" ] || { echo "collect-study: $BIN not built (scripts/setup.sh)" >&2; exit 2; }
 [ -f "$SWEEP/sweep.json" ] || { echo "collect-study: $SWEEP is not a sweep folder (no sweep.json)" >&2; exit 2; }
 mkdir -p "$DEST/report"
+NAME=$(basename "$(cd "$DEST" && pwd)") # the report is titled by the study folder
 STAGE=$(mktemp -d "${TMPDIR:-/tmp}/collect-study.XXXXXX")
 trap 'rm -rf "$STAGE"' EXIT
 
 "$BIN" sweep-merge "$SWEEP" || true # exit 1 while conditions are missing; the summary is written anyway
-"$PY" scripts/study_merge.py stage "$SWEEP" "$DEST" "$STAGE/study"
-"$BIN" report "$STAGE/study" || echo "collect-study: report exited $?" >&2
+"$PY" scripts/study_merge.py stage "$SWEEP" "$DEST" "$STAGE/$NAME"
+"$BIN" report "$STAGE/$NAME" || echo "collect-study: report exited $?" >&2
 
-cp "$STAGE/study/summary.csv" "$STAGE/study/summary.json" "$DEST/"
+cp "$STAGE/$NAME/summary.csv" "$STAGE/$NAME/summary.json" "$DEST/"
 find "$DEST/report" -maxdepth 1 -type f -delete
-for f in "$STAGE"/study/report/*.png "$STAGE"/study/report/*.svg "$STAGE"/study/report/index.html \
-  "$STAGE"/study/report/findings.json "$STAGE"/study/report/summary_errors.csv \
-  "$STAGE"/study/report/average_forces_all.csv; do
+for f in "$STAGE/$NAME"/report/*.png "$STAGE/$NAME"/report/*.svg "$STAGE/$NAME"/report/index.html \
+  "$STAGE/$NAME"/report/findings.json "$STAGE/$NAME"/report/summary_errors.csv \
+  "$STAGE/$NAME"/report/average_forces_all.csv; do
   [ -f "$f" ] && cp "$f" "$DEST/report/"
 done
 
@@ -93,7 +94,7 @@ if os.path.isfile(page):
     open(page, "w").write(text)
 EOF
 
-"$PY" - "$SWEEP" "$STAGE/study/progress.json" <<'EOF'
+"$PY" - "$SWEEP" "$STAGE/$NAME/progress.json" <<'EOF'
 import json, os, platform, sys
 sweep, out = sys.argv[1], sys.argv[2]
 manifest = json.load(open(os.path.join(sweep, "sweep.json")))
@@ -164,4 +165,4 @@ head = ("| speed % | fill % | balls | P_DEM,Ring W | ± W (standard error) | P_D
 open(os.path.join(os.path.dirname(out), "conditions.md"), "w").write(
     "<!-- written by scripts/collect-study.sh -->\n" + head + "\n".join(rows) + "\n")
 EOF
-"$PY" scripts/study_merge.py finish "$SWEEP" "$DEST" "$STAGE/study"
+"$PY" scripts/study_merge.py finish "$SWEEP" "$DEST" "$STAGE/$NAME"

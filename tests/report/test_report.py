@@ -500,6 +500,25 @@ class ReportTest(unittest.TestCase):
         same(by_fill[35]["power_stderr_w"], {r["fill_pct"]: r for r in before["per_fill"]}[35]["power_stderr_w"],
              "35 % power_stderr_w")
         self.assertTrue(merged["back_face_arc"]["kept_from_earlier_report"])
+        # progress.json and conditions.md of the union (what collect-study.sh writes after the report)
+        head = "<!-- written by scripts/collect-study.sh -->\n| speed % | fill % | balls |\n|---|---|---|\n"
+        with open(os.path.join(study, "conditions.md"), "w") as f:
+            f.write(head + "| 55 | 30 | 1 |\n| 95 | 35 | 2 |\n")
+        with open(os.path.join(staged, "conditions.md"), "w") as f:
+            f.write(head + "| 65 | 30 | 3 |\n")
+        with open(os.path.join(study, "progress.json"), "w") as f:
+            json.dump({"conditions_total": 10, "done": ["s55_f30"], "analyze_wall_s_sum": 5.0}, f)
+        with open(os.path.join(staged, "progress.json"), "w") as f:
+            json.dump({"conditions_total": 1, "done": ["s65_f30"], "analyze_wall_s_sum": 1.0, "machine": {}}, f)
+        study_merge.finish(later, study, staged)
+        progress = json.loads(open(os.path.join(study, "progress.json")).read())
+        self.assertEqual(progress["conditions_done"], 10)
+        self.assertEqual(progress["conditions_total"], 10)
+        self.assertEqual(progress["done"], ["s55_f30", "s65_f30"])
+        self.assertAlmostEqual(progress["simulate_wall_s_sum"], 10 * 600.0)  # summary.csv wall_s, every row
+        self.assertAlmostEqual(progress["analyze_wall_s_sum"], 6.0)
+        self.assertEqual(open(os.path.join(study, "conditions.md")).read(),
+                         head + "| 55 | 30 | 1 |\n| 65 | 30 | 3 |\n| 95 | 35 | 2 |\n")
 
     def test_half_step_fills_keep_their_digit(self):
         # Table 1's fills step by 2.5 %: 27.5 % must not be labelled 28 % (nor 32.5 % 32 %)
