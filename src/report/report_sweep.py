@@ -72,12 +72,11 @@ def collected_average_forces(sweep_dir):
         return path, {}
     if not (t.has("speed_frac") and t.has("fill_frac") and t.has("theta_deg")):
         return path, {}
-    keys = [(key(a), key(b)) for a, b in zip(t["speed_frac"], t["fill_frac"])]
-    out = {}
-    for k in dict.fromkeys(keys):
-        m = np.array([kk == k for kk in keys])
-        out[k] = {n: t[n][m] for n in t.names if n not in ("speed_frac", "fill_frac")}
-    return path, out
+    rows_of = {}  # one pass: the row indices of each condition
+    for i, k in enumerate(zip(t["speed_frac"], t["fill_frac"])):
+        rows_of.setdefault((key(k[0]), key(k[1])), []).append(i)
+    names = [n for n in t.names if n not in ("speed_frac", "fill_frac")]
+    return path, {k: {n: t[n][idx] for n in names} for k, idx in rows_of.items()}
 
 
 def collected_errors(sweep_dir):
@@ -167,8 +166,7 @@ class SweepContext:
                 errs = rstats.power_stderrs(c.path, c.summary) | rstats.torque_stderrs(c.path, c.summary)
             else:  # a collected condition: the errors its own report computed from its run
                 kept = self.collected_errors.get(k, {})
-                errs = {n: kept.get(n, math.nan) for n in errors_row({}) if n not in ("speed_frac", "fill_frac")
-                        and n not in {v for v, _ in ERROR_COLUMNS}}
+                errs = {n: kept.get(n, math.nan) for n in [e for _, e in ERROR_COLUMNS] + DIAGNOSTIC_COLUMNS}
             for k, v in errs.items():
                 if not math.isfinite(r.get(k, math.nan)):
                     r[k] = v
