@@ -13,6 +13,11 @@ option(MILLSENSE_TESTS "Build the test suite" ON)
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3")
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# No floating-point contraction: a fused multiply-add rounds once where a
+# multiply and an add round twice, so a vectorised loop and its scalar tail
+# (or two compilers) would disagree in the last bit. Off, every path rounds
+# the same and runs stay bitwise reproducible (docs/performance.md).
+add_compile_options(-ffp-contract=off)
 if(MILLSENSE_NATIVE AND NOT MILLSENSE_SANITIZE)
   add_compile_options(-march=native)
 endif()
@@ -45,6 +50,7 @@ configure_file(${CMAKE_SOURCE_DIR}/src/common/version.hpp.in ${CMAKE_BINARY_DIR}
 # The git commit of every build, for the results' provenance (cmake/commit.cmake).
 add_custom_target(millsense_commit
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/common/commit.hpp
+          "-DFLAGS=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} native=${MILLSENSE_NATIVE}"
           -P ${CMAKE_SOURCE_DIR}/cmake/commit.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/common/commit.hpp
   COMMENT "millsense: recording the git commit")

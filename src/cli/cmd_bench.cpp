@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include "cli/bench_state.hpp"
 #include "cli/command_registry.hpp"
+#include "common/build_info.hpp"
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
 #include "io/file_util.hpp"
@@ -22,26 +24,31 @@
 namespace {
 
 struct BenchOptions {
-    double speed = 0.75, fill = 0.30;
-    double spin_up_s = 0.6; // simulated time before timing: settle 0.3 s, ramp 0.2 s, 0.1 s turning
-    int steps = 1000;
+    ms::cli::BenchCase c;
+    double spin_up_s = 0; // > 0: time a bed spun up this long (not kept) instead of the study state
+    int steps = 3000;
     std::vector<int> threads{1, 2};
     bool json = false;
-    double ball_diameter_m = 0.011;
-    double skin_fraction = 0.4; // Verlet skin / largest radius (the engine default)
-    std::string from_dir;       // a mill run folder with checkpoint.bin: time its state
-    bool skin_given = false;    // --skin on the command line (with --from: replaces the run's skin)
+    std::string from_dir;    // a mill run folder with checkpoint.bin: time its state
+    std::string state_dir;   // where the study state is kept ("": beside the executable)
+    bool skin_given = false; // --skin on the command line (with --from: replaces the run's skin)
 };
 
-/// The case and state to time: the built-in bench case spun up, or a run
-/// folder's resolved case and checkpoint. Returns a description for the header.
+/// The case and state to time: the study state (kept), a spun-up bed, or a
+/// run folder's resolved case and checkpoint. Returns a description.
 std::string prepare_world(const BenchOptions& o, ms::dem::World& w) {
+    const auto& c = o.c;
+    if (o.from_dir.empty() && o.spin_up_s <= 0) {
+        const std::string dir = ms::cli::load_or_make_bench_state(
+            o.state_dir.empty() ? ms::cli::default_bench_state_dir() : o.state_dir, c, w, o.json);
+        return fmt::format("SetupD100 study state ({}): fill {:.0f} %, speed {:.0f} % of critical, drum "
+                           "length x {}, t = {:.3f} s after {} revolution(s) at speed, Hertz-Mindlin + EPSD "
+                           "rolling, E = 1e8 Pa",
+                           dir, 100 * c.fill, 100 * c.speed, c.scale, w.time(), c.revolutions);
+    }
     std::string text, origin;
     if (o.from_dir.empty()) {
-        text = fmt::format("[mill]\n[operating]\nspeed_frac = {}\nfill_frac = {}\nball_diameter_m = {}\n"
-                           "[schedule]\nsettle_s = 0.3\nramp_s = 0.2\n[simulation]\nrolling_model = "
-                           "\"epsd\"\nskin_fraction = {}\n",
-                           o.speed, o.fill, o.ball_diameter_m, o.skin_fraction);
+        text = ms::cli::bench_case_text(c);
         origin = "<built-in SetupD100 bench case>";
     } else {
         origin = (std::filesystem::path(o.from_dir) / "case.resolved.toml").string();
@@ -53,7 +60,7 @@ std::string prepare_world(const BenchOptions& o, ms::dem::World& w) {
     ms::io::CaseSpec spec = ms::io::parse_case(text, origin);
     if (!spec.mill) throw ms::Error(fmt::format("bench: {} is not a mill case", origin));
     const std::uint64_t fingerprint = ms::io::case_fingerprint(spec); // of the case as the run wrote it
-    if (!o.from_dir.empty() && o.skin_given) spec.simulation.skin_fraction = o.skin_fraction;
+    if (!o.from_dir.empty() && o.skin_given) spec.simulation.skin_fraction = c.skin_fraction;
     ms::sensors::MillScene sc = ms::sensors::build_mill_scene(spec, w);
     w.setup(sc.settings);
     const auto& op = spec.mill->operating;
@@ -69,9 +76,18 @@ std::string prepare_world(const BenchOptions& o, ms::dem::World& w) {
                    w.particles.size(), o.spin_up_s, static_cast<long>(o.spin_up_s / w.dt()));
     while (w.time() < o.spin_up_s)
         w.step();
-    return fmt::format("SetupD100 bench: fill {:.0f} %, speed {:.0f} % of critical, Hertz-Mindlin + EPSD "
-                       "rolling, E = 1e8 Pa",
-                       100 * o.fill, 100 * o.speed);
+    return fmt::format("SetupD100 bench, spun up {:.2f} s: fill {:.0f} %, speed {:.0f} % of critical, drum "
+                       "length x {}, Hertz-Mindlin + EPSD rolling, E = 1e8 Pa",
+                       o.spin_up_s, 100 * c.fill, 100 * c.speed, c.scale);
+}
+
+nlohmann::json phase_shares(const ms::dem::PhaseTimes& t) {
+    const double tot = std::max(t.total_s(), 1e-300);
+    return {{"integration", t.integrate_s / tot},
+            {"list_rebuild", t.rebuild_s / tot},
+            {"pair_contacts", t.pairs_s / tot},
+            {"wall_contacts", t.walls_s / tot},
+            {"accounting", t.accounting_s / tot}};
 }
 
 int run_bench(const BenchOptions& o) {
@@ -86,6 +102,7 @@ int run_bench(const BenchOptions& o) {
         std::stringstream in(saved);
         w.load_state(in);
         omp_set_num_threads(th);
+        w.reset_phase_times();
         const auto t0 = std::chrono::steady_clock::now();
         double contacts = 0;
         const std::uint64_t rebuilds0 = w.rebuild_count();
@@ -96,7 +113,15 @@ int run_bench(const BenchOptions& o) {
         }
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double n = static_cast<double>(w.particles.size());
+        // FNV-1a of the exact state after the timed steps: equal digests mean
+        // bitwise-equal runs (1 and 2 threads, or two builds of one physics)
+        std::stringstream after;
+        w.save_state(after);
+        std::uint64_t digest = 1469598103934665603ull;
+        for (const unsigned char ch : after.str())
+            digest = (digest ^ ch) * 1099511628211ull;
         const double samples = (o.steps + 99) / 100;
+        const auto rebuilds = w.rebuild_count() - rebuilds0;
         runs.push_back({{"threads", th},
                         {"particles", w.particles.size()},
                         {"steps", o.steps},
@@ -104,23 +129,39 @@ int run_bench(const BenchOptions& o) {
                         {"particle_steps_per_s", n * o.steps / s},
                         {"wall_s_per_simulated_s", s / (o.steps * w.dt())},
                         {"contacts_per_particle", contacts / samples / n},
-                        {"list_rebuilds", w.rebuild_count() - rebuilds0},
+                        {"list_rebuilds", rebuilds},
+                        {"rebuilds_per_step", static_cast<double>(rebuilds) / o.steps},
+                        {"phase_share", phase_shares(w.phase_times())},
+                        {"state_digest", fmt::format("{:016x}", digest)},
                         {"dt_s", w.dt()}});
     }
     if (o.json) {
-        fmt::print("{}\n", nlohmann::json{{"state", what}, {"runs", runs}}.dump());
+        fmt::print("{}\n", nlohmann::json{{"state", what},
+                                          {"physics_digest", ms::millsense_physics_digest()},
+                                          {"commit", ms::millsense_commit()},
+                                          {"runs", runs}}
+                               .dump());
         return 0;
     }
     fmt::print("{}, dt = {:.3g} s\n", what, w.dt());
-    fmt::print("{:>8} {:>10} {:>8} {:>10} {:>22} {:>20} {:>22} {:>14}\n", "threads", "particles", "steps",
-               "wall_s", "particle_steps_per_s", "wall_s/simulated_s", "contacts_per_particle",
-               "steps/rebuild");
-    for (const auto& r : runs)
-        fmt::print("{:>8} {:>10} {:>8} {:>10.3f} {:>22.4g} {:>20.1f} {:>22.2f} {:>14.1f}\n",
-                   r["threads"].get<int>(), r["particles"].get<std::size_t>(), r["steps"].get<int>(),
-                   r["wall_s"].get<double>(), r["particle_steps_per_s"].get<double>(),
-                   r["wall_s_per_simulated_s"].get<double>(), r["contacts_per_particle"].get<double>(),
-                   r["steps"].get<double>() / std::max<double>(1.0, r["list_rebuilds"].get<double>()));
+    fmt::print(
+        "{:>7} {:>9} {:>6} {:>8} {:>20} {:>18} {:>20} {:>13}   share of the step: integrate / rebuild / "
+        "pairs / walls / accounting\n",
+        "threads", "particles", "steps", "wall_s", "particle_steps_per_s", "wall_s/simulated_s",
+        "contacts_per_particle", "steps/rebuild");
+    for (const auto& r : runs) {
+        const auto& ph = r["phase_share"];
+        fmt::print(
+            "{:>7} {:>9} {:>6} {:>8.3f} {:>20.4g} {:>18.1f} {:>20.2f} {:>13.1f}   {:.0f} / {:.0f} / {:.0f} / "
+            "{:.0f} / {:.0f} %\n",
+            r["threads"].get<int>(), r["particles"].get<std::size_t>(), r["steps"].get<int>(),
+            r["wall_s"].get<double>(), r["particle_steps_per_s"].get<double>(),
+            r["wall_s_per_simulated_s"].get<double>(), r["contacts_per_particle"].get<double>(),
+            r["steps"].get<double>() / std::max<double>(1.0, r["list_rebuilds"].get<double>()),
+            100 * ph["integration"].get<double>(), 100 * ph["list_rebuild"].get<double>(),
+            100 * ph["pair_contacts"].get<double>(), 100 * ph["wall_contacts"].get<double>(),
+            100 * ph["accounting"].get<double>());
+    }
     return 0;
 }
 
@@ -128,13 +169,26 @@ ms::cli::RegisterCommand reg("bench", [](CLI::App& app) {
     auto* sub =
         app.add_subcommand("bench", "Benchmark the engine on the SetupD100 mill (particle-timesteps/s)");
     auto o = std::make_shared<BenchOptions>();
-    sub->add_option("--steps", o->steps, "timed steps per thread count")->check(CLI::PositiveNumber);
+    sub->add_option("--steps", o->steps, "timed steps per thread count (default 3000)")
+        ->check(CLI::PositiveNumber);
     sub->add_option("--threads", o->threads, "thread counts to time");
-    sub->add_option("--speed", o->speed, "fraction of critical speed")->check(CLI::Range(0.05, 2.0));
-    sub->add_option("--fill", o->fill, "fill fraction")->check(CLI::Range(0.25, 0.45));
-    sub->add_option("--spin-up", o->spin_up_s, "simulated seconds before timing")->check(CLI::PositiveNumber);
-    sub->add_option("--ball-diameter", o->ball_diameter_m, "ball diameter, m (0.011 for SetupD100)");
-    sub->add_option("--skin", o->skin_fraction, "Verlet skin, fraction of the ball radius")
+    sub->add_option("--speed", o->c.speed, "fraction of critical speed")->check(CLI::Range(0.05, 2.0));
+    sub->add_option("--fill", o->c.fill, "fill fraction")->check(CLI::Range(0.25, 0.45));
+    sub->add_option("--spin-up", o->spin_up_s,
+                    "time a bed spun up this many simulated seconds from the fill (not kept) instead of the "
+                    "study state")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--revolutions", o->c.revolutions,
+                    "whole revolutions at speed after the ramp in the study state (default 1)")
+        ->check(CLI::Range(0.1, 100.0));
+    sub->add_option("--scale", o->c.scale,
+                    "drum length x SCALE at the same fill: SCALE x the balls (the O(N) check: 4, 16)")
+        ->check(CLI::Range(0.25, 64.0));
+    sub->add_option("--state", o->state_dir,
+                    "folder that keeps the study states, one per physics digest and load (default: "
+                    "bench-state/ beside the executable)");
+    sub->add_option("--ball-diameter", o->c.ball_diameter_m, "ball diameter, m (0.011 for SetupD100)");
+    sub->add_option("--skin", o->c.skin_fraction, "Verlet skin, fraction of the ball radius")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
     sub->add_option(

@@ -8,4 +8,8 @@ const char* millsense_commit() {
     return MILLSENSE_GIT_COMMIT;
 }
 
+const char* millsense_physics_digest() {
+    return MILLSENSE_PHYSICS_DIGEST;
+}
+
 } // namespace ms

@@ -1,6 +1,7 @@
 #include "dem/world.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -129,62 +130,71 @@ void World::rebuild_neighbor_lists() {
     ++rebuilds_;
 }
 
-bool World::needs_rebuild() const {
-    const Impl& im = *impl_;
-    const std::size_t n = particles.size();
-    // Two particles approach each other by at most the sum of their moves, so
-    // pairs need half the skin each. A mesh is rigid in its body frame: a
-    // particle meets a triangle missing from its candidates (those within
-    // r + skin at the build) only after moving a whole skin in that frame.
-    // Balls falling past the rotating lifters move fastest in the drum's
-    // frame, so the whole skin there halves the rebuilds of a tumbling load.
-    const double pair_lim2 = 0.25 * im.skin * im.skin, wall_lim2 = im.skin * im.skin;
-    const auto ni = static_cast<long>(n);
-    int flag = 0;
-#pragma omp parallel for reduction(| : flag) if (ni >= kParallelMin)
-    for (long i = 0; i < ni; ++i) {
-        if (norm2(particles.pos[i] - im.ref_pos[i]) > pair_lim2) flag |= 1;
-        for (std::size_t w = 0; w < walls.size(); ++w)
-            if (!im.ref_body[w].empty() &&
-                norm2(im.poses[w].to_body(particles.pos[i]) - im.ref_body[w][i]) > wall_lim2)
-                flag |= 1;
-    }
-    return flag != 0;
+namespace {
+using PhaseClock = std::chrono::steady_clock;
+/// Seconds since t, and t moved to now: one clock read per phase boundary.
+inline double lap(PhaseClock::time_point& t) {
+    const auto now = PhaseClock::now();
+    const double s = std::chrono::duration<double>(now - t).count();
+    t = now;
+    return s;
 }
+} // namespace
 
-void World::step() {
+// Opening kick, drift and the rebuild test in one pass over the particles.
+//
+// The rebuild test: two particles approach each other by at most the sum of
+// their moves, so pairs need half the skin each. A mesh is rigid in its body
+// frame: a particle meets a triangle missing from its candidates (those
+// within r + skin at the build) only after moving a whole skin in that frame.
+// Balls falling past the rotating lifters move fastest in the drum's frame,
+// so the whole skin there halves the rebuilds of a tumbling load.
+bool World::kick_drift() {
     Impl& im = *impl_;
     Particles& p = particles;
-    const double h = 0.5 * dt_;
+    const double h = 0.5 * dt_, dt = dt_;
     const auto ni = static_cast<long>(p.size());
+    const double pair_lim2 = 0.25 * im.skin * im.skin, wall_lim2 = im.skin * im.skin;
+    const std::size_t nw = walls.size();
     long bad = -1;
-#pragma omp parallel for reduction(max : bad) if (ni >= kParallelMin)
+    int flag = 0;
+#pragma omp parallel for schedule(static) reduction(max : bad) reduction(| : flag) if (ni >= kParallelMin)
     for (long i = 0; i < ni; ++i) {
         p.vel[i] += p.force[i] * (p.inv_mass[i] * h);
         p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);
-        p.pos[i] += p.vel[i] * dt_;
-        if (!std::isfinite(p.pos[i].x + p.pos[i].y + p.pos[i].z)) bad = std::max(bad, i);
+        const Vec3 x = p.pos[i] + p.vel[i] * dt;
+        p.pos[i] = x;
+        if (!std::isfinite(x.x + x.y + x.z)) bad = std::max(bad, i);
+        int f = norm2(x - im.ref_pos[i]) > pair_lim2;
+        for (std::size_t w = 0; w < nw; ++w)
+            if (!im.ref_body[w].empty()) f |= norm2(im.poses[w].to_body(x) - im.ref_body[w][i]) > wall_lim2;
+        flag |= f;
     }
     if (bad >= 0)
         throw Error(
             fmt::format("particle {} has a non-finite position at step {} (t = {:.6g} s): the time step "
                         "{:.3g} s is probably too large for the contact stiffness",
-                        p.id[static_cast<std::size_t>(bad)], step_ + 1, time_, dt_));
+                        p.id[static_cast<std::size_t>(bad)], step_, time_ - dt_, dt_));
+    return flag != 0;
+}
+
+void World::step() {
+    auto clock = PhaseClock::now();
+    Impl& im = *impl_;
     time_ += dt_;
     ++step_;
     for (std::size_t w = 0; w < walls.size(); ++w)
         im.poses[w] = walls[w].pose_at(time_);
-    if (needs_rebuild()) {
+    const bool rebuild = kick_drift();
+    phase_times_.integrate_s += lap(clock);
+    if (rebuild) {
         const int every = std::max(settings_.sort_every_rebuilds, 1);
         rebuild_lists(*this, im, settings_.sort_every_rebuilds > 0 && rebuilds_ % every == 0, wall_slots_);
         ++rebuilds_;
+        phase_times_.rebuild_s += lap(clock);
     }
-    compute_forces(true);
-#pragma omp parallel for if (ni >= kParallelMin)
-    for (long i = 0; i < ni; ++i) {
-        p.vel[i] += p.force[i] * (p.inv_mass[i] * h);
-        p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);
-    }
+    compute_forces(true); // ends with the closing half kick
+    ++phase_times_.steps;
 }
 
 void World::run_steps(std::uint64_t n) {

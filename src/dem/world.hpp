@@ -74,6 +74,20 @@ struct WallSlot {
 };
 inline constexpr int kWallSlots = 6;
 
+/// Wall-clock seconds spent in each phase of step() since the last reset: one
+/// steady_clock read per phase boundary (a few tens of ns against a step of
+/// milliseconds), always on, so `bench` and a run's summary can say where
+/// the time goes.
+struct PhaseTimes {
+    double integrate_s = 0;  // kick + drift + rebuild test (and the closing kick, fused into walls)
+    double rebuild_s = 0;    // spatial sort, pair lists, wall candidates, history carry-over
+    double pairs_s = 0;      // particle-particle contacts
+    double walls_s = 0;      // gather of pair results, wall contacts, closing half kick
+    double accounting_s = 0; // wall-group loads, dissipation, drive power
+    std::uint64_t steps = 0;
+    double total_s() const { return integrate_s + rebuild_s + pairs_s + walls_s + accounting_s; }
+};
+
 struct EnergyReport {
     double kinetic_j = 0, potential_j = 0;
     double dissipated_j = 0;       // cumulative, all contacts
@@ -127,6 +141,8 @@ class World {
     std::size_t pair_contact_count() const;
     std::size_t wall_contact_count() const;
     std::uint64_t rebuild_count() const { return rebuilds_; }
+    const PhaseTimes& phase_times() const { return phase_times_; }
+    void reset_phase_times() { phase_times_ = PhaseTimes{}; }
     /// Wall contacts dropped because a particle had more than kWallSlots at once.
     std::uint64_t slot_overflows() const { return slot_overflows_; }
     /// The deepest current contact, for diagnostics.
@@ -169,13 +185,17 @@ class World {
     std::vector<std::vector<Vec3>> tri_force_sum_;
     std::uint64_t tri_force_steps_ = 0;
     std::uint64_t slot_overflows_ = 0;
+    PhaseTimes phase_times_;
     std::unique_ptr<Impl> impl_;
-    void compute_forces(bool account);
-    template <class N, class R> void force_pass(); // pair_pass, then particle_pass
+    void compute_forces(bool in_step); // in a step: also the accounting and the closing half kick
+    template <class N, class R> void force_pass(bool in_step); // one parallel region for the passes below
     template <class N, class R> void pair_pass();
-    template <class N, class R> void particle_pass();
-    void account_step();
-    bool needs_rebuild() const;
+    template <class N, class R> long particle_pass(bool kick);
+    void predict_velocities(); // work-shared: Impl::v_pred, w_pred
+    void prepare_accounting();
+    void account_step();      // work-shared over the threads of the region
+    void finish_accounting(); // the ordered reduction over chunks, one thread
+    bool kick_drift();        // opening half kick + drift; true when the lists must be rebuilt
     friend struct Impl;
 };
 

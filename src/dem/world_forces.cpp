@@ -3,6 +3,7 @@
 // resolves its wall contacts. Every write goes to a slot owned by exactly one
 // iteration, so the results are bitwise independent of the thread count.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "dem/triangle_contact.hpp"
@@ -11,21 +12,20 @@
 
 namespace ms::dem {
 
-void World::compute_forces(bool account) {
+void World::compute_forces(bool in_step) {
     const int nm = static_cast<int>(settings_.normal), rm = static_cast<int>(settings_.rolling);
     if (nm == 0 && rm == 0)
-        force_pass<HertzMindlin, RollingNone>();
+        force_pass<HertzMindlin, RollingNone>(in_step);
     else if (nm == 0 && rm == 1)
-        force_pass<HertzMindlin, RollingConstantTorque>();
+        force_pass<HertzMindlin, RollingConstantTorque>(in_step);
     else if (nm == 0 && rm == 2)
-        force_pass<HertzMindlin, RollingEPSD>();
+        force_pass<HertzMindlin, RollingEPSD>(in_step);
     else if (nm == 1 && rm == 0)
-        force_pass<LinearHysteretic, RollingNone>();
+        force_pass<LinearHysteretic, RollingNone>(in_step);
     else if (nm == 1 && rm == 1)
-        force_pass<LinearHysteretic, RollingConstantTorque>();
+        force_pass<LinearHysteretic, RollingConstantTorque>(in_step);
     else
-        force_pass<LinearHysteretic, RollingEPSD>();
-    if (account) account_step();
+        force_pass<LinearHysteretic, RollingEPSD>(in_step);
 }
 
 namespace {
@@ -42,6 +42,24 @@ inline Vec3 predicted_omega(const Particles& p, std::size_t i, double h) {
     return p.omega[i] + p.torque[i] * (p.inv_inertia[i] * h);
 }
 
+} // namespace
+
+// Every particle's velocities at the force time, once per step: a pair reads
+// its partner's from here instead of recomputing them from four arrays.
+void World::predict_velocities() {
+    Impl& im = *impl_;
+    const Particles& p = particles;
+    const double h = 0.5 * dt_;
+    const auto ni = static_cast<long>(p.size());
+#pragma omp for schedule(static)
+    for (long i = 0; i < ni; ++i) {
+        im.v_pred[i] = predicted_velocity(p, static_cast<std::size_t>(i), h);
+        im.w_pred[i] = predicted_omega(p, static_cast<std::size_t>(i), h);
+    }
+}
+
+namespace {
+
 struct LocalContact {
     WallContact c;
     bool plane;
@@ -53,9 +71,40 @@ constexpr std::size_t kPassChunk = 128;       // particles per dynamic chunk of 
 
 } // namespace
 
-template <class N, class R> void World::force_pass() {
-    pair_pass<N, R>();
-    particle_pass<N, R>();
+// One parallel region for the three passes of the step (pairs, particles,
+// accounting): threads meet at the barriers of the work-sharing loops only,
+// instead of being woken three times. The master thread reads the clock
+// after each barrier for the phase times.
+template <class N, class R> void World::force_pass(bool in_step) {
+    using Clock = std::chrono::steady_clock;
+    auto t = Clock::now();
+    auto lap = [&t](double& acc) {
+        const auto now = Clock::now();
+        acc += std::chrono::duration<double>(now - t).count();
+        t = now;
+    };
+    if (in_step) prepare_accounting();
+    Impl& im = *impl_;
+    const std::size_t n = particles.size();
+    im.v_pred.resize(n);
+    im.w_pred.resize(n);
+    long overflow = 0;
+#pragma omp parallel reduction(+ : overflow) if (static_cast <long>(n) >= kParallelMin)
+    {
+        predict_velocities();
+        pair_pass<N, R>();
+#pragma omp master
+        lap(phase_times_.pairs_s);
+        overflow += particle_pass<N, R>(in_step);
+#pragma omp master
+        lap(phase_times_.walls_s);
+        if (in_step) {
+            account_step();
+#pragma omp master
+            lap(phase_times_.accounting_s);
+        }
+    }
+    slot_overflows_ += static_cast<std::uint64_t>(overflow);
 }
 
 // 1. Pair kernel: every listed pair resolved once, its result written to the
@@ -64,12 +113,11 @@ template <class N, class R> void World::pair_pass() {
     Impl& im = *impl_;
     Particles& p = particles;
     const auto ni = static_cast<long>(p.size());
-    const double dt = dt_, h = 0.5 * dt_;
-    const bool par = ni >= kParallelMin;
-#pragma omp parallel for schedule(dynamic, 128) if (par)
+    const double dt = dt_;
+#pragma omp for schedule(dynamic, 128)
     for (long ii = 0; ii < ni; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
-        const Vec3 xi = p.pos[i], vi = predicted_velocity(p, i, h), wi = predicted_omega(p, i, h);
+        const Vec3 xi = p.pos[i], vi = im.v_pred[i], wi = im.w_pred[i];
         const double ri = p.radius[i], mi = p.mass[i], Ii = 1.0 / p.inv_inertia[i];
         for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
             const std::uint32_t j = im.partner[k];
@@ -91,7 +139,7 @@ template <class N, class R> void World::pair_pass() {
             const Vec3 n = d / dist;
             const double overlap = rsum - dist;
             const Vec3 ci = n * -(ri - 0.5 * overlap), cj = n * (rj - 0.5 * overlap);
-            const Vec3 vj = predicted_velocity(p, j, h), wj = predicted_omega(p, j, h);
+            const Vec3 vj = im.v_pred[j], wj = im.w_pred[j];
             const Vec3 vrel = (vi + cross(wi, ci)) - (vj + cross(wj, cj));
             ContactState c;
             c.overlap = overlap;
@@ -118,16 +166,16 @@ template <class N, class R> void World::pair_pass() {
 }
 
 // 2. Per particle: gravity, its gathered pair results (both rows summed whole,
-// in a fixed order) and its wall contacts.
-template <class N, class R> void World::particle_pass() {
+// in a fixed order), its wall contacts and, in a step, the closing half kick
+// (it reads only the particle's own force). Returns the wall contacts this
+// thread dropped for want of a slot.
+template <class N, class R> long World::particle_pass(bool kick) {
     Impl& im = *impl_;
     Particles& p = particles;
     const auto ni = static_cast<long>(p.size());
     const double dt = dt_, h = 0.5 * dt_;
-    const bool par = ni >= kParallelMin;
     const Vec3 a0 = settings_.torque_axis_point; // wall-group torques are about this point
     long overflow = 0;
-#pragma omp parallel reduction(+ : overflow) if (par)
     {
         // per-thread scratch, declared once: zero-initialising these arrays per
         // particle and wall cost 7 % of the step
@@ -172,7 +220,7 @@ template <class N, class R> void World::particle_pass() {
 
             WallSlot* slots = &wall_slots_[i * kWallSlots];
             unsigned mask = im.slot_mask[i], touched = 0;
-            const Vec3 xi = p.pos[i], vi = predicted_velocity(p, i, h), wi = predicted_omega(p, i, h);
+            const Vec3 xi = p.pos[i], vi = im.v_pred[i], wi = im.w_pred[i];
             const double ri = p.radius[i], mi = p.mass[i], Ii = 1.0 / p.inv_inertia[i];
             std::uint32_t cand_k = im.wall_start[i];
             const std::uint32_t cand_end = im.wall_start[i + 1];
@@ -262,28 +310,43 @@ template <class N, class R> void World::particle_pass() {
             im.slot_mask[i] = static_cast<std::uint8_t>(touched);
             p.force[i] = f;
             p.torque[i] = t;
+            if (kick) {
+                p.vel[i] += f * (p.inv_mass[i] * h);
+                p.omega[i] += t * (p.inv_inertia[i] * h);
+            }
         }
-    } // omp parallel
-    slot_overflows_ += static_cast<std::uint64_t>(overflow);
+    }
+    return overflow;
 }
 
 // Wall-group loads, dissipation and drive power of the step, reduced over
 // fixed chunks of particles and then over chunks in order: the sums are the
 // same for any thread count.
+namespace {
+constexpr std::size_t kAcctChunk = 2048;
+}
+
+// per-chunk partial sums: scratch kept in Impl, so the step allocates nothing
+void World::prepare_accounting() {
+    Impl& im = *impl_;
+    const std::size_t n = particles.size(), ng = groups.size();
+    const std::size_t nchunk = (n + kAcctChunk - 1) / kAcctChunk;
+    im.acct_partial.assign(nchunk * ng, GroupLoad{});
+    im.acct_dissipated.assign(nchunk, 0.0);
+    im.acct_drive.assign(nchunk, 0.0);
+}
+
+// Called by every thread of the step's region (or outside one, serially).
 void World::account_step() {
     Impl& im = *impl_;
     const std::size_t n = particles.size(), ng = groups.size();
-    constexpr std::size_t kChunk = 2048;
+    constexpr std::size_t kChunk = kAcctChunk;
     const std::size_t nchunk = (n + kChunk - 1) / kChunk;
-    // per-chunk partial sums: scratch kept in Impl, so the step allocates nothing
     std::vector<GroupLoad>& partial = im.acct_partial;
     std::vector<double>& diss = im.acct_dissipated;
     std::vector<double>& drive = im.acct_drive;
-    partial.assign(nchunk * ng, GroupLoad{});
-    diss.assign(nchunk, 0.0);
-    drive.assign(nchunk, 0.0);
     const auto nc = static_cast<long>(nchunk);
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+#pragma omp for schedule(static)
     for (long cc = 0; cc < nc; ++cc) {
         const auto c = static_cast<std::size_t>(cc);
         GroupLoad* g = partial.data() + c * ng; // no groups (no walls): an empty vector, no element to bind
@@ -307,13 +370,22 @@ void World::account_step() {
         diss[c] = d;
         drive[c] = pw;
     }
+#pragma omp single
+    finish_accounting();
+}
+
+void World::finish_accounting() {
+    Impl& im = *impl_;
+    const std::size_t n = particles.size(), ng = groups.size();
+    const std::size_t nchunk = (n + kAcctChunk - 1) / kAcctChunk;
+    const std::vector<GroupLoad>& partial = im.acct_partial;
     const Vec3 axis = normalized(settings_.torque_axis_dir);
     double d = 0, pw = 0;
     for (std::size_t gi = 0; gi < ng; ++gi)
         group_loads_[gi] = GroupLoad{};
     for (std::size_t c = 0; c < nchunk; ++c) {
-        d += diss[c];
-        pw += drive[c];
+        d += im.acct_dissipated[c];
+        pw += im.acct_drive[c];
         for (std::size_t gi = 0; gi < ng; ++gi) {
             const GroupLoad& s = partial[c * ng + gi];
             GroupLoad& L = group_loads_[gi];
