@@ -1,7 +1,9 @@
 // millsense: DEM of tumbling mills and the virtual-sensor methodology.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -17,7 +19,32 @@ std::vector<std::pair<std::string, CommandSetup>>& command_registry() {
 }
 } // namespace ms::cli
 
+namespace {
+
+/// OpenMP threads that wait at a barrier spin for about 300,000 rounds in
+/// libgomp before they sleep. When another process holds a core, a spinning
+/// thread can take the very core its late partner needs, and 2 threads ran
+/// 3.5 times slower than 1 (docs/performance.md). A short spin (a few tens
+/// of microseconds) keeps most of the
+/// quiet machine's speed and yields on a shared one. libgomp reads its
+/// settings once, before main, so they are set and the program started
+/// again; a user's own OMP_WAIT_POLICY or GOMP_SPINCOUNT is left alone.
+void set_wait_policy(char** argv) {
+    if (std::getenv("MILLSENSE_EXECED")) { // started again: libgomp has read them; children start afresh
+        ::unsetenv("MILLSENSE_EXECED");
+        ::unsetenv("GOMP_SPINCOUNT");
+        return;
+    }
+    if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
+    ::setenv("GOMP_SPINCOUNT", "2000", 1);
+    ::setenv("MILLSENSE_EXECED", "1", 1);
+    ::execv("/proc/self/exe", argv); // returns only on failure: then run with the defaults
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
+    set_wait_policy(argv);
     CLI::App app{"millsense: DEM simulation of tumbling mills and virtual-sensor analysis of lifter forces"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("millsense ") + ms::kMillsenseVersion + " (git " +

@@ -34,11 +34,19 @@ constexpr double kCellsPerParticle = 8;
 constexpr double kMinCells = 4096;
 
 CellGrid make_grid(const Particles& p, double cell) {
-    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-    for (const Vec3& x : p.pos) {
-        lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
-        hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+    // min and max are exact, so the parallel reduction gives the serial box
+    double lx = 1e300, ly = 1e300, lz = 1e300, hx = -1e300, hy = -1e300, hz = -1e300;
+    const auto ni = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static) reduction(min                                                      \
+                                                    : lx, ly, lz)                                            \
+    reduction(max                                                                                            \
+              : hx, hy, hz) if (ni >= kParallelMin)
+    for (long i = 0; i < ni; ++i) {
+        const Vec3& x = p.pos[i];
+        lx = std::min(lx, x.x), ly = std::min(ly, x.y), lz = std::min(lz, x.z);
+        hx = std::max(hx, x.x), hy = std::max(hy, x.y), hz = std::max(hz, x.z);
     }
+    const Vec3 lo{lx, ly, lz}, hi{hx, hy, hz};
     const double cap = std::max(kMinCells, kCellsPerParticle * static_cast<double>(p.size()));
     auto count = [&](double a, double b, double c) { return std::min(std::floor((b - a) / c) + 1, 1e15); };
     for (int k = 0; k < 200; ++k) { // grows the cell by 2^(1/3) until the grid fits the cap
@@ -64,12 +72,14 @@ CellGrid make_grid(const Particles& p, double cell) {
 /// on the thread count or the schedule. (Counting first and filling second
 /// searched every row twice; the search is most of a rebuild.)
 /// visit_row(i, out, scratch) appends row i's entries to out.
+/// block: the blocks' buffers, kept between rebuilds so that a rebuild
+/// allocates nothing once the lists have reached their size.
 template <class T, class VisitRow>
 void gather_rows(std::size_t n, std::vector<std::uint32_t>& start, std::vector<T>& items,
-                 VisitRow&& visit_row) {
+                 std::vector<std::vector<T>>& block, VisitRow&& visit_row) {
     constexpr std::size_t kBlock = 256;
     const std::size_t nb = (n + kBlock - 1) / kBlock;
-    std::vector<std::vector<T>> block(nb);
+    if (block.size() < nb) block.resize(nb);
     start.assign(n + 1, 0);
     const auto nbl = static_cast<long>(nb);
     const bool par = static_cast<long>(n) >= kParallelMin;
@@ -80,6 +90,7 @@ void gather_rows(std::size_t n, std::vector<std::uint32_t>& start, std::vector<T
 #pragma omp for schedule(dynamic, 1)
         for (long b = 0; b < nbl; ++b) {
             std::vector<T>& out = block[static_cast<std::size_t>(b)];
+            out.clear();
             const std::size_t i0 = static_cast<std::size_t>(b) * kBlock, i1 = std::min(n, i0 + kBlock);
             for (std::size_t i = i0; i < i1; ++i) {
                 const std::size_t before = out.size();
@@ -109,22 +120,35 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
     const double rmax = p.max_radius();
     const double cell = 2 * rmax + im.skin;
 
-    // old list, keyed by stable ids
-    std::vector<std::uint32_t> old_row_of_id(n);
-    for (std::size_t i = 0; i < n; ++i)
+    const auto ni = static_cast<long>(n);
+    const bool par = ni >= kParallelMin;
+    // old list, keyed by stable ids; the old and new lists are two buffers
+    // swapped at each rebuild (no allocation once they have their size)
+    std::vector<std::uint32_t>& old_row_of_id = im.old_row_of_id;
+    old_row_of_id.resize(n);
+#pragma omp parallel for schedule(static) if (par)
+    for (long i = 0; i < ni; ++i)
         old_row_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
-    std::vector<std::uint32_t> old_start = std::move(im.row_start);
-    std::vector<std::uint32_t> old_partner_id(im.partner.size());
-    for (std::size_t i = 0; i + 1 < old_start.size(); ++i)
+    std::swap(im.row_start, im.old_start);
+    const std::vector<std::uint32_t>& old_start = im.old_start;
+    std::vector<std::uint32_t>& old_partner_id = im.old_partner_id;
+    old_partner_id.resize(im.partner.size());
+    const auto nold = static_cast<long>(old_start.empty() ? 0 : old_start.size() - 1);
+#pragma omp parallel for schedule(static) if (par)
+    for (long i = 0; i < nold; ++i)
         for (std::uint32_t k = old_start[i]; k < old_start[i + 1]; ++k)
             old_partner_id[k] = p.id[im.partner[k]];
-    std::vector<ContactHistory> old_hist = std::move(im.pair_hist);
-    std::vector<std::uint8_t> old_active = std::move(im.pair_active);
+    std::swap(im.pair_hist, im.old_hist);
+    std::swap(im.pair_active, im.old_active);
+    const std::vector<ContactHistory>& old_hist = im.old_hist;
+    const std::vector<std::uint8_t>& old_active = im.old_active;
 
     CellGrid g = make_grid(p, cell);
     const int ncell = g.nx * g.ny * g.nz;
-    std::vector<int> cell_of(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    std::vector<int>& cell_of = im.cell_of;
+    cell_of.resize(n);
+#pragma omp parallel for schedule(static) if (par)
+    for (long i = 0; i < ni; ++i) {
         int ix, iy, iz;
         cell_of[i] = g.cell_of(p.pos[i], ix, iy, iz);
     }
@@ -184,8 +208,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
                     }
                 }
     };
-    gather_rows(n, im.row_start, im.partner, visit);
-    const auto ni = static_cast<long>(n);
+    gather_rows(n, im.row_start, im.partner, im.pair_blocks, visit);
     const std::size_t npairs = im.row_start[n];
     im.pair_hist.assign(npairs, ContactHistory{});
     im.side_i.assign(npairs, PairSide{});
@@ -226,7 +249,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
     };
     // old_row_of_id maps id -> old slot; after a sort the slots moved but the
     // old CSR is still indexed by old slot, which is what the map holds
-#pragma omp parallel for schedule(dynamic, 256) if (ni >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 256) if (par)
     for (long ii = 0; ii < ni; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         const std::uint32_t k0 = im.row_start[i], k = im.row_start[i + 1];
@@ -273,7 +296,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
             }
         }
     };
-    gather_rows(n, im.wall_start, im.wall_cand, visit_walls);
+    gather_rows(n, im.wall_start, im.wall_cand, im.wall_blocks, visit_walls);
 
     // reference positions for the next rebuild test
     im.ref_pos = p.pos;
@@ -282,9 +305,12 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
             im.ref_body[wi].clear();
             continue;
         }
-        im.ref_body[wi].resize(n);
-        for (std::size_t i = 0; i < n; ++i)
-            im.ref_body[wi][i] = im.poses[wi].to_body(p.pos[i]);
+        std::vector<Vec3>& ref = im.ref_body[wi];
+        ref.resize(n);
+        const WallPose& pose = im.poses[wi];
+#pragma omp parallel for schedule(static) if (par)
+        for (long i = 0; i < ni; ++i)
+            ref[i] = pose.to_body(p.pos[i]);
     }
 }
 

@@ -75,6 +75,15 @@ struct World::Impl {
 
     // cell grid scratch
     std::vector<std::uint32_t> cell_start, cell_items;
+    // rebuild scratch, kept so that a rebuild allocates nothing: the previous
+    // lists (swapped with the current ones), the old list's partner ids, each
+    // particle's cell, the row blocks of the two list searches
+    std::vector<std::uint32_t> old_start, old_partner_id, old_row_of_id;
+    std::vector<ContactHistory> old_hist;
+    std::vector<std::uint8_t> old_active;
+    std::vector<int> cell_of;
+    std::vector<std::vector<std::uint32_t>> pair_blocks;
+    std::vector<std::vector<WallCandidate>> wall_blocks;
 
     // cumulative energy counters
     double dissipated_j = 0, drive_work_j = 0;

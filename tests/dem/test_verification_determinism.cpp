@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <cstring>
+#include <sstream>
 
 #include "dem/world_impl.hpp" // kParallelMin
 #include "verification_util.hpp"
@@ -77,6 +78,62 @@ TEST(VerificationDeterminism, OneAndTwoThreadsBitwiseIdenticalParallelPasses) {
 // wall-slot history and the per-group sums of a mill's liner, in parallel.
 TEST(VerificationDeterminism, OneAndTwoThreadsBitwiseIdenticalParallelPassesMesh) {
     expect_bitwise_identical(true, true, 1000);
+}
+
+// Resume on the parallel paths: a state saved mid-run and loaded into a new
+// World continues bit for bit, at 2 threads, across list rebuilds and sorts
+// (the rebuild's swapped list buffers and the per-step velocity scratch are
+// not state, and must not change a continuation).
+TEST(VerificationDeterminism, ResumeBitwiseOnParallelPasses) {
+    const int old = omp_get_max_threads();
+    omp_set_num_threads(2);
+    EngineSettings es;
+    es.gravity = {0, -kG, 0};
+    es.rolling = RollingModel::EPSD;
+    es.sort_every_rebuilds = 3;
+    World a;
+    build_dense_scene(a, true, true);
+    ASSERT_GE(static_cast<long>(a.particles.size()), kParallelMin);
+    a.setup(es);
+    a.run_steps(400);
+    std::stringstream saved;
+    a.save_state(saved);
+    a.run_steps(400);
+    World b;
+    build_dense_scene(b, true, true);
+    b.setup(es);
+    b.load_state(saved);
+    b.run_steps(400);
+    omp_set_num_threads(old);
+    EXPECT_GT(a.rebuild_count(), 2u) << "the continuation must cross list rebuilds";
+    EXPECT_EQ(hash_state(a.particles), hash_state(b.particles));
+    EXPECT_TRUE(same_bits(a.energy().dissipated_j, b.energy().dissipated_j));
+    EXPECT_TRUE(same_bits(a.energy().drive_work_j, b.energy().drive_work_j));
+}
+
+// The per-phase timers: every phase is timed, none is negative, and they
+// count every step; the rebuild phase is timed only when lists are rebuilt.
+TEST(PhaseTimes, EveryStepAndPhaseCounted) {
+    World w;
+    build_dense_scene(w, true, false);
+    EngineSettings es;
+    es.gravity = {0, -kG, 0};
+    w.setup(es);
+    w.reset_phase_times();
+    const auto rebuilds0 = w.rebuild_count();
+    w.run_steps(300);
+    const PhaseTimes& t = w.phase_times();
+    EXPECT_EQ(t.steps, 300u);
+    for (double s : {t.integrate_s, t.pairs_s, t.walls_s, t.accounting_s})
+        EXPECT_GT(s, 0.0);
+    EXPECT_GE(t.rebuild_s, 0.0);
+    if (w.rebuild_count() > rebuilds0) {
+        EXPECT_GT(t.rebuild_s, 0.0);
+    }
+    EXPECT_NEAR(t.total_s(), t.integrate_s + t.rebuild_s + t.pairs_s + t.walls_s + t.accounting_s, 1e-12);
+    w.reset_phase_times();
+    EXPECT_EQ(w.phase_times().steps, 0u);
+    EXPECT_EQ(w.phase_times().total_s(), 0.0);
 }
 
 // Energy balance with a driven wall: the work the turning wall does on the
