@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "dem/model_list.hpp"
 #include "dem/triangle_contact.hpp"
 #include "dem/wall_slot_match.hpp"
 #include "dem/world_impl.hpp"
@@ -13,19 +14,11 @@
 namespace ms::dem {
 
 void World::compute_forces(bool in_step) {
-    const int nm = static_cast<int>(settings_.normal), rm = static_cast<int>(settings_.rolling);
-    if (nm == 0 && rm == 0)
-        force_pass<HertzMindlin, RollingNone>(in_step);
-    else if (nm == 0 && rm == 1)
-        force_pass<HertzMindlin, RollingConstantTorque>(in_step);
-    else if (nm == 0 && rm == 2)
-        force_pass<HertzMindlin, RollingEPSD>(in_step);
-    else if (nm == 1 && rm == 0)
-        force_pass<LinearHysteretic, RollingNone>(in_step);
-    else if (nm == 1 && rm == 1)
-        force_pass<LinearHysteretic, RollingConstantTorque>(in_step);
-    else
-        force_pass<LinearHysteretic, RollingEPSD>(in_step);
+    // the enums follow the lists' order (world.hpp)
+    static_assert(static_cast<int>(NormalModel::LinearHysteretic) == 1 && NormalModels::size == 2);
+    static_assert(static_cast<int>(RollingModel::EPSD) == 2 && RollingModels::size == 3);
+    dispatch_models(static_cast<std::size_t>(settings_.normal), static_cast<std::size_t>(settings_.rolling),
+                    [this, in_step]<class N, class R>() { force_pass<N, R>(in_step); });
 }
 
 namespace {
@@ -43,20 +36,6 @@ inline Vec3 predicted_omega(const Particles& p, std::size_t i, double h) {
 }
 
 } // namespace
-
-// Every particle's velocities at the force time, once per step: a pair reads
-// its partner's from here instead of recomputing them from four arrays.
-void World::predict_velocities() {
-    Impl& im = *impl_;
-    const Particles& p = particles;
-    const double h = 0.5 * dt_;
-    const auto ni = static_cast<long>(p.size());
-#pragma omp for schedule(static)
-    for (long i = 0; i < ni; ++i) {
-        im.v_pred[i] = predicted_velocity(p, static_cast<std::size_t>(i), h);
-        im.w_pred[i] = predicted_omega(p, static_cast<std::size_t>(i), h);
-    }
-}
 
 namespace {
 
@@ -84,14 +63,10 @@ template <class N, class R> void World::force_pass(bool in_step) {
         t = now;
     };
     if (in_step) prepare_accounting();
-    Impl& im = *impl_;
     const std::size_t n = particles.size();
-    im.v_pred.resize(n);
-    im.w_pred.resize(n);
     long overflow = 0;
 #pragma omp parallel reduction(+ : overflow) if (static_cast <long>(n) >= kParallelMin)
     {
-        predict_velocities();
         pair_pass<N, R>();
 #pragma omp master
         lap(phase_times_.pairs_s);
@@ -113,11 +88,11 @@ template <class N, class R> void World::pair_pass() {
     Impl& im = *impl_;
     Particles& p = particles;
     const auto ni = static_cast<long>(p.size());
-    const double dt = dt_;
+    const double dt = dt_, h = 0.5 * dt_;
 #pragma omp for schedule(dynamic, 128)
     for (long ii = 0; ii < ni; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
-        const Vec3 xi = p.pos[i], vi = im.v_pred[i], wi = im.w_pred[i];
+        const Vec3 xi = p.pos[i], vi = predicted_velocity(p, i, h), wi = predicted_omega(p, i, h);
         const double ri = p.radius[i], mi = p.mass[i], Ii = 1.0 / p.inv_inertia[i];
         for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
             const std::uint32_t j = im.partner[k];
@@ -139,7 +114,7 @@ template <class N, class R> void World::pair_pass() {
             const Vec3 n = d / dist;
             const double overlap = rsum - dist;
             const Vec3 ci = n * -(ri - 0.5 * overlap), cj = n * (rj - 0.5 * overlap);
-            const Vec3 vj = im.v_pred[j], wj = im.w_pred[j];
+            const Vec3 vj = predicted_velocity(p, j, h), wj = predicted_omega(p, j, h);
             const Vec3 vrel = (vi + cross(wi, ci)) - (vj + cross(wj, cj));
             ContactState c;
             c.overlap = overlap;
@@ -220,7 +195,7 @@ template <class N, class R> long World::particle_pass(bool kick) {
 
             WallSlot* slots = &wall_slots_[i * kWallSlots];
             unsigned mask = im.slot_mask[i], touched = 0;
-            const Vec3 xi = p.pos[i], vi = im.v_pred[i], wi = im.w_pred[i];
+            const Vec3 xi = p.pos[i], vi = predicted_velocity(p, i, h), wi = predicted_omega(p, i, h);
             const double ri = p.radius[i], mi = p.mass[i], Ii = 1.0 / p.inv_inertia[i];
             std::uint32_t cand_k = im.wall_start[i];
             const std::uint32_t cand_end = im.wall_start[i + 1];

@@ -91,10 +91,6 @@ struct World::Impl {
 
     std::vector<WallPose> poses;
 
-    // velocities at the force time (World::predict_velocities), rewritten each
-    // force pass: scratch, not state
-    std::vector<Vec3> v_pred, w_pred;
-
     // account_step scratch (per-chunk partial sums), not state
     std::vector<GroupLoad> acct_partial;
     std::vector<double> acct_dissipated, acct_drive;

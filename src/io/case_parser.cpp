@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "dem/model_list.hpp"
 #include "io/case_internal.hpp"
 #include "io/case_schema.hpp"
 #include "io/case_spec.hpp"
@@ -18,19 +19,15 @@ namespace fs = std::filesystem;
 
 namespace ms::io {
 
+// The names come from the engine's model lists (dem/model_list.hpp), in the enums' order.
 const char* normal_model_name(dem::NormalModel m) {
-    return m == dem::NormalModel::HertzMindlin ? "hertz_mindlin" : "linear_hysteretic";
+    static const std::vector<std::string> names = dem::NormalModels::names();
+    return names.at(static_cast<std::size_t>(m)).c_str();
 }
 
 const char* rolling_model_name(dem::RollingModel m) {
-    switch (m) {
-    case dem::RollingModel::None:
-        return "none";
-    case dem::RollingModel::ConstantTorque:
-        return "constant_torque";
-    default:
-        return "epsd";
-    }
+    static const std::vector<std::string> names = dem::RollingModels::names();
+    return names.at(static_cast<std::size_t>(m)).c_str();
 }
 
 namespace {
@@ -114,12 +111,11 @@ void Parser::simulation() {
         s.end_time_s = r.number("end_time_s");
         positive(r, "end_time_s", s.end_time_s);
     }
-    s.normal_model =
-        static_cast<dem::NormalModel>(choice(r, "normal_model", r.string("normal_model", "hertz_mindlin"),
-                                             {"hertz_mindlin", "linear_hysteretic"}));
+    s.normal_model = static_cast<dem::NormalModel>(
+        choice(r, "normal_model", r.string("normal_model", "hertz_mindlin"), dem::NormalModels::names()));
     s.rolling_model = static_cast<dem::RollingModel>(
         choice(r, "rolling_model", r.string("rolling_model", is_mill ? "epsd" : "none"),
-               {"none", "constant_torque", "epsd"}));
+               dem::RollingModels::names()));
     s.dt_s = r.number("dt_s", 0);
     non_negative(r, "dt_s", s.dt_s);
     s.rayleigh_fraction = r.number("rayleigh_fraction", 0.2);
