@@ -191,6 +191,7 @@ class World {
     template <class N, class R> void force_pass(bool in_step); // one parallel region for the passes below
     template <class N, class R> void pair_pass();
     template <class N, class R> long particle_pass(bool kick);
+    void place_planes(); // Impl::planes_world for this step's poses
     void prepare_accounting();
     void account_step();      // work-shared over the threads of the region
     void finish_accounting(); // the ordered reduction over chunks, one thread

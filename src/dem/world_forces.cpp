@@ -8,6 +8,7 @@
 
 #include "dem/model_list.hpp"
 #include "dem/triangle_contact.hpp"
+#include "dem/wall_kinds.hpp"
 #include "dem/wall_slot_match.hpp"
 #include "dem/world_impl.hpp"
 
@@ -39,11 +40,6 @@ inline Vec3 predicted_omega(const Particles& p, std::size_t i, double h) {
 
 namespace {
 
-struct LocalContact {
-    WallContact c;
-    bool plane;
-};
-
 constexpr int kMaxLocal = 16;
 constexpr std::size_t kSlotPrefetchAhead = 4; // particles ahead: a few hundred ns of work each
 constexpr std::size_t kPassChunk = 128;       // particles per dynamic chunk of the per-particle pass
@@ -63,6 +59,7 @@ template <class N, class R> void World::force_pass(bool in_step) {
         t = now;
     };
     if (in_step) prepare_accounting();
+    place_planes();
     const std::size_t n = particles.size();
     long overflow = 0;
 #pragma omp parallel reduction(+ : overflow) if (static_cast <long>(n) >= kParallelMin)
@@ -212,21 +209,11 @@ template <class N, class R> long World::particle_pass(bool kick) {
                 for (int q = 0; q < ntri; ++q)
                     tri[q] = im.wall_cand[cand0 + static_cast<std::uint32_t>(q)].triangle;
                 if (ntri == 0 && wall.planes.empty()) continue;
-                const Vec3 pb = pose.to_body(xi);
-                int nl = 0;
-                for (std::size_t pl = 0; pl < wall.planes.size() && nl < kMaxLocal; ++pl) {
-                    const Plane& P = wall.planes[pl];
-                    const double dist = dot(pb - P.point, P.normal);
-                    if (dist >= ri) continue;
-                    local[nl++] = {WallContact{pb - P.normal * dist, P.normal, ri - dist,
-                                               static_cast<std::uint32_t>(pl), P.group, Feature::Face},
-                                   true};
-                }
-                if (ntri > 0) {
-                    const int nmc = sphere_mesh_contacts(wall.mesh, tri, ntri, pb, ri, mc, kMaxLocal - nl);
-                    for (int q = 0; q < nmc; ++q)
-                        local[nl++] = {mc[q], false};
-                }
+                BodyPoint body{pose, xi};
+                int nl = PlaneWallKind::contacts(wall, im.planes_world.data() + im.planes_world_start[w],
+                                                 body, xi, ri, local, kMaxLocal);
+                nl += MeshWallKind::contacts(wall, tri, ntri, body, ri, mc, local + nl, kMaxLocal - nl);
+                if (nl == 0) continue; // last step's slots of this wall, if any, end below
                 const PairConstants& pc = im.constants(p.material[i], wall.material);
                 for (int q = 0; q < nl; ++q)
                     keys[q] = {local[q].c.primitive, local[q].plane, local[q].c.normal};
@@ -292,6 +279,20 @@ template <class N, class R> long World::particle_pass(bool kick) {
         }
     }
     return overflow;
+}
+
+// Every wall's planes in the world frame at this step (PlaneWallKind's
+// cheap rejection test).
+void World::place_planes() {
+    Impl& im = *impl_;
+    im.planes_world_start.resize(walls.size() + 1);
+    im.planes_world.clear();
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        im.planes_world_start[w] = im.planes_world.size();
+        for (const Plane& P : walls[w].planes)
+            im.planes_world.push_back({im.poses[w].to_world(P.point), im.poses[w].dir_to_world(P.normal)});
+    }
+    im.planes_world_start[walls.size()] = im.planes_world.size();
 }
 
 // Wall-group loads, dissipation and drive power of the step, reduced over

@@ -5,6 +5,7 @@
 
 #include "dem/contact_kernel.hpp"
 #include "dem/mesh_grid.hpp"
+#include "dem/wall_kinds.hpp"
 #include "dem/world.hpp"
 
 namespace ms::dem {
@@ -90,6 +91,10 @@ struct World::Impl {
     double last_dissipation_w = 0, last_drive_w = 0;
 
     std::vector<WallPose> poses;
+    // every wall's planes in the world frame at this step, wall w's at
+    // [planes_world_start[w], planes_world_start[w + 1]): scratch, not state
+    std::vector<PlaneInWorld> planes_world;
+    std::vector<std::size_t> planes_world_start;
 
     // account_step scratch (per-chunk partial sums), not state
     std::vector<GroupLoad> acct_partial;
