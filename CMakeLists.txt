@@ -13,11 +13,12 @@ option(MILLSENSE_TESTS "Build the test suite" ON)
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3")
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
-# No floating-point contraction: a fused multiply-add rounds once where a
-# multiply and an add round twice, so a vectorised loop and its scalar tail
-# (or two compilers) would disagree in the last bit. Off, every path rounds
-# the same and runs stay bitwise reproducible (docs/performance.md).
-add_compile_options(-ffp-contract=off)
+# Floating-point contraction stays as GCC sets it for gnu++20 (fused
+# multiply-adds on this x86-64): -ffp-contract=off cost 10-15 % of the step
+# in interleaved runs (docs/performance.md), and there is no separately
+# vectorised path whose bits must match a scalar one. Every loop has one code
+# path for any thread count, so runs stay bitwise reproducible; a future SIMD
+# kernel with a scalar tail must fix contraction first (issue 17, item 4).
 if(MILLSENSE_NATIVE AND NOT MILLSENSE_SANITIZE)
   add_compile_options(-march=native)
 endif()

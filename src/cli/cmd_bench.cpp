@@ -82,12 +82,11 @@ std::string prepare_world(const BenchOptions& o, ms::dem::World& w) {
 }
 
 nlohmann::json phase_shares(const ms::dem::PhaseTimes& t) {
-    const double tot = std::max(t.total_s(), 1e-300);
-    return {{"integration", t.integrate_s / tot},
-            {"list_rebuild", t.rebuild_s / tot},
-            {"pair_contacts", t.pairs_s / tot},
-            {"wall_contacts", t.walls_s / tot},
-            {"accounting", t.accounting_s / tot}};
+    nlohmann::json j;
+    const auto sh = t.shares();
+    for (std::size_t k = 0; k < sh.size(); ++k)
+        j[ms::dem::PhaseTimes::kNames[k]] = sh[k];
+    return j;
 }
 
 int run_bench(const BenchOptions& o) {

@@ -33,13 +33,36 @@ inline void write_file_atomic(const std::string& path, std::string_view content)
         }
         done += static_cast<std::size_t>(n);
     }
-    // fsync before rename: after a power cut the new name must not point at an empty file.
-    ::fsync(fd);
-    ::close(fd);
+    // fsync before rename: after a power cut the new name must not point at
+    // an empty file. A failed fsync or close (a full disk, a lost NFS server)
+    // means the content may not be there: the old file is kept, not replaced
+    // by a short one.
+    if (::fsync(fd) != 0) {
+        const int err = errno;
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        throw Error(fmt::format("{}: cannot be written to disk (fsync: {}); {} is left as it was", tmp,
+                                std::strerror(err), path));
+    }
+    if (::close(fd) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        throw Error(fmt::format("{}: cannot be written to disk (close: {}); {} is left as it was", tmp,
+                                std::strerror(err), path));
+    }
     if (std::rename(tmp.c_str(), path.c_str()) != 0) {
         const int err = errno;
         ::unlink(tmp.c_str());
         throw Error(fmt::format("{}: cannot rename into place: {}", path, std::strerror(err)));
+    }
+    // the rename itself is an entry of the folder: sync the folder so that the
+    // new name survives a power cut (best effort: some file systems refuse to
+    // open a folder for this, and the content is already safe)
+    const std::string::size_type slash = path.rfind('/');
+    const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+    if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
+        ::fsync(dfd);
+        ::close(dfd);
     }
 }
 

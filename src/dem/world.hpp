@@ -86,6 +86,14 @@ struct PhaseTimes {
     double accounting_s = 0; // wall-group loads, dissipation, drive power
     std::uint64_t steps = 0;
     double total_s() const { return integrate_s + rebuild_s + pairs_s + walls_s + accounting_s; }
+    /// The phases' names in outputs (`phase_share` in bench's JSON and summary.json) and their shares of the
+    /// total.
+    static constexpr std::array<const char*, 5> kNames{"integration", "list_rebuild", "pair_contacts",
+                                                       "wall_contacts", "accounting"};
+    std::array<double, 5> shares() const {
+        const double t = total_s() > 0 ? total_s() : 1;
+        return {integrate_s / t, rebuild_s / t, pairs_s / t, walls_s / t, accounting_s / t};
+    }
 };
 
 struct EnergyReport {

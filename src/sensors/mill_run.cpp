@@ -166,6 +166,10 @@ nlohmann::json completed_summary(const io::CaseSpec& spec, const MillScene& sc, 
     s["threads"] = omp_get_max_threads();
     s["particle_steps_per_s"] =
         static_cast<double>(steps_this_sitting) * static_cast<double>(w.particles.size()) / wall_s;
+    // where this sitting's step time went (World::phase_times): integration,
+    // list rebuild, pair contacts, wall contacts, accounting
+    for (std::size_t k = 0; k < dem::PhaseTimes::kNames.size(); ++k)
+        s["phase_share"][dem::PhaseTimes::kNames[k]] = w.phase_times().shares()[k];
     s["p_dem_ring_w"] = r.p_ring_w;
     s["p_dem_cover1_w"] = r.p_cover1_w;
     s["p_dem_cover2_w"] = r.p_cover2_w;
