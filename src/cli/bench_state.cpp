@@ -12,6 +12,7 @@
 #include "io/file_util.hpp"
 #include "io/generic_run.hpp"
 #include "io/progress.hpp"
+#include "mill/operating.hpp"
 #include "sensors/mill_checkpoint.hpp"
 #include "sensors/mill_scene.hpp"
 
@@ -20,11 +21,21 @@ namespace fs = std::filesystem;
 namespace ms::cli {
 
 std::string bench_case_text(const BenchCase& c) {
+    // The load mass comes from the fill -> mass table of Table 1 (per 60 mm
+    // of drum): a drum `scale` times as long holds `scale` times the mass.
+    const mill::OperatingSpec defaults;
+    std::string fills, masses;
+    for (std::size_t k = 0; k < defaults.table_fill.size(); ++k) {
+        fills += fmt::format("{}{}", k ? ", " : "", defaults.table_fill[k]);
+        masses += fmt::format("{}{}", k ? ", " : "", defaults.table_mass_kg[k] * c.scale);
+    }
     return fmt::format("# millsense bench state: SetupD100, drum length x {}\n[mill]\nlength_m = {}\n"
                        "[operating]\nspeed_frac = {}\nfill_frac = {}\nball_diameter_m = {}\n"
+                       "table_fill = [{}]\ntable_mass_kg = [{}]\n"
                        "[schedule]\nsettle_s = 0.3\nramp_s = 0.2\n[simulation]\nrolling_model = "
                        "\"epsd\"\nskin_fraction = {}\n",
-                       c.scale, 0.060 * c.scale, c.speed, c.fill, c.ball_diameter_m, c.skin_fraction);
+                       c.scale, 0.060 * c.scale, c.speed, c.fill, c.ball_diameter_m, fills, masses,
+                       c.skin_fraction);
 }
 
 std::string bench_state_folder(const std::string& state_dir, const BenchCase& c) {
