@@ -335,3 +335,49 @@ TEST(MillProgress, ProgressJsonWhileRunningGoneWhenComplete) {
     EXPECT_FALSE(fs::exists(dir + "/progress.json"));
     EXPECT_TRUE(fs::exists(dir + "/summary.json"));
 }
+
+// bench makes the study state once and keeps it as a run folder named by the
+// physics digest; a second call times the very same state (the same digest
+// of the final state), and 1 and 2 threads agree to the bit. A 30 mm ball
+// charge and a tenth of a revolution keep it to a second or two.
+TEST(BenchState, MadeOnceKeptAndReused) {
+    Scratch s;
+    const std::string states = s.dir("bench_states");
+    const std::vector<std::string> args{"bench", "--ball-diameter", "0.03", "--revolutions", "0.1", "--steps",
+                                        "30",    "--state",         states, "--json"};
+    auto json_of = [](const std::string& log) {
+        std::istringstream in(text_of(log));
+        std::string line, last;
+        while (std::getline(in, line))
+            if (!line.empty() && line[0] == '{') last = line;
+        return nlohmann::json::parse(last);
+    };
+    ASSERT_EQ(run_to_end(args, states + ".1.log"), 0) << text_of(states + ".1.log");
+    const auto first = json_of(states + ".1.log");
+    std::vector<fs::path> kept;
+    for (const auto& e : fs::directory_iterator(states))
+        kept.push_back(e.path());
+    ASSERT_EQ(kept.size(), 1u) << "one state folder, no temporary left";
+    EXPECT_TRUE(fs::exists(kept[0] / "checkpoint.bin"));
+    EXPECT_TRUE(fs::exists(kept[0] / "case.resolved.toml"));
+    EXPECT_NE(kept[0].filename().string().find(first["physics_digest"].get<std::string>()), std::string::npos);
+    const auto mtime = fs::last_write_time(kept[0] / "checkpoint.bin");
+
+    ASSERT_EQ(run_to_end(args, states + ".2.log"), 0) << text_of(states + ".2.log");
+    const auto second = json_of(states + ".2.log");
+    EXPECT_EQ(fs::last_write_time(kept[0] / "checkpoint.bin"), mtime) << "the kept state was made again";
+    ASSERT_EQ(first["runs"].size(), 2u);
+    const std::string digest = first["runs"][0]["state_digest"];
+    for (const auto* j : {&first, &second})
+        for (const auto& r : (*j)["runs"]) {
+            EXPECT_EQ(r["state_digest"], digest) << "threads " << r["threads"];
+            EXPECT_GE(r["rebuilds_per_step"].get<double>(), 0.0);
+            double sum = 0;
+            for (const auto& [name, share] : r["phase_share"].items()) {
+                EXPECT_GE(share.get<double>(), 0.0) << name;
+                sum += share.get<double>();
+            }
+            EXPECT_EQ(r["phase_share"].size(), 5u);
+            EXPECT_NEAR(sum, 1.0, 1e-9);
+        }
+}
