@@ -131,10 +131,10 @@ bool wait_until(pid_t pid, const std::function<bool()>& cond) {
 }
 
 /// summary.json values that must agree between an uninterrupted and a resumed
-/// run: all but the wall-clock ones and the resumed flag.
+/// run: all but the wall-clock ones (times, speed, phase shares) and the resumed flag.
 void expect_same_summary(const std::string& a, const std::string& b) {
     nlohmann::json ja = e2e::read_json(a), jb = e2e::read_json(b);
-    for (const char* k : {"wall_s", "wall_s_this_sitting", "particle_steps_per_s", "resumed"})
+    for (const char* k : {"wall_s", "wall_s_this_sitting", "particle_steps_per_s", "phase_share", "resumed"})
         ja.erase(k), jb.erase(k);
     EXPECT_EQ(ja, jb) << "summary.json of the resumed run differs: " << ja.dump() << "\nvs\n" << jb.dump();
 }
@@ -360,7 +360,8 @@ TEST(BenchState, MadeOnceKeptAndReused) {
     ASSERT_EQ(kept.size(), 1u) << "one state folder, no temporary left";
     EXPECT_TRUE(fs::exists(kept[0] / "checkpoint.bin"));
     EXPECT_TRUE(fs::exists(kept[0] / "case.resolved.toml"));
-    EXPECT_NE(kept[0].filename().string().find(first["physics_digest"].get<std::string>()), std::string::npos);
+    EXPECT_NE(kept[0].filename().string().find(first["physics_digest"].get<std::string>()),
+              std::string::npos);
     const auto mtime = fs::last_write_time(kept[0] / "checkpoint.bin");
 
     ASSERT_EQ(run_to_end(args, states + ".2.log"), 0) << text_of(states + ".2.log");
