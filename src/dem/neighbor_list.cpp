@@ -113,7 +113,7 @@ void gather_rows(std::size_t n, std::vector<std::uint32_t>& start, std::vector<T
 
 // Spatial sort + list rebuild. Called from World::step when any particle has
 // moved more than half the skin since the last build, or a whole skin in a
-// turning mesh's frame (World::needs_rebuild).
+// turning mesh's frame (World::kick_drift).
 void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlot>& slots) {
     Particles& p = w.particles;
     const std::size_t n = p.size();
