@@ -16,6 +16,7 @@
 #include "common/build_info.hpp"
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
+#include "io/engine_stats.hpp"
 #include "io/file_util.hpp"
 #include "io/generic_run.hpp"
 #include "sensors/mill_checkpoint.hpp"
@@ -29,9 +30,10 @@ struct BenchOptions {
     int steps = 3000;
     std::vector<int> threads{1, 2};
     bool json = false;
-    std::string from_dir;    // a mill run folder with checkpoint.bin: time its state
-    std::string state_dir;   // where the study state is kept ("": beside the executable)
-    bool skin_given = false; // --skin on the command line (with --from: replaces the run's skin)
+    std::string from_dir;       // a mill run folder with checkpoint.bin: time its state
+    std::string state_dir;      // where the study state is kept ("": beside the executable)
+    bool skin_given = false;    // --skin on the command line (with --from: replaces the run's skin)
+    bool fixed_threads = false; // exactly N threads, no thread governor (scaling measurements)
 };
 
 /// The case and state to time: the study state (kept), a spun-up bed, or a
@@ -81,14 +83,6 @@ std::string prepare_world(const BenchOptions& o, ms::dem::World& w) {
                        o.spin_up_s, 100 * c.fill, 100 * c.speed, c.scale);
 }
 
-nlohmann::json phase_shares(const ms::dem::PhaseTimes& t) {
-    nlohmann::json j;
-    const auto sh = t.shares();
-    for (std::size_t k = 0; k < sh.size(); ++k)
-        j[ms::dem::PhaseTimes::kNames[k]] = sh[k];
-    return j;
-}
-
 int run_bench(const BenchOptions& o) {
     ms::dem::World w;
     const std::string what = prepare_world(o, w);
@@ -101,14 +95,18 @@ int run_bench(const BenchOptions& o) {
         std::stringstream in(saved);
         w.load_state(in);
         omp_set_num_threads(th);
+        w.set_adaptive_threads(!o.fixed_threads);
         w.reset_phase_times();
         const auto t0 = std::chrono::steady_clock::now();
-        double contacts = 0;
+        double contacts = 0, listed = 0, wall_cands = 0;
         const std::uint64_t rebuilds0 = w.rebuild_count();
         for (int k = 0; k < o.steps; ++k) {
             w.step();
-            if (k % 100 == 0)
+            if (k % 100 == 0) {
                 contacts += static_cast<double>(w.pair_contact_count() + w.wall_contact_count());
+                listed += static_cast<double>(w.pair_list_size());
+                wall_cands += static_cast<double>(w.wall_candidate_count());
+            }
         }
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double n = static_cast<double>(w.particles.size());
@@ -128,10 +126,13 @@ int run_bench(const BenchOptions& o) {
                         {"particle_steps_per_s", n * o.steps / s},
                         {"wall_s_per_simulated_s", s / (o.steps * w.dt())},
                         {"contacts_per_particle", contacts / samples / n},
+                        {"listed_pairs_per_particle", listed / samples / n},
+                        {"wall_candidates_per_particle", wall_cands / samples / n},
                         {"list_rebuilds", rebuilds},
                         {"rebuilds_per_step", static_cast<double>(rebuilds) / o.steps},
-                        {"phase_share", phase_shares(w.phase_times())},
+                        {"phase_share", ms::io::phase_share_json(w.phase_times())},
                         {"state_digest", fmt::format("{:016x}", digest)},
+                        {"thread_governor", ms::io::thread_governor_json(w.thread_governor())},
                         {"dt_s", w.dt()}});
     }
     if (o.json) {
@@ -171,6 +172,9 @@ ms::cli::RegisterCommand reg("bench", [](CLI::App& app) {
     sub->add_option("--steps", o->steps, "timed steps per thread count (default 3000)")
         ->check(CLI::PositiveNumber);
     sub->add_option("--threads", o->threads, "thread counts to time");
+    sub->add_flag("--fixed-threads", o->fixed_threads,
+                  "use exactly each thread count (by default the engine's governor may use fewer when that "
+                  "is faster, as in a run)");
     sub->add_option("--speed", o->c.speed, "fraction of critical speed")->check(CLI::Range(0.05, 2.0));
     sub->add_option("--fill", o->c.fill, "fill fraction")->check(CLI::Range(0.25, 0.45));
     sub->add_option("--spin-up", o->spin_up_s,

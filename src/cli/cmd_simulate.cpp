@@ -19,6 +19,7 @@ struct SimulateArgs {
     std::string case_path, out_dir, resume_dir, export_dir;
     bool force = false, dry_run = false, json = false, quiet = false;
     int threads = 0;
+    bool fixed_threads = false;
     double speed = -1, fill = -1;
     std::vector<std::string> sets;
 };
@@ -53,6 +54,7 @@ int run_simulate(const SimulateArgs& a) {
     opts.out_dir = a.out_dir;
     opts.force = a.force;
     opts.threads = a.threads;
+    opts.fixed_threads = a.fixed_threads;
     opts.dry_run = a.dry_run;
     opts.json = a.json;
     opts.quiet = a.quiet;
@@ -102,6 +104,9 @@ const RegisterCommand kRegister{
                         "OpenMP threads (default: the case's simulation.threads, "
                         "0 = all cores)")
             ->check(CLI::NonNegativeNumber);
+        sub->add_flag("--fixed-threads", args->fixed_threads,
+                      "Use all --threads at every step (by default the engine measures and uses fewer when "
+                      "that is faster, as on a core shared with another process; results are identical)");
         sub->add_option("--speed", args->speed,
                         "Mill speed, fraction of critical speed (operating.speed_frac)")
             ->check(CLI::PositiveNumber);

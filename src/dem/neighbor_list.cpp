@@ -33,14 +33,14 @@ struct CellGrid {
 constexpr double kCellsPerParticle = 8;
 constexpr double kMinCells = 4096;
 
-CellGrid make_grid(const Particles& p, double cell) {
+CellGrid make_grid(const Particles& p, double cell, int team) {
     // min and max are exact, so the parallel reduction gives the serial box
     double lx = 1e300, ly = 1e300, lz = 1e300, hx = -1e300, hy = -1e300, hz = -1e300;
     const auto ni = static_cast<long>(p.size());
 #pragma omp parallel for schedule(static) reduction(min                                                      \
                                                     : lx, ly, lz)                                            \
     reduction(max                                                                                            \
-              : hx, hy, hz) if (ni >= kParallelMin)
+              : hx, hy, hz) if (ni >= kParallelMin) num_threads(team)
     for (long i = 0; i < ni; ++i) {
         const Vec3& x = p.pos[i];
         lx = std::min(lx, x.x), ly = std::min(ly, x.y), lz = std::min(lz, x.z);
@@ -76,14 +76,14 @@ CellGrid make_grid(const Particles& p, double cell) {
 /// allocates nothing once the lists have reached their size.
 template <class T, class VisitRow>
 void gather_rows(std::size_t n, std::vector<std::uint32_t>& start, std::vector<T>& items,
-                 std::vector<std::vector<T>>& block, VisitRow&& visit_row) {
+                 std::vector<std::vector<T>>& block, int team, VisitRow&& visit_row) {
     constexpr std::size_t kBlock = 256;
     const std::size_t nb = (n + kBlock - 1) / kBlock;
     if (block.size() < nb) block.resize(nb);
     start.assign(n + 1, 0);
     const auto nbl = static_cast<long>(nb);
     const bool par = static_cast<long>(n) >= kParallelMin;
-#pragma omp parallel if (par)
+#pragma omp parallel if (par) num_threads(team)
     {
         std::vector<std::uint32_t> scratch;
         scratch.reserve(64);
@@ -102,7 +102,7 @@ void gather_rows(std::size_t n, std::vector<std::uint32_t>& start, std::vector<T
     for (std::size_t i = 0; i < n; ++i)
         start[i + 1] += start[i];
     items.resize(start[n]);
-#pragma omp parallel for schedule(static) if (par)
+#pragma omp parallel for schedule(static) if (par) num_threads(team)
     for (long b = 0; b < nbl; ++b) {
         const auto& src = block[static_cast<std::size_t>(b)];
         std::copy(src.begin(), src.end(), items.begin() + start[static_cast<std::size_t>(b) * kBlock]);
@@ -122,11 +122,12 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
 
     const auto ni = static_cast<long>(n);
     const bool par = ni >= kParallelMin;
+    const int team = w.team();
     // old list, keyed by stable ids; the old and new lists are two buffers
     // swapped at each rebuild (no allocation once they have their size)
     std::vector<std::uint32_t>& old_row_of_id = im.old_row_of_id;
     old_row_of_id.resize(n);
-#pragma omp parallel for schedule(static) if (par)
+#pragma omp parallel for schedule(static) if (par) num_threads(team)
     for (long i = 0; i < ni; ++i)
         old_row_of_id[p.id[i]] = static_cast<std::uint32_t>(i);
     std::swap(im.row_start, im.old_start);
@@ -134,7 +135,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
     std::vector<std::uint32_t>& old_partner_id = im.old_partner_id;
     old_partner_id.resize(im.partner.size());
     const auto nold = static_cast<long>(old_start.empty() ? 0 : old_start.size() - 1);
-#pragma omp parallel for schedule(static) if (par)
+#pragma omp parallel for schedule(static) if (par) num_threads(team)
     for (long i = 0; i < nold; ++i)
         for (std::uint32_t k = old_start[i]; k < old_start[i + 1]; ++k)
             old_partner_id[k] = p.id[im.partner[k]];
@@ -143,11 +144,11 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
     const std::vector<ContactHistory>& old_hist = im.old_hist;
     const std::vector<std::uint8_t>& old_active = im.old_active;
 
-    CellGrid g = make_grid(p, cell);
+    CellGrid g = make_grid(p, cell, team);
     const int ncell = g.nx * g.ny * g.nz;
     std::vector<int>& cell_of = im.cell_of;
     cell_of.resize(n);
-#pragma omp parallel for schedule(static) if (par)
+#pragma omp parallel for schedule(static) if (par) num_threads(team)
     for (long i = 0; i < ni; ++i) {
         int ix, iy, iz;
         cell_of[i] = g.cell_of(p.pos[i], ix, iy, iz);
@@ -208,7 +209,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
                     }
                 }
     };
-    gather_rows(n, im.row_start, im.partner, im.pair_blocks, visit);
+    gather_rows(n, im.row_start, im.partner, im.pair_blocks, team, visit);
     const std::size_t npairs = im.row_start[n];
     im.pair_hist.assign(npairs, ContactHistory{});
     im.side_i.assign(npairs, PairSide{});
@@ -249,7 +250,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
     };
     // old_row_of_id maps id -> old slot; after a sort the slots moved but the
     // old CSR is still indexed by old slot, which is what the map holds
-#pragma omp parallel for schedule(dynamic, 256) if (par)
+#pragma omp parallel for schedule(dynamic, 256) if (par) num_threads(team)
     for (long ii = 0; ii < ni; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         const std::uint32_t k0 = im.row_start[i], k = im.row_start[i + 1];
@@ -296,7 +297,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
             }
         }
     };
-    gather_rows(n, im.wall_start, im.wall_cand, im.wall_blocks, visit_walls);
+    gather_rows(n, im.wall_start, im.wall_cand, im.wall_blocks, team, visit_walls);
 
     // reference positions for the next rebuild test
     im.ref_pos = p.pos;
@@ -308,7 +309,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
         std::vector<Vec3>& ref = im.ref_body[wi];
         ref.resize(n);
         const WallPose& pose = im.poses[wi];
-#pragma omp parallel for schedule(static) if (par)
+#pragma omp parallel for schedule(static) if (par) num_threads(team)
         for (long i = 0; i < ni; ++i)
             ref[i] = pose.to_body(p.pos[i]);
     }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "common/error.hpp"
 #include "dem/triangle_contact.hpp"
@@ -47,6 +48,7 @@ double rayleigh_time_step(const Particles& p, const MaterialTable& m, double fra
 
 void World::setup(const EngineSettings& s) {
     settings_ = s;
+    governor_.reset(omp_get_max_threads(), adaptive_threads_);
     Impl& im = *impl_;
     const std::size_t nm = materials.size();
     im.n_materials = nm;
@@ -158,7 +160,10 @@ bool World::kick_drift() {
     const std::size_t nw = walls.size();
     long bad = -1;
     int flag = 0;
-#pragma omp parallel for schedule(static) reduction(max : bad) reduction(| : flag) if (ni >= kParallelMin)
+#pragma omp parallel for schedule(static) reduction(max                                                      \
+                                                    : bad) reduction(|                                       \
+                                                                     : flag) if (ni >= kParallelMin)         \
+    num_threads(governor_.team())
     for (long i = 0; i < ni; ++i) {
         p.vel[i] += p.force[i] * (p.inv_mass[i] * h);
         p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);
@@ -178,8 +183,17 @@ bool World::kick_drift() {
     return flag != 0;
 }
 
+void World::set_adaptive_threads(bool adaptive) {
+    adaptive_threads_ = adaptive;
+    governor_.reset(omp_get_max_threads(), adaptive);
+}
+
 void World::step() {
-    auto clock = PhaseClock::now();
+    // the thread count may have been set after setup (bench, a resumed run)
+    if (governor_.max_threads() != omp_get_max_threads() || governor_.adaptive() != adaptive_threads_)
+        governor_.reset(omp_get_max_threads(), adaptive_threads_);
+    const auto start = PhaseClock::now();
+    auto clock = start;
     Impl& im = *impl_;
     time_ += dt_;
     ++step_;
@@ -195,6 +209,7 @@ void World::step() {
     }
     compute_forces(true); // ends with the closing half kick
     ++phase_times_.steps;
+    governor_.record_step(std::chrono::duration<double>(PhaseClock::now() - start).count());
 }
 
 void World::run_steps(std::uint64_t n) {
@@ -220,6 +235,13 @@ std::size_t World::wall_contact_count() const {
     for (const auto& s : wall_slots_)
         c += s.active;
     return c;
+}
+
+std::size_t World::pair_list_size() const {
+    return impl_->partner.size();
+}
+std::size_t World::wall_candidate_count() const {
+    return impl_->wall_cand.size();
 }
 
 EnergyReport World::energy() const {

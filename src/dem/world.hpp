@@ -22,6 +22,7 @@
 #include "dem/contact_models.hpp"
 #include "dem/materials.hpp"
 #include "dem/particles.hpp"
+#include "dem/thread_governor.hpp"
 #include "dem/walls.hpp"
 
 namespace ms::dem {
@@ -148,9 +149,19 @@ class World {
     const WallSlot* wall_slots(std::size_t particle) const { return &wall_slots_[particle * kWallSlots]; }
     std::size_t pair_contact_count() const;
     std::size_t wall_contact_count() const;
+    /// Listed pairs (within the skin) and wall-candidate triangles, now.
+    std::size_t pair_list_size() const;
+    std::size_t wall_candidate_count() const;
     std::uint64_t rebuild_count() const { return rebuilds_; }
     const PhaseTimes& phase_times() const { return phase_times_; }
     void reset_phase_times() { phase_times_ = PhaseTimes{}; }
+    /// The parallel regions use up to omp_get_max_threads() threads; with
+    /// adaptive (the default) the governor picks the fastest team size from
+    /// measured step times (thread_governor.hpp), otherwise all of them.
+    void set_adaptive_threads(bool adaptive);
+    /// Threads of the next step's parallel regions.
+    int team() const { return governor_.team(); }
+    const ThreadGovernor& thread_governor() const { return governor_; }
     /// Wall contacts dropped because a particle had more than kWallSlots at once.
     std::uint64_t slot_overflows() const { return slot_overflows_; }
     /// The deepest current contact, for diagnostics.
@@ -194,6 +205,8 @@ class World {
     std::uint64_t tri_force_steps_ = 0;
     std::uint64_t slot_overflows_ = 0;
     PhaseTimes phase_times_;
+    ThreadGovernor governor_;
+    bool adaptive_threads_ = true;
     std::unique_ptr<Impl> impl_;
     void compute_forces(bool in_step); // in a step: also the accounting and the closing half kick
     template <class N, class R> void force_pass(bool in_step); // one parallel region for the passes below

@@ -62,7 +62,7 @@ template <class N, class R> void World::force_pass(bool in_step) {
     place_planes();
     const std::size_t n = particles.size();
     long overflow = 0;
-#pragma omp parallel reduction(+ : overflow) if (static_cast <long>(n) >= kParallelMin)
+#pragma omp parallel reduction(+ : overflow) if (static_cast <long>(n) >= kParallelMin) num_threads(team())
     {
         pair_pass<N, R>();
 #pragma omp master

@@ -18,6 +18,7 @@
 #include "common/stop_signals.hpp"
 #include "dem/world.hpp"
 #include "io/csv_writer.hpp"
+#include "io/engine_stats.hpp"
 #include "io/file_util.hpp"
 #include "io/progress.hpp"
 #include "io/run_folder.hpp"
@@ -130,6 +131,7 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
 
     if (opts.dry_run) {
         dem::World w;
+        w.set_adaptive_threads(!opts.fixed_threads);
         build_world(c, w);
         w.setup(settings_from(c));
         nlohmann::json j = world_summary(c, w);
@@ -156,6 +158,7 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
         log.warn(wmsg);
 
     dem::World w;
+    w.set_adaptive_threads(!opts.fixed_threads);
     build_world(c, w);
     w.setup(settings_from(c));
     for (const auto& wmsg : w.warnings())
@@ -267,6 +270,8 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
     j["wall_s"] = wall_s;
     j["threads"] = omp_get_max_threads();
     j["particle_steps_per_s"] = wall_s > 0 ? static_cast<double>(steps_run * n) / wall_s : 0.0;
+    j["phase_share"] = phase_share_json(w.phase_times());
+    j["thread_governor"] = thread_governor_json(w.thread_governor());
     j["rebuilds"] = w.rebuild_count();
     j["pair_contacts"] = w.pair_contact_count();
     j["wall_contacts"] = w.wall_contact_count();

@@ -13,6 +13,7 @@ struct SimulateOptions {
     std::string out_dir;             // --out (with --resume: the run folder)
     bool force = false;              // replace a run already in out_dir
     int threads = 0;                 // --threads; 0: the case's simulation.threads (0 there: all cores)
+    bool fixed_threads = false;      // --fixed-threads: all of them every step (no thread governor)
     bool dry_run = false;            // resolve and build, run nothing, write nothing
     bool json = false;               // dry run: print one JSON object on stdout
     bool quiet = false;              // no live progress line: a progress log line a minute

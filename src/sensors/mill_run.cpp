@@ -17,6 +17,7 @@
 #include "common/stop_signals.hpp"
 #include "dem/contact_models.hpp"
 #include "dem/health.hpp"
+#include "io/engine_stats.hpp"
 #include "io/file_util.hpp"
 #include "io/generic_run.hpp"
 #include "io/progress.hpp"
@@ -168,8 +169,8 @@ nlohmann::json completed_summary(const io::CaseSpec& spec, const MillScene& sc, 
         static_cast<double>(steps_this_sitting) * static_cast<double>(w.particles.size()) / wall_s;
     // where this sitting's step time went (World::phase_times): integration,
     // list rebuild, pair contacts, wall contacts, accounting
-    for (std::size_t k = 0; k < dem::PhaseTimes::kNames.size(); ++k)
-        s["phase_share"][dem::PhaseTimes::kNames[k]] = w.phase_times().shares()[k];
+    s["phase_share"] = io::phase_share_json(w.phase_times());
+    s["thread_governor"] = io::thread_governor_json(w.thread_governor());
     s["p_dem_ring_w"] = r.p_ring_w;
     s["p_dem_cover1_w"] = r.p_cover1_w;
     s["p_dem_cover2_w"] = r.p_cover2_w;
@@ -243,6 +244,7 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     std::unique_ptr<MillRunFolder> folder;
     if (!resume) folder = std::make_unique<MillRunFolder>(dir, opt.force);
     dem::World w;
+    w.set_adaptive_threads(!opt.fixed_threads);
     MillScene sc = build_mill_scene(spec, w);
     w.setup(sc.settings);
     const auto& m = *spec.mill;

@@ -24,6 +24,7 @@ RunFingerprint run_with_threads(int threads, bool with_mesh, int steps, bool lar
     const int old = omp_get_max_threads();
     omp_set_num_threads(threads);
     World w;
+    w.set_adaptive_threads(false); // exactly `threads` (the governor could use fewer)
     build_dense_scene(w, with_mesh, large);
     if (large) {
         EXPECT_GE(static_cast<long>(w.particles.size()), kParallelMin);
@@ -106,6 +107,36 @@ TEST(VerificationDeterminism, ResumeBitwiseOnParallelPasses) {
     b.run_steps(400);
     omp_set_num_threads(old);
     EXPECT_GT(a.rebuild_count(), 2u) << "the continuation must cross list rebuilds";
+    EXPECT_EQ(hash_state(a.particles), hash_state(b.particles));
+    EXPECT_TRUE(same_bits(a.energy().dissipated_j, b.energy().dissipated_j));
+    EXPECT_TRUE(same_bits(a.energy().drive_work_j, b.energy().drive_work_j));
+}
+
+// The thread governor changes the team size between steps: a run whose team
+// alternates between 1 and 2 threads mid-run (across rebuilds and sorts)
+// ends bit for bit where a run at 2 threads throughout does.
+TEST(VerificationDeterminism, TeamSizeChangesBetweenStepsKeepTheBits) {
+    const int old = omp_get_max_threads();
+    EngineSettings es;
+    es.gravity = {0, -kG, 0};
+    es.rolling = RollingModel::EPSD;
+    es.sort_every_rebuilds = 3;
+    World a, b;
+    for (World* w : {&a, &b}) {
+        w->set_adaptive_threads(false);
+        build_dense_scene(*w, true, true);
+    }
+    omp_set_num_threads(2);
+    a.setup(es);
+    a.run_steps(600);
+    b.setup(es);
+    for (int k = 0; k < 600; ++k) {
+        omp_set_num_threads(1 + (k / 7) % 2); // World::step follows the new count
+        b.step();
+        EXPECT_EQ(b.team(), 1 + (k / 7) % 2);
+    }
+    omp_set_num_threads(old);
+    EXPECT_GT(b.rebuild_count(), 2u);
     EXPECT_EQ(hash_state(a.particles), hash_state(b.particles));
     EXPECT_TRUE(same_bits(a.energy().dissipated_j, b.energy().dissipated_j));
     EXPECT_TRUE(same_bits(a.energy().drive_work_j, b.energy().drive_work_j));

@@ -134,7 +134,8 @@ bool wait_until(pid_t pid, const std::function<bool()>& cond) {
 /// run: all but the wall-clock ones (times, speed, phase shares) and the resumed flag.
 void expect_same_summary(const std::string& a, const std::string& b) {
     nlohmann::json ja = e2e::read_json(a), jb = e2e::read_json(b);
-    for (const char* k : {"wall_s", "wall_s_this_sitting", "particle_steps_per_s", "phase_share", "resumed"})
+    for (const char* k : {"wall_s", "wall_s_this_sitting", "particle_steps_per_s", "phase_share",
+                          "thread_governor", "resumed"})
         ja.erase(k), jb.erase(k);
     EXPECT_EQ(ja, jb) << "summary.json of the resumed run differs: " << ja.dump() << "\nvs\n" << jb.dump();
 }
