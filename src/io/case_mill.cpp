@@ -114,8 +114,11 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
         o.fill_frac = r.number("fill_frac", o.fill_frac);
         if (!(o.fill_frac > 0 && o.fill_frac < 1))
             r.fail("fill_frac", fmt::format("must be in (0, 1), got {}", o.fill_frac));
-        o.internal_volume_m3 = r.number("internal_volume_m3", o.internal_volume_m3);
-        positive(r, "internal_volume_m3", o.internal_volume_m3);
+        if (r.has("internal_volume_m3"))
+            r.fail("internal_volume_m3",
+                   "is no longer a key (it had no effect): the load mass comes from table_fill / "
+                   "table_mass_kg (the paper's Table 1, which refers to its 0.0396 m3); the drum's own "
+                   "internal volume is written to summary.json as internal_volume_m3");
         o.table_fill = r.numbers("table_fill", o.table_fill);
         o.table_mass_kg = r.numbers("table_mass_kg", o.table_mass_kg);
         if (o.table_fill.size() < 2) r.fail("table_fill", "needs at least 2 fill levels");

@@ -1,6 +1,7 @@
 // TOML case file -> CaseSpec. Order: syntax, schema (unknown keys), values
 // and ranges table by table, then cross-references (material names, groups,
 // interaction pairs). Every error names file, line and key.
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -40,6 +41,29 @@ void positive(const TomlReader& r, std::string_view key, double v) {
 void non_negative(const TomlReader& r, std::string_view key, double v) {
     if (v < 0) r.fail(key, fmt::format("must be >= 0, got {}", v));
 }
+/// A name that becomes CSV columns (groups.csv, particles_*.csv) and file
+/// names (geometry/<group>.stl): letters, digits, '_', '-' and '.', starting
+/// with a letter or digit, so that no reader splits it (',' or a newline), no
+/// spreadsheet runs it as a formula ('=', '+', '-', '@' first) and no path
+/// escapes its folder ('/').
+void check_name(const TomlReader& r, std::string_view key, const std::string& name) {
+    if (name.empty()) r.fail(key, "must not be empty");
+    if (name.size() > 64)
+        r.fail(key, fmt::format("'{}...' is longer than 64 characters", name.substr(0, 64)));
+    for (std::size_t i = 0; i < name.size(); ++i) {
+        const unsigned char ch = static_cast<unsigned char>(name[i]);
+        const bool alnum = std::isalnum(ch) != 0 && ch < 128;
+        if (alnum || (i > 0 && (ch == '_' || ch == '-' || ch == '.'))) continue;
+        const std::string shown = ch == '\n'         ? "a newline"
+                                  : std::isprint(ch) ? fmt::format("'{}'", name[i])
+                                                     : fmt::format("byte 0x{:02x}", ch);
+        r.fail(key, fmt::format("'{}': {} at position {} is not allowed; a name holds letters, digits, '_', "
+                                "'-' and '.' and starts with a letter or digit (it becomes a CSV column "
+                                "and a file name)",
+                                name, shown, i + 1));
+    }
+}
+
 Vec3 unit(const TomlReader& r, std::string_view key, const Vec3& v) {
     const double n = norm(v);
     if (!(n > 0)) r.fail(key, "must be a non-zero direction");
@@ -105,8 +129,15 @@ void Parser::simulation() {
     SimulationSpec& s = spec.simulation;
     const bool is_mill = root.contains("mill");
     if (is_mill) {
+        // A mill run ends after schedule.revolutions analysis revolutions; an
+        // end time that it would not honour is refused (0, as older resolved
+        // cases wrote, means none).
         s.end_time_s = r.number("end_time_s", 0);
-        non_negative(r, "end_time_s", s.end_time_s);
+        if (s.end_time_s != 0)
+            r.fail("end_time_s",
+                   "does not apply to a mill case: its run ends after the schedule (settle_s, ramp_s, the "
+                   "steady state, then schedule.revolutions revolutions of analysis window); for a short "
+                   "trial give fewer [schedule] revolutions, e.g. --set schedule.revolutions=1");
     } else {
         s.end_time_s = r.number("end_time_s");
         positive(r, "end_time_s", s.end_time_s);
@@ -147,7 +178,7 @@ void Parser::materials() {
     for (const TomlReader& r : array("materials")) {
         dem::Material m;
         m.name = r.string("name");
-        if (m.name.empty()) r.fail("name", "must not be empty");
+        check_name(r, "name", m.name);
         if (!seen.insert(m.name).second) r.fail("name", "material '" + m.name + "' is defined twice");
         m.density_kg_m3 = r.number("density_kg_m3");
         positive(r, "density_kg_m3", m.density_kg_m3);
@@ -282,7 +313,7 @@ void Parser::walls() {
     for (const TomlReader& r : array("walls")) {
         WallSpec w;
         w.name = r.string("name");
-        if (w.name.empty()) r.fail("name", "must not be empty");
+        check_name(r, "name", w.name);
         if (!names.insert(w.name).second) r.fail("name", "wall '" + w.name + "' is defined twice");
         w.type = static_cast<WallType>(choice(r, "type", r.string("type"), {"plane", "stl"}));
         w.material = material_ref(spec, r, "material", r.string("material"));
@@ -302,7 +333,7 @@ void Parser::walls() {
             w.scale = r.number("scale", 1.0);
             positive(r, "scale", w.scale);
             w.group = r.string("group", w.name);
-            if (w.group.empty()) r.fail("group", "must not be empty");
+            check_name(r, "group", w.group);
         }
         if (!groups.insert(w.group).second)
             r.fail(w.type == WallType::Stl && r.has("group") ? "group" : "name",

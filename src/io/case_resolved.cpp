@@ -62,9 +62,9 @@ struct Out {
     void header(const std::string& h) { text += "\n" + h + "\n"; }
 };
 
-void simulation(Out& o, const SimulationSpec& s) {
+void simulation(Out& o, const SimulationSpec& s, bool is_mill) {
     o.header("[simulation]");
-    o.line("end_time_s", num(s.end_time_s));
+    if (!is_mill) o.line("end_time_s", num(s.end_time_s)); // a mill run ends after its schedule
     o.line("normal_model", str(normal_model_name(s.normal_model)));
     o.line("rolling_model", str(rolling_model_name(s.rolling_model)));
     o.line("dt_s", num(s.dt_s));
@@ -102,7 +102,6 @@ void mill(Out& o, const MillCaseSpec& m) {
     o.header("[operating]");
     o.line("speed_frac", num(op.speed_frac));
     o.line("fill_frac", num(op.fill_frac));
-    o.line("internal_volume_m3", num(op.internal_volume_m3));
     o.line("table_fill", nums(op.table_fill));
     o.line("table_mass_kg", nums(op.table_mass_kg));
     o.line("ball_diameter_m", num(op.ball_diameter_m));
@@ -129,7 +128,7 @@ std::string resolved_toml(const CaseSpec& c) {
     o.text = "# Resolved case: every value millsense used, defaults included.\n"
              "# Source: " +
              c.source_path + "\n";
-    simulation(o, c.simulation);
+    simulation(o, c.simulation, c.mill.has_value());
     for (const auto& m : c.materials) {
         o.header("[[materials]]");
         o.line("name", str(m.name));

@@ -21,7 +21,7 @@ std::string join(const std::vector<std::string>& v) {
     std::string s;
     for (std::size_t i = 0; i < v.size(); ++i) {
         if (i) s.push_back(',');
-        s.append(v[i]);
+        s.append(csv_field(v[i]));
     }
     return s;
 }
@@ -37,6 +37,22 @@ void write_all(int fd, const std::string& data, const std::string& path) {
 }
 
 } // namespace
+
+std::string csv_field(const std::string& text) {
+    std::string t = text;
+    // a spreadsheet runs a cell that starts with one of these as a formula
+    if (!t.empty() &&
+        (t[0] == '=' || t[0] == '+' || t[0] == '-' || t[0] == '@' || t[0] == '\t' || t[0] == '\r'))
+        t.insert(t.begin(), '\'');
+    if (t.find_first_of(",\"\r\n") == std::string::npos) return t;
+    std::string q = "\"";
+    for (char ch : t) {
+        if (ch == '"') q.push_back('"');
+        q.push_back(ch);
+    }
+    q.push_back('"');
+    return q;
+}
 
 CsvAppender::CsvAppender(std::string path, const std::vector<std::string>& comments,
                          const std::vector<std::string>& columns, Mode mode)
@@ -140,9 +156,10 @@ void write_particles_csv(const std::string& path, const dem::Particles& p,
         "id,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,fx_N,fy_N,fz_N,radius_m,material\n";
     for (std::size_t k : order) {
         const Vec3 &x = p.pos[k], &v = p.vel[k], &w = p.omega[k], &f = p.force[k];
-        fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.id[k],
-                       x.x, x.y, x.z, v.x, v.y, v.z, w.x, w.y, w.z, f.x, f.y, f.z, p.radius[k],
-                       p.material[k] < materials.size() ? materials[p.material[k]].name : std::string("?"));
+        fmt::format_to(
+            std::back_inserter(out), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.id[k], x.x, x.y, x.z,
+            v.x, v.y, v.z, w.x, w.y, w.z, f.x, f.y, f.z, p.radius[k],
+            csv_field(p.material[k] < materials.size() ? materials[p.material[k]].name : std::string("?")));
     }
     write_file_atomic(path, out);
 }

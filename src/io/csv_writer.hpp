@@ -14,6 +14,13 @@
 
 namespace ms::io {
 
+/// One text field of a CSV row or header as RFC 4180 wants it (quoted, with
+/// quotes doubled, when it holds ',', '"' or a line break), and never a
+/// spreadsheet formula (a leading '=', '+', '-', '@', tab or CR gets a '\'').
+/// Case names are restricted at parse time, so for them this changes nothing;
+/// it guards whatever other text reaches a CSV.
+std::string csv_field(const std::string& text);
+
 class CsvAppender {
   public:
     enum class Mode { Create, Append };

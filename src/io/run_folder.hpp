@@ -16,7 +16,9 @@ std::vector<std::string> run_markers_in(const std::string& dir);
 /// (the marker files, log.txt, vtk/ and particles/), leaving other files alone.
 void prepare_run_folder(const std::string& dir, bool force);
 
-/// Log lines to DIR/log.txt (flushed per line) and to stderr.
+/// Log lines to DIR/log.txt (flushed per line) and to stderr. A line the file
+/// does not take (write or flush fails) throws ms::Error naming the file and
+/// the reason.
 class RunLog {
   public:
     RunLog() = default;
@@ -35,8 +37,13 @@ class RunLog {
     /// Called before writing to stderr, so an updating progress line can be cleared first.
     void set_stderr_guard(void (*clear)(void*), void* ctx) { clear_ = clear, clear_ctx_ = ctx; }
 
+    /// A write to the file failed (the error was thrown once; stderr only since).
+    bool failed() const { return failed_; }
+
   private:
     std::FILE* file_ = nullptr;
+    std::string path_;
+    bool failed_ = false;
     void (*clear_)(void*) = nullptr;
     void* clear_ctx_ = nullptr;
     void write_file(const std::string& line);

@@ -23,9 +23,8 @@ struct MillGeometrySpec {
 };
 
 struct OperatingSpec {
-    double speed_frac = 0.75;           // fraction of critical speed (eq. 1)
-    double fill_frac = 0.30;            // J_c, fraction of the internal volume
-    double internal_volume_m3 = 0.0396; // volume the fill fraction refers to (paper value)
+    double speed_frac = 0.75; // fraction of critical speed (eq. 1)
+    double fill_frac = 0.30;  // J_c, fraction of the internal volume
     // Table 1 load mass (kg) vs fill; the ball count follows it
     std::vector<double> table_fill{0.25, 0.275, 0.30, 0.325, 0.35, 0.375, 0.40, 0.425, 0.45};
     std::vector<double> table_mass_kg{46.25, 50.87, 55.49, 60.12, 64.74, 69.37, 73.99, 78.61, 83.24};

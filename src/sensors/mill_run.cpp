@@ -180,8 +180,12 @@ nlohmann::json completed_summary(const io::CaseSpec& spec, const MillScene& sc, 
     s["drive_power_w"] = r.drive_power_w;
     s["dissipation_w"] = r.dissipation_w;
     s["energy_change_w"] = r.energy_change_w;
-    s["energy_balance_rel_err"] =
-        r.drive_power_w != 0 ? (r.drive_power_w - r.dissipation_w) / r.drive_power_w : 0.0;
+    // relative to the drive power: with none (a drum that did not turn in the
+    // window) there is no balance to state, and 0 would read as a perfect one
+    const bool balanced = std::isfinite(r.drive_power_w) && r.drive_power_w > 0;
+    s["energy_balance_rel_err"] = balanced
+                                      ? nlohmann::json((r.drive_power_w - r.dissipation_w) / r.drive_power_w)
+                                      : nlohmann::json(nullptr);
     s["window_start_s"] = loop.st.window_start_s;
     s["window_end_s"] = loop.st.window_end_s;
     s["window_revolutions"] = loop.revs;
@@ -202,6 +206,10 @@ nlohmann::json completed_summary(const io::CaseSpec& spec, const MillScene& sc, 
     nlohmann::json warns = nlohmann::json::array();
     for (const auto& x : w.warnings())
         warns.push_back(x);
+    if (!balanced)
+        warns.push_back(fmt::format("the drive delivered {} W over the analysis window: there is no energy "
+                                    "balance (energy_balance_rel_err is null)",
+                                    r.drive_power_w));
     s["warnings"] = warns;
     return s;
 }
@@ -403,11 +411,14 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     if (std::filesystem::remove(checkpoint_path(dir), ec))
         out.log("checkpoint.bin removed: the run is complete");
     std::filesystem::remove(io::progress_path(dir), ec); // summary.json tells the rest
-    out.log(fmt::format(
-        "done: P_DEM,Ring = {:.2f} W, P_DEM,Mill = {:.2f} W, energy balance {:+.2f} %, {:.1f} s wall, "
-        "{:.3g} particle-steps/s",
-        r.p_ring_w, s["p_dem_mill_w"].get<double>(), 100 * s["energy_balance_rel_err"].get<double>(), wall_s,
-        s["particle_steps_per_s"].get<double>()));
+    out.log(
+        fmt::format("done: P_DEM,Ring = {:.2f} W, P_DEM,Mill = {:.2f} W, energy balance {}, {:.1f} s wall, "
+                    "{:.3g} particle-steps/s",
+                    r.p_ring_w, s["p_dem_mill_w"].get<double>(),
+                    s["energy_balance_rel_err"].is_number()
+                        ? fmt::format("{:+.2f} %", 100 * s["energy_balance_rel_err"].get<double>())
+                        : std::string("none (no drive power)"),
+                    wall_s, s["particle_steps_per_s"].get<double>()));
     return 0;
 }
 

@@ -32,8 +32,24 @@ namespace fs = std::filesystem;
 
 namespace ms::sweep {
 
-SweepLog::SweepLog(const std::string& dir, std::string prefix) : prefix_(std::move(prefix)) {
-    fd_ = ::open((fs::path(dir) / "sweep.log").c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+namespace {
+/// All of text to fd (O_APPEND), or ms::Error naming path and the reason.
+void write_fully(int fd, const std::string& text, const std::string& path) {
+    std::size_t done = 0;
+    while (done < text.size()) {
+        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0)
+            throw Error(fmt::format("{}: cannot write: {}", path, std::strerror(n < 0 ? errno : EIO)));
+        done += static_cast<std::size_t>(n);
+    }
+}
+} // namespace
+
+SweepLog::SweepLog(const std::string& dir, std::string prefix)
+    : prefix_(std::move(prefix)), path_((fs::path(dir) / "sweep.log").string()) {
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw Error(fmt::format("{}: cannot open the sweep's log: {}", path_, std::strerror(errno)));
 }
 
 SweepLog::~SweepLog() {
@@ -47,7 +63,15 @@ void SweepLog::line(const std::string& msg) {
     char stamp[32];
     std::strftime(stamp, sizeof stamp, "%Y-%m-%d %H:%M:%S", std::localtime(&now));
     const std::string text = fmt::format("{} {}{}\n", stamp, prefix_, msg);
-    [[maybe_unused]] const ssize_t n = ::write(fd_, text.data(), text.size());
+    // the sweep's record of what ran and failed: a line it does not take (a
+    // full disk) stops the sweep, once; later lines go to stderr only
+    try {
+        write_fully(fd_, text, path_);
+    } catch (const Error&) {
+        ::close(fd_);
+        fd_ = -1;
+        throw;
+    }
 }
 
 namespace {
@@ -144,8 +168,13 @@ std::vector<std::string> analyze_args(const SweepSpec& s, const std::string& dir
 void append_to(const std::string& path, const std::string& text) {
     const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (fd < 0) throw Error(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
-    [[maybe_unused]] const ssize_t n = ::write(fd, text.data(), text.size());
-    ::close(fd);
+    try {
+        write_fully(fd, text, path);
+    } catch (const Error&) {
+        ::close(fd);
+        throw;
+    }
+    if (::close(fd) != 0) throw Error(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
 }
 
 } // namespace

@@ -19,10 +19,12 @@ class SweepLog {
     ~SweepLog();
     SweepLog(const SweepLog&) = delete;
     SweepLog& operator=(const SweepLog&) = delete;
+    /// To stderr and DIR/sweep.log; throws ms::Error (once) when the log does not take the line.
     void line(const std::string& msg);
 
   private:
     std::string prefix_;
+    std::string path_;
     int fd_ = -1;
 };
 

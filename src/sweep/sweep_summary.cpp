@@ -27,9 +27,21 @@ nlohmann::json read_json(const std::string& path) {
     }
 }
 
-double number_or_nan(const nlohmann::json& j, const char* key) {
+// A summary column's value. null is a value the run could not compute (too
+// few pulses for an error bar, no impact point): NaN in the table. A missing
+// key is an error: a renamed key, or a file written by another build, would
+// otherwise become a column of NaN that nobody notices.
+double column_value(const nlohmann::json& j, const char* key, const std::string& path) {
     const auto it = j.find(key);
-    return it != j.end() && it->is_number() ? it->get<double>() : kNaN;
+    if (it == j.end())
+        throw Error(fmt::format("{}: has no '{}' (written by millsense {}); analyse the finished cases again "
+                                "with `millsense sweep SWEEP.toml --out DIR --reanalyze`, or simulate them "
+                                "again",
+                                path, key,
+                                j.contains("millsense") ? j["millsense"].dump() : "of unknown build"));
+    if (it->is_null()) return kNaN;
+    if (!it->is_number()) throw Error(fmt::format("{}: '{}' is {}, not a number", path, key, it->dump()));
+    return it->get<double>();
 }
 
 // Which file each column comes from: simulate's summary.json, or analyze's analysis.json.
@@ -49,13 +61,15 @@ std::string cell(double v) {
 
 SummaryRow read_summary_row(const std::string& sweep_dir, const SweepCase& c) {
     const std::string dir = case_dir(sweep_dir, c.name);
-    const nlohmann::json run = read_json(dir + "/summary.json");
-    const nlohmann::json ana = read_json(dir + "/analysis/analysis.json");
+    const std::string run_path = dir + "/summary.json", ana_path = dir + "/analysis/analysis.json";
+    const nlohmann::json run = read_json(run_path);
+    const nlohmann::json ana = read_json(ana_path);
     SummaryRow r;
     r.c = c;
     for (std::size_t i = 0; i < kSummaryColumns.size(); ++i) {
         const char* col = kSummaryColumns[i];
-        r.values[i] = number_or_nan(from_analysis(col) ? ana : run, col);
+        r.values[i] =
+            from_analysis(col) ? column_value(ana, col, ana_path) : column_value(run, col, run_path);
     }
     // provenance: a study continued over several builds, or analysed again, says which made what
     const auto commit = [](const nlohmann::json& j) {

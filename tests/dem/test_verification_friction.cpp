@@ -97,8 +97,8 @@ TEST(VerificationFriction, SmallIncidenceSticksLinearReversal) {
 // Hertz-Mindlin at small incidence: the stiffness ratio k_t/k_n = 4 G*/E* is
 // constant but both springs are non-linear, so there is no simple closed form
 // for the rebound; Maw's theory predicts micro-slip only near the end of the
-// unloading (Fn -> 0). Checked: the tangential impulse is far below the
-// gross-sliding value mu_k (1 + e) m vn and the contact sticks most of the time.
+// unloading (Fn -> 0). Checked: the contact sticks most of the time, and the
+// impulses meet the rigid-body bounds of a sticking contact (below).
 TEST(VerificationFriction, SmallIncidenceSticksHertz) {
     const SingleThread one_thread;
     ImpactSpec s;
@@ -108,8 +108,23 @@ TEST(VerificationFriction, SmallIncidenceSticksHertz) {
     s.mu_dynamic = 0.3;
     s.v_tangential = 0.1;
     const ImpactResult r = run_wall_impact(s);
+    // Rigid-body bounds for a solid sphere without initial spin: a tangential
+    // impulse J slows the centre by J/m and spins it to omega R = (5/2) J/m,
+    // so the contact point's slip goes from vt to vt - (7/2) J/m. Full stick
+    // ends the slip at Delta vt = (2/7) vt; an elastic tangential spring can
+    // at most reverse it, Delta vt <= (4/7) vt. (The gross-sliding impulse
+    // mu_k (1 + e) m vn, 0.45 m/s here, is 16 times that and bounds nothing.)
     const double dvt = std::abs(r.vt_in - r.vt_out);
-    EXPECT_LT(dvt, 0.5 * s.mu_dynamic * (1 + s.restitution) * s.v_normal);
+    EXPECT_LE(dvt, 4.0 / 7.0 * s.v_tangential);
+    // the contact point leaves nearly rolling: measured 3.7 % of vt
+    const double slip_out = r.vt_out + r.omega_out * s.radius; // omega_z < 0 rolls along +x
+    EXPECT_LT(std::abs(slip_out), 0.1 * s.v_tangential) << slip_out;
+    // the angular impulse is the linear one times the lever arm: omega R /
+    // Delta vt = 5/2 for an arm of R, less by the overlap's share of the arm
+    // (measured 2.4816, an arm 0.74 % short on average)
+    const double ratio = -r.omega_out * s.radius / dvt;
+    EXPECT_LE(ratio, 2.5 * (1 + 1e-12));
+    EXPECT_GT(ratio, 2.45);
     EXPECT_LT(r.sliding_steps, r.contact_steps / 5) << r.sliding_steps << " of " << r.contact_steps;
     RecordProperty("sliding_fraction", sci(double(r.sliding_steps) / r.contact_steps));
 }

@@ -32,7 +32,12 @@ const std::string& quick_run_dir() {
     // made by the ctest fixture e2e_quick_run; made here when the test binary runs alone
     static std::string dir = MILLSENSE_E2E_DIR;
     std::call_once(once, [] {
-        if (fs::exists(fs::path(dir) / "analysis" / "analysis.json")) return;
+        // reused only when this binary made it: an analysis older than the
+        // binary is from another build and proves nothing about this one
+        const fs::path ana = fs::path(dir) / "analysis" / "analysis.json";
+        std::error_code ec;
+        if (fs::exists(ana, ec) && fs::last_write_time(ana, ec) > fs::last_write_time(binary(), ec) && !ec)
+            return;
         const std::string src = MILLSENSE_SOURCE_DIR;
         if (run(binary() + " simulate " + src + "/cases/quick.toml --out " + dir + " --force --quiet",
                 dir + ".simulate.log") != 0)

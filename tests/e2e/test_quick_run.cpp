@@ -18,24 +18,30 @@ TEST(E2E, QuickRunPowersArePositiveAndAddUp) {
     EXPECT_GT(ring, 0.0);
     EXPECT_GT(c1, 0.0);
     EXPECT_GT(c2, 0.0);
-    // eq. 7, exactly (the same numbers summed)
-    EXPECT_DOUBLE_EQ(s["p_dem_mill_w"].get<double>(), ring + c1 + c2);
+    // eq. 7 against a sum that does not share its terms: P_DEM,Mill is the
+    // ring's and the covers' torques times omega; the drive power is booked by
+    // the engine contact by contact (F . v_wall + M_rolling . Omega). Equal in
+    // exact arithmetic; measured 4.4e-12 relative (rounding of ~1e5 contact
+    // terms per step), guarded at 1e-9.
+    const double mill = s["p_dem_mill_w"].get<double>();
+    EXPECT_NEAR(mill, s["drive_power_w"].get<double>(), 1e-9 * mill);
+    EXPECT_NEAR(mill, ring + c1 + c2, 1e-12 * mill); // and the file says what it sums
     // the two covers see the same load (paper §3.3.1): within 15 % on 4 revolutions
     EXPECT_NEAR(c1 / c2, 1.0, 0.15);
 }
 
-TEST(E2E, QuickRunEnergyBalanceWithinThreePercent) {
-    // issue 3 item 6: in steady state the mean drive power equals the mean
-    // dissipation rate; 3 % covers the O(dt^2) bookkeeping error and the
-    // change of mechanical energy over a finite window
+TEST(E2E, QuickRunEnergyBalance) {
+    // issue 3 item 6: over the window, drive power = dissipation + the rate of
+    // change of the stored (kinetic + potential) energy. What is left is the
+    // O(dt^2) bookkeeping of the integrator: measured -0.52 % with the stored
+    // energy counted (-0.59 % without it, energy_balance_rel_err). Guarded at
+    // 1.5 %, between 2 and 3 times the measured value (the old 3 % was 5x).
     const auto s = read_json(quick_run_dir() + "/summary.json");
     const double err = s["energy_balance_rel_err"];
     RecordProperty("energy_balance_rel_err", std::to_string(err));
-    EXPECT_LT(std::abs(err), 0.03);
-    // the drive power measured by the engine's wall accounting equals the
-    // power from the torques (two independent sums over the same contacts)
-    EXPECT_NEAR(s["drive_power_w"].get<double>(), s["p_dem_mill_w"].get<double>(),
-                0.01 * s["p_dem_mill_w"].get<double>());
+    const double drive = s["drive_power_w"], diss = s["dissipation_w"], change = s["energy_change_w"];
+    EXPECT_LT(std::abs(drive - diss - change) / drive, 0.015);
+    EXPECT_LT(std::abs(err), 0.015);
 }
 
 TEST(E2E, QuickRunBackFaceTorqueOpposesFrontFace) {
@@ -49,12 +55,13 @@ TEST(E2E, QuickRunBackFaceTorqueOpposesFrontFace) {
 
 TEST(E2E, QuickRunPowerFromForces) {
     // issue 4: P_Forces from the virtual sensors against P_DEM,Ring from the
-    // engine; the paper's largest difference is 2.69 %. Measured on this
-    // machine for cases/quick.toml (every lifter recorded, window fixed 2
-    // revolutions after the ramp): 0.42 % (exact sheet torques 0.66 %). The
-    // guard is 5 %: a different CPU (another -march=native code path) takes
-    // another chaotic trajectory, and runs whose window started while the
-    // power still drifted measured 3.6-5.8 %. The value is recorded per run.
+    // engine; the paper's largest difference is 2.69 %. Measured for
+    // cases/quick.toml (every lifter recorded, window fixed 2 revolutions
+    // after the ramp): 0.42 % in 2026-11, 3.30 % with the engine of
+    // 2026-12-20 (exact sheet torques 0.66 % and 1.44 %): each engine change
+    // takes another chaotic trajectory, and P_Forces' own standard error on
+    // this short window is 13 %. The guard is 5 %, 1.5x the largest value
+    // measured; issue 18 owns the method's bias. The value is recorded per run.
     const auto a = read_json(quick_run_dir() + "/analysis/analysis.json");
     const double diff = a["diff_forces_dem_pct"];
     RecordProperty("diff_forces_dem_pct", std::to_string(diff));
@@ -68,7 +75,8 @@ TEST(E2E, QuickRunPowerFromForces) {
     EXPECT_NEAR(direct, ring, 1e-9 * std::abs(ring));
     // The exact sheet torques through the pulse averages differ from the ring
     // only by what the pulses cover (whole revolutions per lifter against the
-    // whole window): measured 0.66 %; 3 % leaves room for another trajectory.
+    // whole window): measured 0.66 % and 1.44 % on two trajectories; 3 % is
+    // twice the larger.
     EXPECT_LE(a["diff_forces_exact_dem_pct"].get<double>(), 3.0);
 }
 

@@ -5,14 +5,19 @@
 #include "mill/operating.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
+
+#include "common/csv_table.hpp"
 
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
 
 using namespace ms;
 using namespace ms::io;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -329,12 +334,68 @@ TEST(CaseParser, MillCaseBadValues) {
         std::string::npos);
 }
 
+// Every shipped case file parses and round-trips through case.resolved.toml.
+// The list is the folder's content, not a hand-kept list, and the cases the
+// README, the tests and docs name must be there: a missing or renamed file
+// fails here instead of being skipped.
 TEST(CaseParser, ShippedCasesParse) {
-    for (const char* name : {"box-drop.toml", "rotating-drum-small.toml", "setupd100.toml", "quick.toml"}) {
-        const std::string path = std::string(MILLSENSE_SOURCE_DIR) + "/cases/" + name;
-        if (!std::ifstream(path)) continue; // the mill cases belong to another module
-        SCOPED_TRACE(name);
-        const CaseSpec c = load_case(path);
-        EXPECT_EQ(resolved_toml(parse_case(resolved_toml(c), path)), resolved_toml(c));
+    const fs::path dir = fs::path(MILLSENSE_SOURCE_DIR) / "cases";
+    std::set<std::string> seen;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        if (e.path().extension() != ".toml") continue;
+        const std::string text = ms::read_file(e.path());
+        if (text.find("\n[sweep]") != std::string::npos || text.rfind("[sweep]", 0) == 0)
+            continue; // a sweep file: parsed by SweepSpec.PresetsParse
+        SCOPED_TRACE(e.path().string());
+        const CaseSpec c = load_case(e.path().string());
+        EXPECT_EQ(resolved_toml(parse_case(resolved_toml(c), e.path().string())), resolved_toml(c));
+        seen.insert(e.path().filename().string());
     }
+    for (const char* name : {"box-drop.toml", "rotating-drum-small.toml", "setupd100.toml", "quick.toml",
+                             "quick-stiff.toml", "tiny.toml"})
+        EXPECT_TRUE(seen.count(name)) << "cases/" << name << " is missing";
+}
+
+// Names become CSV columns and file names: a character that a CSV reader
+// would split on, a spreadsheet would run or a path would follow is refused
+// with the key's file:line.
+TEST(CaseParser, NamesThatWouldBreakACsvAreRefused) {
+    for (const std::string bad : {"fl,oor", "fl\"oor", "=HYPERLINK(x)", "+1", "-floor", "@x", "a/b", "a b"}) {
+        SCOPED_TRACE(bad);
+        std::string esc;
+        for (char ch : bad)
+            esc += ch == '"' ? std::string("\\\"") : std::string(1, ch);
+        const std::string text = replace(valid_case(), "name = \"floor\"", "name = \"" + esc + "\"");
+        const std::string msg = error_of(text);
+        expect_located(msg, text, "name = \"" + esc, "walls[0].name");
+        EXPECT_NE(msg.find("is not allowed"), std::string::npos) << msg;
+        const std::string mat = replace(valid_case(), "name = \"steel\"", "name = \"" + esc + "\"");
+        EXPECT_NE(error_of(mat).find("materials[0].name"), std::string::npos);
+    }
+    // a newline inside a TOML basic string
+    EXPECT_NE(error_of(replace(valid_case(), "name = \"floor\"", "name = \"fl\\noor\"")).find("a newline"),
+              std::string::npos);
+    // what the shipped cases use stays allowed
+    EXPECT_NO_THROW(
+        parse_case(replace(valid_case(), "name = \"floor\"", "name = \"front_cover-2.a\""), "case.toml"));
+}
+
+// Mill-case keys that would have no effect are refused with what to do instead.
+TEST(CaseParser, MillCaseRefusesKeysWithoutEffect) {
+    const std::string t1 = "[simulation]\nend_time_s = 0.4\n[mill]\n";
+    const std::string m1 = error_of(t1);
+    expect_located(m1, t1, "end_time_s", "simulation.end_time_s");
+    EXPECT_NE(m1.find("schedule.revolutions"), std::string::npos) << m1;
+    EXPECT_NE(error_of("[mill]\n", {{"simulation.end_time_s", "0.4"}}).find("command line"),
+              std::string::npos);
+    // 0 (older resolved cases wrote it) means none
+    EXPECT_NO_THROW(parse_case("[simulation]\nend_time_s = 0\n[mill]\n", "x.toml"));
+    const std::string t2 = "[mill]\n[operating]\ninternal_volume_m3 = 0.05\n";
+    const std::string m2 = error_of(t2);
+    expect_located(m2, t2, "internal_volume_m3", "operating.internal_volume_m3");
+    EXPECT_NE(m2.find("table_mass_kg"), std::string::npos) << m2;
+    // and a mill's resolved case names neither
+    const std::string r = resolved_toml(parse_case("[mill]\n", "x.toml"));
+    EXPECT_EQ(r.find("end_time_s"), std::string::npos);
+    EXPECT_EQ(r.find("internal_volume_m3"), std::string::npos);
 }

@@ -3,18 +3,22 @@
 #include "io_test_util.hpp"
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "common/error.hpp"
 #include "io/csv_writer.hpp"
 #include "io/file_util.hpp"
+#include "io/run_folder.hpp"
 #include "io/vtk_writer.hpp"
 
 using namespace ms;
@@ -229,4 +233,123 @@ TEST(CsvWriter, KillNineLeavesCompleteRows) {
     ASSERT_GT(t.rows(), 10u);
     for (std::size_t i = 0; i < t.rows(); ++i)
         ASSERT_EQ(t.data[2][i], -static_cast<double>(i));
+}
+
+// RFC 4180 for text that reaches a CSV: quoted when it holds a separator, a
+// quote or a line break (quotes doubled), and never a spreadsheet formula.
+TEST(CsvWriter, TextFieldsAreQuotedAndNeverFormulas) {
+    EXPECT_EQ(csv_field("steel"), "steel");
+    EXPECT_EQ(csv_field("fl,oor"), "\"fl,oor\"");
+    EXPECT_EQ(csv_field("a\"b"), "\"a\"\"b\"");
+    EXPECT_EQ(csv_field("x\ny"), "\"x\ny\"");
+    EXPECT_EQ(csv_field("x\r\ny"), "\"x\r\ny\"");
+    EXPECT_EQ(csv_field("=HYPERLINK(\"http://x\")"), "\"'=HYPERLINK(\"\"http://x\"\")\"");
+    EXPECT_EQ(csv_field("=1+1"), "'=1+1");
+    for (const char* f : {"+1", "-1", "@SUM(A1)", "\tx"})
+        EXPECT_EQ(csv_field(f).substr(0, 1), "'") << f;
+    EXPECT_EQ(csv_field(""), "");
+
+    // a material name the engine was given by a program (case files refuse
+    // these): the particles file keeps 15 fields per row
+    const auto dir = temp_dir("csvquote");
+    dem::MaterialTable m;
+    m.add({"=st,eel", 7800, 2e11, 0.3});
+    dem::Particles p;
+    p.add({0, 0, 0}, {}, {}, 0.01, 7800, 0);
+    const std::string path = (dir / "particles.csv").string();
+    write_particles_csv(path, p, m, 0.0);
+    const std::string text = read_file(path);
+    const std::string last = text.substr(text.rfind('\n', text.size() - 2) + 1);
+    EXPECT_NE(last.find(",\"'=st,eel\"\n"), std::string::npos) << last;
+    EXPECT_EQ(std::count(last.begin(), last.end(), ','), 15); // 14 separators + the one inside quotes
+}
+
+// A full file system: /dev/full takes the open and fails every write with
+// ENOSPC. The log and the CSV writers stop with the file and the reason.
+TEST(WriteErrors, FullDiskStopsTheLogAndTheCsvWriters) {
+    if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+    RunLog log("/dev/full");
+    try {
+        log.info("first line");
+        ADD_FAILURE() << "a log line on a full disk must throw";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(std::strerror(ENOSPC)), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(log.failed());
+    EXPECT_NO_THROW(log.info("the error's own message")); // stderr only now
+    try {
+        CsvAppender csv("/dev/full", {"comment"}, {"t_s", "x"}, CsvAppender::Mode::Create);
+        ADD_FAILURE() << "the CSV header on a full disk must throw";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(std::strerror(ENOSPC)), std::string::npos) << e.what();
+    }
+}
+
+// A disk that fills up while a file is replaced: the file-size limit
+// (RLIMIT_FSIZE, no privileges needed) makes the write fail part way. The
+// good file stays as it was and no temporary is left. In a child process,
+// so the limit does not reach the other tests.
+TEST(WriteErrors, AtomicWriteOnAFullDiskKeepsTheOldFile) {
+    const auto dir = temp_dir("fulldisk");
+    const std::string path = (dir / "summary.json").string();
+    const std::string good = "{\"p_dem_mill_w\": 330.75}\n";
+    write_file_atomic(path, good);
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        std::signal(SIGXFSZ, SIG_IGN); // a write past the limit then fails with EFBIG
+        const rlimit lim{4096, 4096};
+        ::setrlimit(RLIMIT_FSIZE, &lim);
+        int code = 1;
+        try {
+            write_file_atomic(path, std::string(100000, 'x'));
+        } catch (const Error& e) {
+            code = std::string(e.what()).find(std::strerror(EFBIG)) != std::string::npos ? 0 : 2;
+        }
+        ::_exit(code);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "1: no error thrown, 2: the error does not give the reason";
+    EXPECT_EQ(read_file(path), good);
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+// --force on a folder whose old outputs cannot be removed stops before the
+// run starts, naming what could not go. In a child that is not root (root
+// removes files from a read-only folder): as root it becomes nobody.
+TEST(WriteErrors, ForceStopsWhenTheOldRunCannotBeRemoved) {
+    const fs::path dir = fs::temp_directory_path() / ("ms_io_forcero_" + std::to_string(::getpid()));
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        if (::geteuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) ::_exit(3);
+        int code = 1;
+        try {
+            fs::create_directories(dir / "vtk");
+            write_file_atomic((dir / "summary.json").string(), "{}");
+            write_file_atomic((dir / "vtk" / "a.vtp").string(), "x");
+            fs::permissions(dir / "vtk", fs::perms::owner_read | fs::perms::owner_exec);
+            try {
+                prepare_run_folder(dir.string(), true);
+            } catch (const Error& e) {
+                code = std::string(e.what()).find("cannot remove") != std::string::npos ? 0 : 2;
+            }
+            fs::permissions(dir / "vtk", fs::perms::owner_all);
+            fs::remove_all(dir);
+        } catch (const std::exception&) {
+            code = 4;
+        }
+        ::_exit(code);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status));
+    if (WEXITSTATUS(status) == 3) GTEST_SKIP() << "cannot drop root";
+    EXPECT_EQ(WEXITSTATUS(status), 0)
+        << "1: --force went on, 2: the message does not say why, 4: set-up failed";
 }

@@ -1,5 +1,6 @@
 // Sweep files, case names, shards, manifest and the summary table: no
 // simulation, only files.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -110,6 +111,17 @@ TEST(SweepSpec, PresetsParse) {
     std::vector<std::string> study_sets = full.sets;
     study_sets.push_back("schedule.seed=2");
     EXPECT_EQ(rep.sets, study_sets);
+    // every sweep file in cases/ loads (the liner pair of docs/compare.md too)
+    int sweeps = 0;
+    for (const auto& e : fs::directory_iterator(kSrc + "/cases")) {
+        if (e.path().extension() != ".toml") continue;
+        const std::string text = ms::io::read_file(e.path().string());
+        if (text.rfind("[sweep]", 0) != 0 && text.find("\n[sweep]") == std::string::npos) continue;
+        SCOPED_TRACE(e.path().string());
+        EXPECT_FALSE(sweep_cases(load_sweep(e.path().string())).empty());
+        ++sweeps;
+    }
+    EXPECT_GE(sweeps, 5);
 }
 
 TEST(SweepSpec, CoarseFirstOrderRefinesTheGrid) {
@@ -236,7 +248,8 @@ TEST(SweepState, FileTail) {
 }
 
 // The summary table from hand-written case files: the exact column list of
-// issue 5, values taken from the right file, NaN for values a run lacks, and
+// issue 5, values taken from the right file, NaN for values a run could not
+// compute (null in its JSON), and
 // failed / unfinished cases listed instead of silently dropped.
 TEST(SweepSummary, ColumnsAndSources) {
     TempDir t;
@@ -256,12 +269,13 @@ TEST(SweepSummary, ColumnsAndSources) {
                            {"energy_balance_rel_err", -0.002},
                            {"wall_s", 61.5},
                            {"p_forces_w", -1.0}}; // p_forces_w must come from analysis
-        nlohmann::json ana{{"p_forces_w", 180.0},     {"diff_forces_dem_pct", 5.5},
-                           {"t_ff_nm", 91.0},         {"t_al_nm", -1.0},
-                           {"t_bf_nm", -47.0},        {"t_tf_nm", 9.0},
-                           {"shoulder_deg", 60.5},    {"diff_forces_exact_dem_pct", 1.25},
-                           {"p_forces_stderr_w", 4.5}};
-        if (with_toe) ana["toe_deg"] = 238.5;
+        nlohmann::json ana{{"p_forces_w", 180.0},      {"diff_forces_dem_pct", 5.5},
+                           {"t_ff_nm", 91.0},          {"t_al_nm", -1.0},
+                           {"t_bf_nm", -47.0},         {"t_tf_nm", 9.0},
+                           {"shoulder_deg", 60.5},     {"diff_forces_exact_dem_pct", 1.25},
+                           {"p_forces_stderr_w", 4.5}, {"impact_deg", nullptr}};
+        // null: what the analysis writes when it could not place the toe
+        ana["toe_deg"] = with_toe ? nlohmann::json(238.5) : nlohmann::json(nullptr);
         ms::io::write_file_atomic(case_dir(dir, c.name) + "/summary.json", run.dump());
         ms::io::write_file_atomic(case_dir(dir, c.name) + "/analysis/analysis.json", ana.dump());
         record_done(dir, c, 60, 1);
@@ -306,6 +320,41 @@ TEST(SweepSummary, ColumnsAndSources) {
     EXPECT_EQ(j["failed"][0]["name"], cases[1].name);
     EXPECT_EQ(j["missing"][0], cases[2].name);
     EXPECT_FALSE(j["complete"].get<bool>());
+}
+
+// A key missing from a finished case's JSON (renamed, or written by another
+// build) is not a NaN in the table: the case is listed as failed, with the
+// file, the key and what to do.
+TEST(SweepSummary, MissingKeyIsAFailureNotANaN) {
+    TempDir t;
+    const std::string dir = t.path.string();
+    const SweepSpec s = parse("speed_frac = [0.7]\nfill_frac = [0.3]\n");
+    const auto cases = sweep_cases(s);
+    fs::create_directories(case_dir(dir, cases[0].name) + "/analysis");
+    nlohmann::json run{{"speed_frac", 0.7},    {"omega_rad_s", 3.2},    {"fill_frac", 0.3},
+                       {"load_mass_kg", 55.5}, {"ball_count", 1268},    {"p_dem_ring_w", 190.5},
+                       {"p_dem_covers_w", 1},  {"p_dem_mill_w", 191.5}, {"energy_balance_rel_err", nullptr},
+                       {"wall_s", 1}};
+    nlohmann::json ana{{"p_forces_w", 180.0}, {"diff_forces_dem_pct", 5.5}, {"t_ff_nm", 91.0},
+                       {"t_al_nm", -1.0},     {"t_bf_nm", -47.0},           {"t_tf_nm", 9.0},
+                       {"toe_deg", 230},      {"shoulder_deg", 60.5},       {"p_forces_stderr_w", 4.5},
+                       {"impact_deg", 1}}; // no diff_forces_exact_dem_pct
+    ms::io::write_file_atomic(case_dir(dir, cases[0].name) + "/summary.json", run.dump());
+    ms::io::write_file_atomic(case_dir(dir, cases[0].name) + "/analysis/analysis.json", ana.dump());
+    record_done(dir, cases[0], 60, 1);
+    const SweepSummary sum = collect_summary(dir, cases);
+    EXPECT_TRUE(sum.rows.empty());
+    ASSERT_EQ(sum.failed.size(), 1u);
+    const std::string why = sum.failed[0].log_tail + " " + sum.failed[0].status;
+    EXPECT_NE(why.find("has no 'diff_forces_exact_dem_pct'"), std::string::npos) << why;
+    EXPECT_NE(why.find("--reanalyze"), std::string::npos) << why;
+    EXPECT_NE(why.find("analysis.json"), std::string::npos) << why;
+    // null stays a value the run could not compute (the energy balance here)
+    ana["diff_forces_exact_dem_pct"] = 1.0;
+    ms::io::write_file_atomic(case_dir(dir, cases[0].name) + "/analysis/analysis.json", ana.dump());
+    const SweepSummary ok = collect_summary(dir, cases);
+    ASSERT_EQ(ok.rows.size(), 1u);
+    EXPECT_TRUE(std::isnan(ok.rows[0].values[16])); // energy_balance_rel_err
 }
 
 // The ETA weighs each case by balls x expected simulated time:
