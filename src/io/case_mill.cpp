@@ -114,7 +114,9 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
         o.fill_frac = r.number("fill_frac", o.fill_frac);
         if (!(o.fill_frac > 0 && o.fill_frac < 1))
             r.fail("fill_frac", fmt::format("must be in (0, 1), got {}", o.fill_frac));
-        if (r.has("internal_volume_m3"))
+        // 0.0396, the old default, is what case.resolved.toml of earlier runs
+        // holds: those still parse (analyze, report, --resume)
+        if (r.has("internal_volume_m3") && r.number("internal_volume_m3") != 0.0396)
             r.fail("internal_volume_m3",
                    "is no longer a key (it had no effect): the load mass comes from table_fill / "
                    "table_mass_kg (the paper's Table 1, which refers to its 0.0396 m3); the drum's own "

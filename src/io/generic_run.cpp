@@ -113,10 +113,22 @@ nlohmann::json world_summary(const CaseSpec& c, const dem::World& w) {
 
 } // namespace
 
+// The hash is over the resolved case as it was written up to 2026-12-20: a
+// mill case then also wrote `end_time_s = 0.0` and `internal_volume_m3 =
+// 0.0396`, two lines without effect since removed from case.resolved.toml.
+// They are put back here so that the checkpoints of earlier runs resume.
 std::uint64_t case_fingerprint(const CaseSpec& c) {
     CaseSpec copy = c;
     copy.source_path.clear();
-    const std::string text = resolved_toml(copy);
+    std::string text = resolved_toml(copy);
+    if (c.mill) {
+        const auto sim = text.find("[simulation]\n");
+        if (sim != std::string::npos) text.insert(sim + 13, "end_time_s = 0.0\n");
+        const auto op = text.find("\n[operating]\n");
+        const auto fill = op == std::string::npos ? op : text.find("\nfill_frac = ", op);
+        const auto eol = fill == std::string::npos ? fill : text.find('\n', fill + 1);
+        if (eol != std::string::npos) text.insert(eol + 1, "internal_volume_m3 = 0.0396\n");
+    }
     std::uint64_t h = 1469598103934665603ull;
     for (unsigned char ch : text)
         h = (h ^ ch) * 1099511628211ull;
