@@ -152,6 +152,12 @@ def report_sweep(sweep_dir, out_dir):
                                  "one row of summary.csv per operating condition. Torques: positive when they resist the "
                                  "rotation.", sweep_dir)
     outcome = Outcome()
+    if sw.unreadable:
+        page.note("Finished cases left out",
+                  "These cases finished (DONE) but their summary.json could not be read, so no figure shows "
+                  "them: " + "; ".join(f"{n}: {why}" for n, why in sw.unreadable))
+        print(f"report: {len(sw.unreadable)} finished case(s) left out, their summary.json cannot be read: "
+              + ", ".join(n for n, _ in sw.unreadable), file=sys.stderr)
     all_forces, all_forces_notes = None, []
     for name, title, caption, fn in rs.SWEEP_FIGURES:
         draw(page, outcome, name, title, caption, lambda fn=fn: fn(sw, out_dir),

@@ -25,8 +25,10 @@ def final_mill_angle_rad(run_dir, summary):
             f.seek(max(0, os.path.getsize(path) - 65536))
             last = f.read().decode("utf-8", "replace").strip().splitlines()[-1].split(",")
         return float(last[1]) + omega * (t_end - float(last[0]))
-    except (OSError, ValueError, IndexError):
-        return omega * t_end  # no record: assume a constant speed from t = 0
+    except (OSError, ValueError, IndexError) as e:
+        # no guess (a constant speed from t = 0 would ignore the ramp and
+        # draw the lifters at a wrong angle): the caller says so on the figure
+        raise rio.MissingInput(f"{path}: no drum angle for the last frame ({e.__class__.__name__}: {e})")
 
 
 def ring_section(run_dir, angle_rad):
@@ -80,8 +82,12 @@ def particles_panel(ax, run_dir, summary, radius_m, vmax):
     order = np.argsort(xyz[:, 2])  # back to front along the axis: the front cover side on top
     sc = ax.scatter(xyz[order, 0], xyz[order, 1], s=(2 * radius[order] * pts_per_m) ** 2, c=speed[order],
                     cmap=st.SPEED_CMAP, vmin=0, vmax=vmax, linewidths=0.15, edgecolors="0.15", rasterized=True)
-    angle = final_mill_angle_rad(run_dir, summary)
-    draw_mill(ax, radius_m, ring_section(run_dir, angle))
+    try:
+        draw_mill(ax, radius_m, ring_section(run_dir, final_mill_angle_rad(run_dir, summary)))
+    except rio.MissingInput as e:
+        draw_mill(ax, radius_m, None)
+        ax.text(0.5, 0.02, f"lifters not drawn: {e}", transform=ax.transAxes, ha="center", va="bottom",
+                fontsize=5, color="C3", wrap=True)
     return sc, len(xyz), float(np.max(speed)) if len(speed) else 0.0
 
 

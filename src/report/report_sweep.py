@@ -93,8 +93,11 @@ def collected_errors(sweep_dir):
     return out
 
 
-def finished_cases(sweep_dir):
-    """{(speed, fill) key: Case} of the finished case folders under sweep_dir/cases."""
+def finished_cases(sweep_dir, unreadable=None):
+    """{(speed, fill) key: Case} of the finished case folders under sweep_dir/cases.
+
+    A finished case (DONE) whose summary.json cannot be read is not dropped
+    in silence: (name, reason) goes to `unreadable`, which the page lists."""
     out = {}
     root = os.path.join(sweep_dir, "cases")
     if not os.path.isdir(root):
@@ -108,8 +111,10 @@ def finished_cases(sweep_dir):
         try:
             s = rio.read_json(os.path.join(path, "summary.json"))
             c = Case(name, path, s)
-        except (rio.MissingInput, KeyError, TypeError, ValueError):
-            continue  # unfinished or foreign folder
+        except (rio.MissingInput, KeyError, TypeError, ValueError) as e:
+            if unreadable is not None:
+                unreadable.append((name, f"{e.__class__.__name__}: {e}"))
+            continue
         out[(key(c.speed), key(c.fill))] = c
     return out
 
@@ -117,7 +122,8 @@ def finished_cases(sweep_dir):
 class SweepContext:
     def __init__(self, sweep_dir):
         self.dir = sweep_dir
-        self.cases = finished_cases(sweep_dir)
+        self.unreadable = []  # finished cases whose summary.json could not be read: listed on the page
+        self.cases = finished_cases(sweep_dir, self.unreadable)
         self.source = os.path.join(sweep_dir, "summary.csv")
         self.rows, self.columns, self.rows_note = [], [], None
         try:

@@ -289,6 +289,15 @@ class ReportTest(unittest.TestCase):
         self.assertIn("missing column(s) diff_forces_dem_pct", index)
         self.assertIn("the nearest fill, 25 %, is shown", index)
         self.assertIn("s65_f25: ", index)  # the front view without its particle file
+        # A finished case whose summary.json is unreadable is listed, not dropped in silence.
+        with open(os.path.join(sweep, "cases", "s65_f45", "summary.json"), "w") as f:
+            f.write("{broken")
+        r = self.report(sweep)
+        with open(os.path.join(sweep, "report", "index.html"), encoding="utf-8") as f:
+            index = f.read()
+        self.assertIn("Finished cases left out", index)
+        self.assertIn("s65_f45: ", index)
+        self.assertIn("s65_f45", r.stderr)
 
     def test_errors_surface(self):
         empty = os.path.join(self.tmp, "empty")
