@@ -93,3 +93,33 @@ TEST(FaceGeometry, SignConventions) {
     EXPECT_NEAR(c.ff_m - arms.ff_m, 0.5 * g.lifter_height_m, 0.005);
     EXPECT_DOUBLE_EQ(c.bf_m, arms.bf_m);
 }
+
+// The centroid lever arms and the face-centre angles from the lifter's
+// corners, built here by hand and not through eqs. 8-11: in the lifter's
+// frame (x radial out along the back face, y tangential towards the front
+// face) the back face runs from (D/2, 0) to (D/2 - h, 0), the top face from
+// (D/2 - h, 0) to (D/2 - h, w_t) with w_t = w_b - h tan(alpha), the front face
+// from (D/2 - h, w_t) to (D/2, w_b). Each face's centre is its midpoint; its
+// arm is the distance from the drum axis, its angle atan(y/x). Exact to
+// round-off: a 1 % error in any arm is 1e10 times the tolerance.
+TEST(FaceGeometry, CentroidArmsAreTheDistancesOfTheFaceMidpoints) {
+    const LifterGeometry g;
+    const double R = 0.5 * g.diameter_m, h = g.lifter_height_m, wb = g.base_width_m;
+    const double wt = wb - h * std::tan(g.front_face_angle_rad);
+    struct P {
+        double x, y;
+    };
+    auto mid = [](P a, P b) { return P{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)}; };
+    const P ff = mid({R - h, wt}, {R, wb}), tf = mid({R - h, 0}, {R - h, wt}), bf = mid({R, 0}, {R - h, 0});
+    const LeverArms c = lever_arms(g, LeverArmChoice::Centroid);
+    EXPECT_NEAR(c.ff_m, std::hypot(ff.x, ff.y), 1e-12);
+    EXPECT_NEAR(c.tf_m, std::hypot(tf.x, tf.y), 1e-12);
+    EXPECT_NEAR(c.bf_m, std::hypot(bf.x, bf.y), 1e-12);
+    EXPECT_NEAR(c.al_m, R, 1e-12);
+    const FaceAngles fa = face_angles(g);
+    EXPECT_NEAR(fa.epsilon_rad, std::atan2(ff.y, ff.x), 1e-12); // eq. 9
+    EXPECT_NEAR(fa.gamma_rad, std::atan2(tf.y, tf.x), 1e-12);   // eq. 8
+    // the SetupD100 numbers, for the record: 0.457076, 0.438725, 0.4555 m
+    EXPECT_NEAR(c.ff_m, 0.4570761, 1e-7);
+    EXPECT_NEAR(c.tf_m, 0.4387252, 1e-7);
+}
