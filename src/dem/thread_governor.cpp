@@ -54,7 +54,8 @@ void ThreadGovernor::end_epoch(double t) {
     home_time_ = t;
     if (home_best_ == 0 || t < home_best_) home_best_ = t;
     ++epochs_since_probe_;
-    const bool slowed = t > kTriggerRatio * home_best_;
+    slow_epochs_ = t > kTriggerRatio * home_best_ ? slow_epochs_ + 1 : 0;
+    const bool slowed = slow_epochs_ >= kTriggerEpochs;
     if (slowed) interval_ = kFirstInterval;
     if (!slowed && epochs_since_probe_ < interval_) return;
     int p = next_probe_ % n_cand_;
@@ -62,6 +63,7 @@ void ThreadGovernor::end_epoch(double t) {
     next_probe_ = (p + 1) % n_cand_;
     cur_ = p;
     probing_ = true;
+    slow_epochs_ = 0;
 }
 
 } // namespace ms::dem

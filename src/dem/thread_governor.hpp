@@ -37,13 +37,17 @@ class ThreadGovernor {
     // enough to average over several list rebuilds (one per ~5 steps on a
     // tumbling load), short enough to react within a second.
     static constexpr std::uint64_t kEpochMinSteps = 64;
-    static constexpr double kEpochMinSeconds = 0.1;
+    static constexpr double kEpochMinSeconds = 0.2;
     // A probe at another size must win by this much to switch: epoch times
     // scatter by a few per cent on a quiet machine.
     static constexpr double kSwitchMargin = 0.9;
-    // An epoch this much slower than the best at the current size since the
-    // last switch (the load on the machine changed) starts a probe at once.
-    static constexpr double kTriggerRatio = 1.3;
+    // Two epochs in a row this much slower than the best at the current size
+    // since the last switch (the load on the machine changed) start a probe
+    // at once. Two, and 1.5: epochs on a quiet virtual machine scatter by
+    // 30 %, and each probe costs more than its own steps (the idle thread
+    // sleeps, and its caches go cold).
+    static constexpr double kTriggerRatio = 1.5;
+    static constexpr int kTriggerEpochs = 2;
     // Epochs between probes: the first comes soon (a core may be taken from
     // the start), then each failed probe makes the wait 4x longer, to a
     // probe share below 1 % on a steady machine.
@@ -64,7 +68,7 @@ class ThreadGovernor {
     bool probing_ = false;
     double home_time_ = 0; // mean step time of the home size's last epoch
     double home_best_ = 0; // its best since the last switch
-    int interval_ = kFirstInterval, epochs_since_probe_ = 0;
+    int interval_ = kFirstInterval, epochs_since_probe_ = 0, slow_epochs_ = 0;
     std::uint64_t epoch_steps_ = 0;
     double epoch_s_ = 0;
     std::uint64_t switches_ = 0;

@@ -22,6 +22,13 @@ inline nlohmann::json thread_governor_json(const dem::ThreadGovernor& g) {
     return j;
 }
 
+/// "1 thread", "up to 2 threads" (the governor may use fewer), "2 threads" (fixed)
+inline std::string threads_text(const dem::World& w) {
+    const int n = w.thread_governor().max_threads();
+    if (n == 1) return "1 thread";
+    return std::string(w.thread_governor().adaptive() ? "up to " : "") + std::to_string(n) + " threads";
+}
+
 /// {"integration": share, "list_rebuild": ..., ...} of the steps since the last reset
 inline nlohmann::json phase_share_json(const dem::PhaseTimes& t) {
     nlohmann::json j;

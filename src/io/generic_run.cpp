@@ -186,9 +186,9 @@ int run_generic_case(const CaseSpec& c, const SimulateOptions& opts) {
     const Ticker k_groups{w.groups.empty() ? 0.0 : o.groups_csv_interval_s, dt};
     const Ticker k_vtk{o.vtk_interval_s, dt}, k_csv{o.particles_csv_interval_s, dt};
     const Ticker k_ckpt{o.checkpoint_interval_s, dt};
-    log.info(fmt::format("{} particles, {} walls, {} groups, dt = {:.4g} s, {} steps to t = {} s, {} threads",
+    log.info(fmt::format("{} particles, {} walls, {} groups, dt = {:.4g} s, {} steps to t = {} s, {}",
                          w.particles.size(), w.walls.size(), w.groups.size(), dt, end_step,
-                         c.simulation.end_time_s, omp_get_max_threads()));
+                         c.simulation.end_time_s, threads_text(w)));
 
     const std::string groups_path = (fs::path(dir) / "groups.csv").string();
     if (resume && k_groups.on()) truncate_csv_after(groups_path, w.time() + 0.5 * dt);

@@ -268,10 +268,10 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     MillRunFolder& out = *folder;
     out.log(
         fmt::format("millsense mill run{}: {} balls of {:.1f} mm, {} triangles, speed {:.0f} % of critical "
-                    "({:.4f} rad/s), fill {:.1f} %, dt = {:.3g} s, {} threads",
+                    "({:.4f} rad/s), fill {:.1f} %, dt = {:.3g} s, {}",
                     resume ? " (resumed)" : "", sc.op.ball_count, 2e3 * sc.op.ball_radius_m,
                     sc.mesh.n_triangles(), 100 * m.operating.speed_frac, sc.op.omega_rad_s,
-                    100 * m.operating.fill_frac, w.dt(), omp_get_max_threads()));
+                    100 * m.operating.fill_frac, w.dt(), io::threads_text(w)));
     if (resume) {
         out.reopen_signals(loop.rec.columns(), loop.st.signal_rows);
         out.log(fmt::format("resumed from the checkpoint at t = {:.6g} s, step {}, {} signal rows", w.time(),

@@ -39,8 +39,8 @@ TEST(ThreadGovernor, BusyCoreDropsToOneThreadThenReturns) {
     const auto at1 = g.steps_at(1), at2 = g.steps_at(2);
     run(g, 20000, time_at);
     EXPECT_EQ(g.team(), 1);
-    // it noticed within two epochs (the slow epoch triggers a probe at once)
-    EXPECT_LT(g.steps_at(2) - at2, 300u);
+    // it noticed within three epochs (two slow ones in a row trigger a probe at once)
+    EXPECT_LT(g.steps_at(2) - at2, 500u);
     EXPECT_GT(g.steps_at(1) - at1, 19000u);
     busy = false; // the other process ends: back to 2 at the next probe
     run(g, 60000, time_at);
