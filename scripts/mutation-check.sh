@@ -5,7 +5,7 @@
 # a hole in the suite. The table goes to stdout (and to $1 if given);
 # docs/verification.md holds the last result.
 #
-#   scripts/mutation-check.sh [OUT.md]      # about 15-25 min on 2 cores
+#   scripts/mutation-check.sh [OUT.md]      # about 10 min on 2 cores
 #   FULL=1 scripts/mutation-check.sh        # the whole suite per fault (~1 h)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

@@ -13,6 +13,7 @@
 
 #include "cli/bench_state.hpp"
 #include "cli/command_registry.hpp"
+#include "cli/number_checks.hpp"
 #include "common/build_info.hpp"
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
@@ -170,29 +171,30 @@ ms::cli::RegisterCommand reg("bench", [](CLI::App& app) {
         app.add_subcommand("bench", "Benchmark the engine on the SetupD100 mill (particle-timesteps/s)");
     auto o = std::make_shared<BenchOptions>();
     sub->add_option("--steps", o->steps, "timed steps per thread count (default 3000)")
-        ->check(CLI::PositiveNumber);
-    sub->add_option("--threads", o->threads, "thread counts to time");
+        ->check(ms::cli::whole_number_from(1));
+    sub->add_option("--threads", o->threads, "thread counts to time")->check(ms::cli::whole_number_from(1));
     sub->add_flag("--fixed-threads", o->fixed_threads,
                   "use exactly each thread count (by default the engine's governor may use fewer when that "
                   "is faster, as in a run)");
-    sub->add_option("--speed", o->c.speed, "fraction of critical speed")->check(CLI::Range(0.05, 2.0));
-    sub->add_option("--fill", o->c.fill, "fill fraction")->check(CLI::Range(0.25, 0.45));
+    sub->add_option("--speed", o->c.speed, "fraction of critical speed")
+        ->check(ms::cli::number_in(0.05, 2.0));
+    sub->add_option("--fill", o->c.fill, "fill fraction")->check(ms::cli::number_in(0.25, 0.45));
     sub->add_option("--spin-up", o->spin_up_s,
                     "time a bed spun up this many simulated seconds from the fill (not kept) instead of the "
                     "study state")
-        ->check(CLI::PositiveNumber);
+        ->check(ms::cli::positive_number());
     sub->add_option("--revolutions", o->c.revolutions,
                     "whole revolutions at speed after the ramp in the study state (default 1)")
-        ->check(CLI::Range(0.1, 100.0));
+        ->check(ms::cli::number_in(0.1, 100.0));
     sub->add_option("--scale", o->c.scale,
                     "drum length x SCALE at the same fill: SCALE x the balls (the O(N) check: 4, 16)")
-        ->check(CLI::Range(0.25, 64.0));
+        ->check(ms::cli::number_in(0.25, 64.0));
     sub->add_option("--state", o->state_dir,
                     "folder that keeps the study states, one per physics digest and load (default: "
                     "bench-state/ beside the executable)");
     sub->add_option("--ball-diameter", o->c.ball_diameter_m, "ball diameter, m (0.011 for SetupD100)");
     sub->add_option("--skin", o->c.skin_fraction, "Verlet skin, fraction of the ball radius")
-        ->check(CLI::PositiveNumber)
+        ->check(ms::cli::positive_number())
         ->capture_default_str();
     sub->add_option(
            "--from", o->from_dir,

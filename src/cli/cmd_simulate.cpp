@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "cli/command_registry.hpp"
+#include "cli/number_checks.hpp"
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
 #include "io/generic_run.hpp"
@@ -103,16 +104,18 @@ const RegisterCommand kRegister{
         sub->add_option("--threads", args->threads,
                         "OpenMP threads (default: the case's simulation.threads, "
                         "0 = all cores)")
-            ->check(CLI::NonNegativeNumber);
+            ->check(whole_number_from(0));
         sub->add_flag("--fixed-threads", args->fixed_threads,
                       "Use all --threads at every step (by default the engine measures and uses fewer when "
                       "that is faster, as on a core shared with another process; results are identical)");
         sub->add_option("--speed", args->speed,
-                        "Mill speed, fraction of critical speed (operating.speed_frac)")
-            ->check(CLI::PositiveNumber);
+                        "Mill speed, fraction of critical speed (operating.speed_frac), > 0; the paper's "
+                        "study spans 0.55-0.95, and above 1 the charge centrifuges")
+            ->check(positive_number());
         sub->add_option("--fill", args->fill,
-                        "Mill fill level, fraction of the internal volume (operating.fill_frac)")
-            ->check(CLI::PositiveNumber);
+                        "Mill fill level, fraction of the internal volume (operating.fill_frac), in (0, 1) "
+                        "and within the load-mass table (Table 1: 0.25-0.45)")
+            ->check(positive_number());
         sub->add_option("--set", args->sets, "Override any case value: KEY=VALUE (TOML value), repeatable");
         sub->add_flag("--dry-run", args->dry_run,
                       "Resolve the case and build the scene; run and write nothing");

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cli/command_registry.hpp"
+#include "cli/number_checks.hpp"
 #include "common/error.hpp"
 #include "sweep/sweep_runner.hpp"
 
@@ -19,9 +20,9 @@ ms::cli::RegisterCommand reg_sweep("sweep", [](CLI::App& app) {
     sub->add_option("--out", opt->out_dir, "sweep folder (created; a folder of the same sweep is resumed)")
         ->required();
     sub->add_option("--jobs", opt->jobs, "cases run side by side (default: one per core)")
-        ->check(CLI::PositiveNumber);
+        ->check(ms::cli::whole_number_from(1));
     sub->add_option("--threads", opt->threads, "OpenMP threads of each case (default: cores / jobs)")
-        ->check(CLI::PositiveNumber);
+        ->check(ms::cli::whole_number_from(1));
     sub->add_option("--shard", *shard,
                     "run only the cases with index % n == i, as i/n (Slurm array: "
                     "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT); then `millsense sweep-merge DIR`");

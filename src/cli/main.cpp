@@ -18,7 +18,9 @@ std::vector<std::pair<std::string, CommandSetup>>& command_registry() {
 } // namespace ms::cli
 
 int main(int argc, char** argv) {
-    CLI::App app{"millsense: DEM simulation of tumbling mills and virtual-sensor analysis of lifter forces"};
+    // named, so that usage lines say "millsense", not the binary's full path
+    CLI::App app{"millsense: DEM simulation of tumbling mills and virtual-sensor analysis of lifter forces",
+                 "millsense"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("millsense ") + ms::kMillsenseVersion + " (git " +
                                           ms::millsense_commit() + ")");

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <istream>
 #include <ostream>
+#include <type_traits>
 
 #include "common/error.hpp"
 #include "dem/world_impl.hpp"
@@ -20,10 +21,19 @@ constexpr std::uint64_t kMagic = 0x4d494c4c53454e53ull; // "MILLSENS"
 // misread. load_state also checks every array's size against the case.
 constexpr std::uint32_t kStateVersion = 2; // 2: WallSlot holds the wall torque, rolling couple included
 
+// Checkpoints copy these records as raw bytes: a change of their layout
+// must come with a new kStateVersion (and the sizes here), or a checkpoint
+// written before would be read into the wrong fields.
+static_assert(sizeof(Vec3) == 24 && sizeof(ContactHistory) == 64 && sizeof(PairResult) == 80);
+static_assert(sizeof(WallSlot) == 184 && sizeof(WallCandidate) == 8 && sizeof(GroupLoad) == 72,
+              "a record that checkpoints copy changed: bump kStateVersion and update these sizes");
+
 template <class T> void put(std::ostream& o, const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
     o.write(reinterpret_cast<const char*>(&v), sizeof(T));
 }
 template <class T> void put_vec(std::ostream& o, const std::vector<T>& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
     put<std::uint64_t>(o, v.size());
     if (!v.empty())
         o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));

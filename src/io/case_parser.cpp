@@ -2,7 +2,9 @@
 // and ranges table by table, then cross-references (material names, groups,
 // interaction pairs). Every error names file, line and key.
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -421,7 +423,12 @@ CaseSpec parse_case(const std::string& toml_text, const std::string& path,
 
 CaseSpec load_case(const std::string& path, const std::vector<Override>& overrides) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(fmt::format("{}: cannot open case file", path));
+    if (!in) {
+        const int err = errno; // what the failed open left
+        std::error_code ec;
+        const std::string why = fs::is_directory(path, ec) ? "it is a folder" : std::strerror(err);
+        throw Error(fmt::format("{}: cannot open case file: {}", path, why));
+    }
     std::ostringstream text;
     text << in.rdbuf();
     return parse_case(text.str(), path, overrides);

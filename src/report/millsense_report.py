@@ -300,10 +300,14 @@ def main(argv=None):
     d = args.dir
     if not os.path.isdir(d):
         fail(f"{d}: no such folder")
-    kind = folder_kind(d) if args.kind == "auto" else args.kind
+    found = folder_kind(d)
+    kind = found if args.kind == "auto" else args.kind
     if kind is None:
         fail(f"{d}: neither a run folder (summary.json), a sweep folder (summary.csv or cases/) nor an "
              "experiment analysis (experiment.json)")
+    if found is not None and kind != found:
+        # a report of the wrong kind would draw nothing and look like success
+        fail(f"{d}: --kind {kind}, but this is a {found} folder; use --kind {found} or --kind auto")
     out_dir = args.out or os.path.join(d, "report")
     try:
         os.makedirs(out_dir, exist_ok=True)

@@ -89,9 +89,16 @@ int dry_run(const io::CaseSpec& spec, const SimulateOptions& opt) {
     j["internal_volume_m3"] = mill::ring_enclosed_volume_m3(sc.mesh.ring);
     if (opt.json) {
         fmt::print("{}\n", j.dump());
-    } else {
-        fmt::print("{}\n", j.dump(2));
+        return 0;
     }
+    // as for a generic scene: the resolved case, then what it builds
+    fmt::print("{}", io::resolved_toml(spec));
+    fmt::print(
+        "\n# dry run: {} balls of {:.1f} mm ({:.2f} kg), speed {:.0f} % of critical ({:.4f} rad/s), fill "
+        "{:.1f} %, dt = {:.3g} s, drum internal volume {:.6f} m3; --json gives every value\n",
+        j.value("ball_count", 0), 1e3 * j.value("ball_diameter_m", 0.0), j.value("load_mass_kg", 0.0),
+        100 * j.value("speed_frac", 0.0), j.value("omega_rad_s", 0.0), 100 * j.value("fill_frac", 0.0),
+        j.value("dt_s", 0.0), j.value("internal_volume_m3", 0.0));
     return 0;
 }
 

@@ -308,6 +308,9 @@ class ReportTest(unittest.TestCase):
         self.assertIn("millsense: error: report of", r.stderr)
         r = millsense("report", os.path.join(self.tmp, "no-such-folder"))
         self.assertNotEqual(r.returncode, 0)
+        r = millsense("report", self.run_dir, "--kind", "sweep")  # a run folder: said, not an empty page
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("this is a run folder", r.stderr)
         r = millsense("report", self.run_dir, env={"MILLSENSE_PYTHON": "/nonexistent/python3"})
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("cannot start the report interpreter '/nonexistent/python3'", r.stderr)
