@@ -219,6 +219,12 @@ void check_case_references(CaseSpec& c, const std::string& file) {
         c.warnings.push_back("mu_rolling is set in [[interactions]] but simulation.rolling_model = \"none\": "
                              "rolling resistance is off");
     if (particle_mats.empty() && !c.mill) c.warnings.push_back("the case has no particles");
+    if (c.mill && c.mill->operating.speed_frac > 1)
+        c.warnings.push_back(
+            fmt::format("operating.speed_frac = {} is above the critical speed: the charge centrifuges "
+                        "against the shell, "
+                        "and the load shape and the pulses of the analysis assume a tumbling charge",
+                        c.mill->operating.speed_frac));
 }
 
 } // namespace ms::io

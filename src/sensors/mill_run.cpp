@@ -102,8 +102,9 @@ int dry_run(const io::CaseSpec& spec, const SimulateOptions& opt) {
     return 0;
 }
 
-constexpr int kHealthEvery = 100;   // steps between full health checks (particles and contacts)
-constexpr double kSpeedFactor = 10; // speed bound: 10 x (drum tip speed + free-fall speed over D)
+constexpr double kEnergyBalanceWarn = 0.05; // |energy_balance_rel_err| above this is a warning
+constexpr int kHealthEvery = 100;           // steps between full health checks (particles and contacts)
+constexpr double kSpeedFactor = 10;         // speed bound: 10 x (drum tip speed + free-fall speed over D)
 constexpr double kOverlapFloor = 0.05;
 constexpr double kOverlapFactor = 2; // overlap bound: 2 x the Hertz overlap of a head-on impact at the
                                      // fastest healthy speed (soft reduced moduli reach ~0.15 normally)
@@ -211,8 +212,33 @@ nlohmann::json completed_summary(const io::CaseSpec& spec, const MillScene& sc, 
         "torques *_tz_nm: z-torque of the force exerted by the particles on the wall; powers: "
         "power the drive delivers, -tz * omega";
     nlohmann::json warns = nlohmann::json::array();
+    for (const auto& x : spec.warnings)
+        warns.push_back(x);
     for (const auto& x : w.warnings())
         warns.push_back(x);
+    // The study's 81 conditions balance within 1.2 % and the reduced case
+    // within 0.6 %: 5 % means the run is not what it claims to be (a time
+    // step too large for the contacts, a charge not in steady state, a
+    // centrifuging mill), and its powers should not be used as they are.
+    if (balanced && std::abs(s["energy_balance_rel_err"].get<double>()) > kEnergyBalanceWarn) {
+        // which of the two: the stored energy still changing (not steady), or
+        // a bookkeeping that does not close (a time step too large)
+        const double closure = (r.drive_power_w - r.dissipation_w - r.energy_change_w) / r.drive_power_w;
+        const std::string why =
+            std::abs(closure) <= kEnergyBalanceWarn
+                ? fmt::format(
+                      "the stored energy still changes by {:+.2f} W: the charge is not steady over the "
+                      "window (a longer settle, ramp or steady_start_s)",
+                      r.energy_change_w)
+                : fmt::format("drive - dissipation - change of stored energy leaves {:+.1f} %: the time step "
+                              "is too large for the contacts (a smaller simulation.rayleigh_fraction)",
+                              100 * closure);
+        warns.push_back(fmt::format("energy balance {:+.1f} % over the analysis window (drive {:.2f} W, "
+                                    "dissipation {:.2f} W): beyond {:.0f} %; {}; do not use the powers as "
+                                    "they are",
+                                    100 * s["energy_balance_rel_err"].get<double>(), r.drive_power_w,
+                                    r.dissipation_w, 100 * kEnergyBalanceWarn, why));
+    }
     if (!balanced)
         warns.push_back(fmt::format("the drive delivered {} W over the analysis window: there is no energy "
                                     "balance (energy_balance_rel_err is null)",
@@ -426,6 +452,12 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
                         ? fmt::format("{:+.2f} %", 100 * s["energy_balance_rel_err"].get<double>())
                         : std::string("none (no drive power)"),
                     wall_s, s["particle_steps_per_s"].get<double>()));
+    // what only the finished window can tell (the warnings of the case and
+    // the engine were logged at the start)
+    for (const auto& wmsg : s["warnings"])
+        if (const std::string t = wmsg.get<std::string>();
+            t.rfind("energy balance", 0) == 0 || t.rfind("the drive delivered", 0) == 0)
+            out.log("warning: " + t);
     return 0;
 }
 

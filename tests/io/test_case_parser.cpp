@@ -381,6 +381,14 @@ TEST(CaseParser, NamesThatWouldBreakACsvAreRefused) {
         parse_case(replace(valid_case(), "name = \"floor\"", "name = \"front_cover-2.a\""), "case.toml"));
 }
 
+// A speed above critical is allowed (a user may study centrifuging), but said.
+TEST(CaseParser, SpeedAboveCriticalIsAWarning) {
+    const CaseSpec c = parse_case("[mill]\n[operating]\nspeed_frac = 2.0\n", "x.toml");
+    ASSERT_EQ(c.warnings.size(), 1u);
+    EXPECT_NE(c.warnings[0].find("above the critical speed"), std::string::npos) << c.warnings[0];
+    EXPECT_TRUE(parse_case("[mill]\n[operating]\nspeed_frac = 0.95\n", "x.toml").warnings.empty());
+}
+
 // Mill-case keys that would have no effect are refused with what to do instead.
 TEST(CaseParser, MillCaseRefusesKeysWithoutEffect) {
     const std::string t1 = "[simulation]\nend_time_s = 0.4\n[mill]\n";
