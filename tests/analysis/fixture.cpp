@@ -1,5 +1,6 @@
 #include "fixture.hpp"
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -39,6 +40,65 @@ FaceProfiles default_profiles() {
     return p;
 }
 
+namespace {
+
+// The face geometry written out here by hand, not taken from the production
+// transforms that the analysis inverts (face_frame, to_global, lever_arms,
+// paper_face_torque_nm), so that an error in those does not cancel.
+//
+// Frames: docs/analysis.md's table, at the face-centre angle th, with
+// e_r = (cos th, sin th) and e_t = (-sin th, cos th): FF compressive normal
+// sin(a) e_r - cos(a) e_t, parallel -(cos(a) e_r + sin(a) e_t); AL and TF
+// normal e_r, parallel -e_t; BF normal e_t, parallel e_r.
+std::array<double, 2> force_by_hand(Face f, double th, double a, double fn, double fp) {
+    const double er[2] = {std::cos(th), std::sin(th)}, et[2] = {-std::sin(th), std::cos(th)};
+    double n[2], q[2];
+    for (int k = 0; k < 2; ++k)
+        switch (f) {
+        case Face::FF:
+            n[k] = std::sin(a) * er[k] - std::cos(a) * et[k];
+            q[k] = -(std::cos(a) * er[k] + std::sin(a) * et[k]);
+            break;
+        case Face::AL:
+        case Face::TF:
+            n[k] = er[k];
+            q[k] = -et[k];
+            break;
+        case Face::BF:
+            n[k] = et[k];
+            q[k] = er[k];
+            break;
+        }
+    return {fn * n[0] + fp * q[0], fn * n[1] + fp * q[1]};
+}
+
+// Lever arms: each face's centre is the midpoint of its two corners in the
+// lifter's frame (FaceGeometry.CentroidArmsAreTheDistancesOfTheFaceMidpoints
+// has the construction); the adjacent liner's is the drum radius.
+double arm_by_hand(Face f, const LifterGeometry& g) {
+    const double R = 0.5 * g.diameter_m, h = g.lifter_height_m, wb = g.base_width_m;
+    const double wt = wb - h * std::tan(g.front_face_angle_rad);
+    switch (f) {
+    case Face::FF:
+        return std::hypot(R - 0.5 * h, 0.5 * (wb + wt));
+    case Face::AL:
+        return R;
+    case Face::BF:
+        return R - 0.5 * h;
+    case Face::TF:
+        return std::hypot(R - h, 0.5 * wt);
+    }
+    return 0;
+}
+
+// The z-torque about the drum axis of force g applied at the face centre
+// r e_r(th): r (e_r x g)_z. (The analysis' resisting-positive torque is minus this.)
+double tz_by_hand(double r, double th, std::array<double, 2> g) {
+    return r * (std::cos(th) * g[1] - std::sin(th) * g[0]);
+}
+
+} // namespace
+
 RunInput make_run(const FixtureSpec& spec, const FaceProfiles& prof) {
     RunInput in;
     in.source = "fixture";
@@ -52,7 +112,11 @@ RunInput make_run(const FixtureSpec& spec, const FaceProfiles& prof) {
                               spec.lifter.empty() ? static_cast<int>(k) : spec.lifter[k],
                               spec.theta0_deg[k] * kPiT / 180});
     const FaceAngles fa = face_angles(spec.geometry);
-    const LeverArms arms = lever_arms(spec.geometry, LeverArmChoice::Centroid);
+    LeverArms arms; // by hand, as the signals are made (not lever_arms())
+    arms.ff_m = arm_by_hand(Face::FF, spec.geometry);
+    arms.al_m = arm_by_hand(Face::AL, spec.geometry);
+    arms.bf_m = arm_by_hand(Face::BF, spec.geometry);
+    arms.tf_m = arm_by_hand(Face::TF, spec.geometry);
     const double alpha = spec.geometry.front_face_angle_rad;
     const auto n =
         static_cast<std::size_t>(std::llround(spec.revolutions_total * period * spec.sample_rate_hz));
@@ -79,15 +143,14 @@ RunInput make_run(const FixtureSpec& spec, const FaceProfiles& prof) {
             for (Face f : kFaces) {
                 const int fi = face_index(f);
                 const double th = s.theta0_rad + fa.offset_rad(f) + mill;
-                const FaceFrame fr = face_frame(f, th, alpha);
-                auto g = to_global(fr, {prof.normal[fi].at(th), prof.parallel[fi].at(th)});
+                auto g = force_by_hand(f, th, alpha, prof.normal[fi].at(th), prof.parallel[fi].at(th));
                 g[0] += spec.noise_n > 0 ? noise(rng) : 0.0;
                 g[1] += spec.noise_n > 0 ? noise(rng) : 0.0;
                 t.data[c++][i] = g[0];
                 t.data[c++][i] = g[1];
                 t.data[c++][i] = 0.0;
-                const double torque = paper_face_torque_nm(f, to_local(fr, g[0], g[1]), alpha, arms);
-                t.data[c++][i] = spec.tz_exact_at_paper_arms ? -torque : -1.05 * torque;
+                const double tz = tz_by_hand(arm_by_hand(f, spec.geometry), th, g);
+                t.data[c++][i] = spec.tz_exact_at_paper_arms ? tz : 1.05 * tz;
             }
         // Ring: every lifter carries the deterministic profile (what eq. 24 assumes).
         double ring = 0;
@@ -97,9 +160,10 @@ RunInput make_run(const FixtureSpec& spec, const FaceProfiles& prof) {
                 const double th = in.sensors[0].theta0_rad + fa.offset_rad(f) + mill -
                                   l * 2 * kPiT / spec.geometry.n_lifters;
                 ring +=
-                    paper_face_torque_nm(f, {prof.normal[fi].at(th), prof.parallel[fi].at(th)}, alpha, arms);
+                    tz_by_hand(arm_by_hand(f, spec.geometry), th,
+                               force_by_hand(f, th, alpha, prof.normal[fi].at(th), prof.parallel[fi].at(th)));
             }
-        t.data[c++][i] = -ring;
+        t.data[c++][i] = ring;
         t.data[c++][i] = 0.0;
         t.data[c++][i] = 0.0;
         t.row_line.push_back(static_cast<long>(i) + 2);
