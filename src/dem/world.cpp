@@ -190,7 +190,7 @@ void World::set_adaptive_threads(bool adaptive) {
 
 void World::step() {
     // the thread count may have been set after setup (bench, a resumed run)
-    if (governor_.max_threads() != omp_get_max_threads() || governor_.adaptive() != adaptive_threads_)
+    if (governor_.max_threads() != omp_get_max_threads())
         governor_.reset(omp_get_max_threads(), adaptive_threads_);
     const auto start = PhaseClock::now();
     auto clock = start;

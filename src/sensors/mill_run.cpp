@@ -160,6 +160,42 @@ void refuse_completed_run(const std::string& dir) {
 
 // summary.json of a completed run: the condition, the window's powers and
 // energy balance, how the window was chosen, and the run's cost.
+// What only the finished analysis window can tell: an energy balance that
+// does not close, or none at all. In summary.json and, at the end of the
+// run, in the log.
+std::vector<std::string> window_warnings(const WindowResult& r) {
+    std::vector<std::string> out;
+    const bool balanced = std::isfinite(r.drive_power_w) && r.drive_power_w > 0;
+    if (!balanced) {
+        out.push_back(fmt::format("the drive delivered {} W over the analysis window: there is no energy "
+                                  "balance (energy_balance_rel_err is null)",
+                                  r.drive_power_w));
+        return out;
+    }
+    // The study's 81 conditions balance within 1.2 % and the reduced case
+    // within 0.6 %: 5 % means the run is not what it claims to be (a time
+    // step too large for the contacts, a charge not in steady state, a
+    // centrifuging mill), and its powers should not be used as they are.
+    const double err = (r.drive_power_w - r.dissipation_w) / r.drive_power_w;
+    if (std::abs(err) <= kEnergyBalanceWarn) return out;
+    // which of the two: the stored energy still changing (not steady), or
+    // a bookkeeping that does not close (a time step too large)
+    const double closure = (r.drive_power_w - r.dissipation_w - r.energy_change_w) / r.drive_power_w;
+    const std::string why =
+        std::abs(closure) <= kEnergyBalanceWarn
+            ? fmt::format("the stored energy still changes by {:+.2f} W: the charge is not steady over the "
+                          "window (a longer settle, ramp or steady_start_s)",
+                          r.energy_change_w)
+            : fmt::format("drive - dissipation - change of stored energy leaves {:+.1f} %: the time step "
+                          "is too large for the contacts (a smaller simulation.rayleigh_fraction)",
+                          100 * closure);
+    out.push_back(
+        fmt::format("energy balance {:+.1f} % over the analysis window (drive {:.2f} W, dissipation "
+                    "{:.2f} W): beyond {:.0f} %; {}; do not use the powers as they are",
+                    100 * err, r.drive_power_w, r.dissipation_w, 100 * kEnergyBalanceWarn, why));
+    return out;
+}
+
 nlohmann::json completed_summary(const io::CaseSpec& spec, const MillScene& sc, const dem::World& w,
                                  const MillLoop& loop, const WindowResult& r, bool resume, double wall_before,
                                  double wall_s, std::uint64_t steps_this_sitting, std::size_t signal_rows) {
@@ -216,33 +252,8 @@ nlohmann::json completed_summary(const io::CaseSpec& spec, const MillScene& sc, 
         warns.push_back(x);
     for (const auto& x : w.warnings())
         warns.push_back(x);
-    // The study's 81 conditions balance within 1.2 % and the reduced case
-    // within 0.6 %: 5 % means the run is not what it claims to be (a time
-    // step too large for the contacts, a charge not in steady state, a
-    // centrifuging mill), and its powers should not be used as they are.
-    if (balanced && std::abs(s["energy_balance_rel_err"].get<double>()) > kEnergyBalanceWarn) {
-        // which of the two: the stored energy still changing (not steady), or
-        // a bookkeeping that does not close (a time step too large)
-        const double closure = (r.drive_power_w - r.dissipation_w - r.energy_change_w) / r.drive_power_w;
-        const std::string why =
-            std::abs(closure) <= kEnergyBalanceWarn
-                ? fmt::format(
-                      "the stored energy still changes by {:+.2f} W: the charge is not steady over the "
-                      "window (a longer settle, ramp or steady_start_s)",
-                      r.energy_change_w)
-                : fmt::format("drive - dissipation - change of stored energy leaves {:+.1f} %: the time step "
-                              "is too large for the contacts (a smaller simulation.rayleigh_fraction)",
-                              100 * closure);
-        warns.push_back(fmt::format("energy balance {:+.1f} % over the analysis window (drive {:.2f} W, "
-                                    "dissipation {:.2f} W): beyond {:.0f} %; {}; do not use the powers as "
-                                    "they are",
-                                    100 * s["energy_balance_rel_err"].get<double>(), r.drive_power_w,
-                                    r.dissipation_w, 100 * kEnergyBalanceWarn, why));
-    }
-    if (!balanced)
-        warns.push_back(fmt::format("the drive delivered {} W over the analysis window: there is no energy "
-                                    "balance (energy_balance_rel_err is null)",
-                                    r.drive_power_w));
+    for (const auto& x : window_warnings(r))
+        warns.push_back(x);
     s["warnings"] = warns;
     return s;
 }
@@ -452,12 +463,9 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
                         ? fmt::format("{:+.2f} %", 100 * s["energy_balance_rel_err"].get<double>())
                         : std::string("none (no drive power)"),
                     wall_s, s["particle_steps_per_s"].get<double>()));
-    // what only the finished window can tell (the warnings of the case and
-    // the engine were logged at the start)
-    for (const auto& wmsg : s["warnings"])
-        if (const std::string t = wmsg.get<std::string>();
-            t.rfind("energy balance", 0) == 0 || t.rfind("the drive delivered", 0) == 0)
-            out.log("warning: " + t);
+    // the case's and the engine's warnings were logged at the start
+    for (const auto& wmsg : window_warnings(r))
+        out.log("warning: " + wmsg);
     return 0;
 }
 
