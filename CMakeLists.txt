@@ -39,7 +39,8 @@ set(MPI_CXX_SKIP_MPICXX ON) # the C API is all we use
 find_package(MPI COMPONENTS CXX QUIET)
 
 # One static library per module; the dependency arrows are the architecture:
-#   common <- dem <- mill <- sensors ; common <- analysis ; io <- cli
+#   common <- dem <- mill <- sensors ; mill <- io ; sensors, io <- run <- sweep <- cli ;
+#   common <- analysis
 function(millsense_module name)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
   add_library(ms_${name} STATIC ${srcs})
@@ -65,8 +66,9 @@ millsense_module(dem ms_common OpenMP::OpenMP_CXX)
 millsense_module(mill ms_dem)
 millsense_module(analysis ms_common nlohmann_json::nlohmann_json)
 millsense_module(io ms_dem ms_mill tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
-millsense_module(sensors ms_dem ms_mill ms_io)
-millsense_module(sweep ms_sensors ms_analysis ms_io)
+millsense_module(sensors ms_dem ms_mill)
+millsense_module(run ms_sensors ms_io ms_mill ms_dem)
+millsense_module(sweep ms_run ms_analysis ms_io)
 if(MPI_CXX_FOUND)
   target_link_libraries(ms_sweep PUBLIC MPI::MPI_CXX)
   target_compile_definitions(ms_sweep PRIVATE MILLSENSE_HAVE_MPI)
@@ -74,7 +76,7 @@ endif()
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(millsense ${cli_srcs})
-target_link_libraries(millsense PRIVATE ms_sweep ms_sensors ms_analysis ms_io ms_mill ms_dem CLI11::CLI11)
+target_link_libraries(millsense PRIVATE ms_sweep ms_run ms_sensors ms_analysis ms_io ms_mill ms_dem CLI11::CLI11)
 
 if(MILLSENSE_TESTS)
   enable_testing()
@@ -86,10 +88,11 @@ if(MILLSENSE_TESTS)
   set(test_libs_mill ms_mill ms_analysis) # analysis: the face conventions shared with the mesh
   set(test_libs_analysis ms_analysis)
   set(test_libs_io ms_io)
-  set(test_libs_sensors ms_sensors)
-  set(test_libs_e2e ms_sensors ms_analysis ms_io nlohmann_json::nlohmann_json)
+  set(test_libs_sensors ms_sensors ms_run)
+  set(test_libs_run ms_run)
+  set(test_libs_e2e ms_run ms_analysis ms_io nlohmann_json::nlohmann_json)
   set(test_libs_sweep ms_sweep nlohmann_json::nlohmann_json)
-  foreach(mod dem mill analysis io sensors e2e sweep)
+  foreach(mod dem mill analysis io sensors run e2e sweep)
     file(GLOB tsrcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${mod}/*.cpp)
     if(tsrcs)
       add_executable(test_${mod} ${tsrcs})

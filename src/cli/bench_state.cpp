@@ -10,11 +10,10 @@
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
 #include "io/file_util.hpp"
-#include "io/generic_run.hpp"
-#include "io/progress.hpp"
+#include "run/progress.hpp"
 #include "mill/operating.hpp"
-#include "sensors/mill_checkpoint.hpp"
-#include "sensors/mill_scene.hpp"
+#include "run/checkpoint.hpp"
+#include "run/mill_job.hpp"
 
 namespace fs = std::filesystem;
 
@@ -39,10 +38,10 @@ std::string bench_case_text(const BenchCase& c) {
 }
 
 std::string bench_state_folder(const std::string& state_dir, const BenchCase& c) {
-    // FNV-1a of the case and the revolutions: the digest names the engine,
-    // this names the load
+    // FNV-1a of the case, the revolutions and the checkpoint format: the
+    // digest names the engine, this names the load and how it is stored
     std::uint64_t h = 1469598103934665603ull;
-    for (unsigned char ch : bench_case_text(c) + fmt::format("rev {}", c.revolutions))
+    for (unsigned char ch : bench_case_text(c) + fmt::format("rev {}{}", c.revolutions, run::kCheckpointFormat))
         h = (h ^ ch) * 1099511628211ull;
     return (fs::path(state_dir) / fmt::format("c{:.0f}-j{:.0f}-x{}-{}-{:08x}", 100 * c.speed, 100 * c.fill,
                                               c.scale, millsense_physics_digest(), h & 0xffffffffu))
@@ -61,11 +60,11 @@ std::string load_or_make_bench_state(const std::string& state_dir, const BenchCa
     const std::string text = bench_case_text(c);
     const std::string origin = (fs::path(dir) / "case.resolved.toml").string();
     io::CaseSpec spec = io::parse_case(text, origin);
-    const std::uint64_t fingerprint = io::case_fingerprint(spec);
-    sensors::MillScene sc = sensors::build_mill_scene(spec, w);
-    w.setup(sc.settings);
-    if (fs::exists(sensors::checkpoint_path(dir))) {
-        sensors::read_mill_checkpoint(dir, fingerprint, w);
+    const std::uint64_t fingerprint = run::case_fingerprint(spec);
+    const mill::MillScene sc = run::build_mill_world(spec, w);
+    w.setup(run::mill_settings(spec));
+    if (fs::exists(run::checkpoint_path(dir))) {
+        run::read_checkpoint_world(dir, {"mill", fingerprint, 0}, w);
         return dir;
     }
     const double t_end = sc.ramp_end_s + c.revolutions * sc.revolution_s;
@@ -76,9 +75,9 @@ std::string load_or_make_bench_state(const std::string& state_dir, const BenchCa
                    w.particles.size(), c.revolutions, 100 * c.speed, t_end, static_cast<long>(t_end / w.dt()),
                    dir);
     {
-        io::ProgressOptions po;
+        run::ProgressOptions po;
         po.quiet = quiet;
-        io::Progress progress(w.time(), t_end, nullptr, po);
+        run::Progress progress(w.time(), t_end, nullptr, po);
         std::uint64_t psteps = 0;
         while (w.time() < t_end) {
             w.step();
@@ -93,7 +92,7 @@ std::string load_or_make_bench_state(const std::string& state_dir, const BenchCa
     const std::string tmp = dir + fmt::format(".tmp{}", static_cast<long>(::getpid()));
     fs::create_directories(tmp);
     io::write_file_atomic((fs::path(tmp) / "case.resolved.toml").string(), text);
-    sensors::write_mill_checkpoint(tmp, fingerprint, sensors::MillLoopState{}, w);
+    run::write_checkpoint(tmp, {"mill", fingerprint, 0}, w, {});
     std::error_code ec;
     fs::rename(tmp, dir, ec);
     if (ec) { // another bench made it meanwhile: theirs is the same state

@@ -19,9 +19,8 @@
 #include "io/case_spec.hpp"
 #include "io/engine_stats.hpp"
 #include "io/file_util.hpp"
-#include "io/generic_run.hpp"
-#include "sensors/mill_checkpoint.hpp"
-#include "sensors/mill_scene.hpp"
+#include "run/checkpoint.hpp"
+#include "run/mill_job.hpp"
 
 namespace {
 
@@ -62,13 +61,13 @@ std::string prepare_world(const BenchOptions& o, ms::dem::World& w) {
     }
     ms::io::CaseSpec spec = ms::io::parse_case(text, origin);
     if (!spec.mill) throw ms::Error(fmt::format("bench: {} is not a mill case", origin));
-    const std::uint64_t fingerprint = ms::io::case_fingerprint(spec); // of the case as the run wrote it
+    const std::uint64_t fingerprint = ms::run::case_fingerprint(spec); // of the case as the run wrote it
     if (!o.from_dir.empty() && o.skin_given) spec.simulation.skin_fraction = c.skin_fraction;
-    ms::sensors::MillScene sc = ms::sensors::build_mill_scene(spec, w);
-    w.setup(sc.settings);
+    ms::run::build_mill_world(spec, w);
+    w.setup(ms::run::mill_settings(spec));
     const auto& op = spec.mill->operating;
     if (!o.from_dir.empty()) {
-        ms::sensors::read_mill_checkpoint(o.from_dir, fingerprint, w);
+        ms::run::read_checkpoint_world(o.from_dir, {"mill", fingerprint, 0}, w);
         if (o.skin_given) w.rebuild_neighbor_lists(); // the saved lists were built for the run's skin
         return fmt::format(
             "{}: fill {:.1f} %, speed {:.0f} % of critical, from its checkpoint at t = {:.3f} s", o.from_dir,

@@ -1,5 +1,6 @@
-// `millsense simulate CASE.toml --out DIR`: generic scenes run here (via
-// io/generic_run); cases with a [mill] table go to sensors::run_mill_case.
+// `millsense simulate CASE.toml --out DIR`: generic scenes go to
+// run::run_generic_case, cases with a [mill] table to run::run_mill_case;
+// both run in the one driver (run/driver.hpp).
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -8,10 +9,10 @@
 #include "cli/number_checks.hpp"
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
-#include "io/generic_run.hpp"
 #include "mill/mill_mesh.hpp"
-#include "sensors/mill_run.hpp"
-#include "sensors/mill_scene.hpp"
+#include "mill/mill_scene.hpp"
+#include "run/generic_job.hpp"
+#include "run/mill_job.hpp"
 
 namespace ms::cli {
 namespace {
@@ -42,7 +43,7 @@ int export_geometry(const io::CaseSpec& spec, const std::string& dir, bool force
                     fmt::format("--export-geometry {}: the folder already holds STL files ({}); nothing "
                                 "was changed. Choose another folder or pass --force",
                                 dir, e.path().filename().string()));
-    const sensors::MillScene sc = sensors::describe_mill_scene(spec);
+    const mill::MillScene sc = mill::describe_mill_scene(*spec.mill);
     mill::export_stl(sc.mesh, dir, true);
     fmt::print("{} groups written to {} (one STL per group, binary, metres; ring.stl is the whole ring). Use "
                "them as mill.user_stl = [\"{}/lifter0_BF.stl\", ...] without ring.stl\n",
@@ -51,7 +52,7 @@ int export_geometry(const io::CaseSpec& spec, const std::string& dir, bool force
 }
 
 int run_simulate(const SimulateArgs& a) {
-    io::SimulateOptions opts;
+    run::SimulateOptions opts;
     opts.out_dir = a.out_dir;
     opts.force = a.force;
     opts.threads = a.threads;
@@ -87,10 +88,10 @@ int run_simulate(const SimulateArgs& a) {
     }
     const io::CaseSpec spec = io::load_case(opts.case_path, opts.overrides);
     if (!a.export_dir.empty()) return export_geometry(spec, a.export_dir, a.force);
-    if (spec.mill) return sensors::run_mill_case(spec, opts);
+    if (spec.mill) return run::run_mill_case(spec, opts);
     if (a.speed >= 0 || a.fill >= 0)
         throw Error("--speed and --fill apply only to mill cases (with a [mill] table)");
-    return io::run_generic_case(spec, opts);
+    return run::run_generic_case(spec, opts);
 }
 
 const RegisterCommand kRegister{

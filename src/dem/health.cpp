@@ -156,6 +156,20 @@ HealthReport check_health(const World& w, const HealthLimits& lim) {
                                 lim.axial_max_m));
         }
     }
+    if (lim.check_box) {
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const Vec3& x = p.pos[i];
+            const double out = std::max({lim.box_lo.x - x.x, lim.box_lo.y - x.y, lim.box_lo.z - x.z,
+                                         x.x - lim.box_hi.x, x.y - lim.box_hi.y, x.z - lim.box_hi.z});
+            if (out > 0)
+                return make_report(
+                    w, HealthProblem::Escaped, i, out, 0,
+                    fmt::format("particle {} left the scene: at ({:.4g}, {:.4g}, {:.4g}) m, {:.4g} m outside "
+                                "the box ({:.4g}, {:.4g}, {:.4g}) to ({:.4g}, {:.4g}, {:.4g}) m",
+                                p.id[i], x.x, x.y, x.z, out, lim.box_lo.x, lim.box_lo.y, lim.box_lo.z,
+                                lim.box_hi.x, lim.box_hi.y, lim.box_hi.z));
+        }
+    }
     if (lim.max_overlap_ratio > 0) {
         const World::DeepestContact d = w.deepest_contact();
         if (d.overlap_ratio > lim.max_overlap_ratio) {

@@ -25,6 +25,9 @@ struct HealthLimits {
     bool check_container = false;
     Vec3 axis_point{0, 0, 0}, axis_dir{0, 0, 1};
     double container_radius_m = 0, axial_min_m = 0, axial_max_m = 0;
+    // Or a box (a generic scene): out when the centre is outside [box_lo, box_hi].
+    bool check_box = false;
+    Vec3 box_lo{0, 0, 0}, box_hi{0, 0, 0};
 };
 
 enum class HealthProblem { None, NonFinite, TooFast, Escaped, DeepOverlap };

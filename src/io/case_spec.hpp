@@ -77,21 +77,14 @@ struct OutputSpec {
     double vtk_interval_s = 0;             // 0: off
     double groups_csv_interval_s = 1e-3;   // 0: off; each row is the mean over the interval
     double checkpoint_interval_s = 0;      // simulated time; 0: off
-    double checkpoint_interval_wall_s = 0; // wall-clock time; 0: off
+    // wall-clock time; 0: off. On by default: a kill -9 or a power cut costs at most this much
+    double checkpoint_interval_wall_s = 300;
     bool vtk_particles = true;
     bool vtk_meshes = true;
 };
 
-/// The mill part of a case ([mill], [operating], [sensors], [schedule]).
-struct MillCaseSpec {
-    mill::MillGeometrySpec geometry;
-    mill::OperatingSpec operating;
-    mill::SensorSpec sensors;
-    mill::ScheduleSpec schedule;
-    std::string ball_material = "steel";
-    std::string ring_material = "technyl";
-    std::string cover_material = "acrylic";
-};
+/// The mill part of a case (defined with the mill, which builds from it).
+using MillCaseSpec = mill::MillCaseSpec;
 
 struct CaseSpec {
     std::string source_path; // the case file as given (for messages)

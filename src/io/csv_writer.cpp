@@ -164,7 +164,6 @@ void write_particles_csv(const std::string& path, const dem::Particles& p,
     write_file_atomic(path, out);
 }
 
-namespace {
 std::vector<std::string> group_columns(const std::vector<dem::WallGroup>& groups) {
     std::vector<std::string> c{"t_s"};
     for (const auto& g : groups)
@@ -172,6 +171,7 @@ std::vector<std::string> group_columns(const std::vector<dem::WallGroup>& groups
             c.push_back(g.name + s);
     return c;
 }
+
 std::vector<std::string> group_comments(const dem::EngineSettings& s) {
     const Vec3 &p = s.torque_axis_point, &d = s.torque_axis_dir;
     return {"wall-group loads: force exerted by the particles on the wall, N, world frame (the case file's "
@@ -181,34 +181,6 @@ std::vector<std::string> group_comments(const dem::EngineSettings& s) {
                 "N m",
                 p.x, p.y, p.z, d.x, d.y, d.z),
             "each row: mean over the steps since the previous row, ending at t_s"};
-}
-} // namespace
-
-GroupSeriesWriter::GroupSeriesWriter(const std::string& path, const std::vector<dem::WallGroup>& groups,
-                                     const dem::EngineSettings& settings, CsvAppender::Mode mode)
-    : csv_(path, group_comments(settings), group_columns(groups), mode), sum_(4 * groups.size(), 0.0) {}
-
-void GroupSeriesWriter::accumulate(const std::vector<dem::GroupLoad>& loads) {
-    const std::size_t n = std::min(loads.size(), sum_.size() / 4);
-    for (std::size_t g = 0; g < n; ++g) {
-        sum_[4 * g] += loads[g].force.x;
-        sum_[4 * g + 1] += loads[g].force.y;
-        sum_[4 * g + 2] += loads[g].force.z;
-        sum_[4 * g + 3] += loads[g].torque_axis;
-    }
-    ++steps_;
-}
-
-void GroupSeriesWriter::write_row(double t_s) {
-    std::vector<double> row(1 + sum_.size());
-    row[0] = t_s;
-    const double inv = steps_ ? 1.0 / static_cast<double>(steps_) : 0.0;
-    for (std::size_t i = 0; i < sum_.size(); ++i)
-        row[1 + i] = sum_[i] * inv;
-    csv_.row(row);
-    csv_.flush();
-    std::fill(sum_.begin(), sum_.end(), 0.0);
-    steps_ = 0;
 }
 
 } // namespace ms::io

@@ -66,19 +66,8 @@ void write_particles_csv(const std::string& path, const dem::Particles& p,
 
 /// Wall-group time series: t_s, then per group fx_N, fy_N, fz_N, torque_axis_Nm.
 /// Each row is the mean over the steps since the previous row.
-class GroupSeriesWriter {
-  public:
-    GroupSeriesWriter(const std::string& path, const std::vector<dem::WallGroup>& groups,
-                      const dem::EngineSettings& settings, CsvAppender::Mode mode);
-    /// Add the loads of one step (call after every World::step()).
-    void accumulate(const std::vector<dem::GroupLoad>& loads);
-    /// Write the mean of the accumulated steps as a row at time t_s and flush.
-    void write_row(double t_s);
-
-  private:
-    CsvAppender csv_;
-    std::vector<double> sum_;
-    std::uint64_t steps_ = 0;
-};
+/// Its columns and comment lines (run/groups_csv.hpp writes the rows).
+std::vector<std::string> group_columns(const std::vector<dem::WallGroup>& groups);
+std::vector<std::string> group_comments(const dem::EngineSettings& settings);
 
 } // namespace ms::io

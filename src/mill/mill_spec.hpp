@@ -49,6 +49,17 @@ struct ScheduleSpec {
 };
 
 /// Critical speed, eq. 1: N_c = 42.3 / sqrt(D_M) rpm, in rad/s.
+/// The mill part of a case ([mill], [operating], [sensors], [schedule]).
+struct MillCaseSpec {
+    MillGeometrySpec geometry;
+    OperatingSpec operating;
+    SensorSpec sensors;
+    ScheduleSpec schedule;
+    std::string ball_material = "steel";
+    std::string ring_material = "technyl";
+    std::string cover_material = "acrylic";
+};
+
 double critical_speed_rad_s(double diameter_m);
 
 } // namespace ms::mill

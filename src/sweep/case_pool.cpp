@@ -20,10 +20,9 @@
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
 #include "io/file_util.hpp"
-#include "io/progress.hpp"
-#include "sensors/mill_checkpoint.hpp"
-#include "sensors/mill_output.hpp"
-#include "sensors/mill_run.hpp"
+#include "run/progress.hpp"
+#include "run/checkpoint.hpp"
+#include "run/driver.hpp"
 #include "sweep/child_process.hpp"
 #include "sweep/sweep_eta.hpp"
 #include "sweep/sweep_state.hpp"
@@ -351,8 +350,8 @@ class CasePool {
                 r.simulate_wall_s =
                     kept_simulate_wall_s >= 0 ? kept_simulate_wall_s : simulation_wall_s(cdir);
                 launch(r, analyze_args(spec_, cdir));
-            } else if (fs::exists(sensors::checkpoint_path(cdir))) {
-                r.earlier_wall_s = sensors::checkpoint_wall_s(cdir);
+            } else if (fs::exists(run::checkpoint_path(cdir))) {
+                r.earlier_wall_s = run::checkpoint_wall_s(cdir);
                 launch(r, resume_args(cdir, threads_));
             } else {
                 io::write_file_atomic(case_log_path(dir_, c.name), "");
@@ -394,7 +393,7 @@ class CasePool {
         try {
             // a resume that stopped on an instability would stop there again
             // from the start (the physics is deterministic): that is a failure
-            if (!e.ok() && r.step == "resume" && e.exit_code != sensors::kExitUnstable) {
+            if (!e.ok() && r.step == "resume" && e.exit_code != run::kExitUnstable) {
                 log_.line(fmt::format("{}: resume failed ({}), running the case again from the start; log {}",
                                       r.c.name, e.describe(), log_path));
                 launch(r, simulate_args(spec_, r.c, case_dir(dir_, r.c.name), threads_));
@@ -418,7 +417,7 @@ class CasePool {
         const double wall = seconds_since(r.case_start);
         done_wall_s_ += wall;
         eta_now_.add(r.expected_cost, r.earlier_wall_s + wall);
-        log_.line(fmt::format("{} done in {}  {}", r.c.name, io::format_duration(wall), status()));
+        log_.line(fmt::format("{} done in {}  {}", r.c.name, run::format_duration(wall), status()));
         return true;
     }
 
@@ -453,7 +452,7 @@ class CasePool {
     /// before the first report); 1 once it has reached analyze.
     double fraction_done(const RunningCase& r) const {
         if (reanalyze_) return -1; // an analysis reports no progress: no "100 %" while it runs
-        return r.step == "analyze" ? 1.0 : io::progress_fraction(case_dir(dir_, r.c.name));
+        return r.step == "analyze" ? 1.0 : run::progress_fraction(case_dir(dir_, r.c.name));
     }
 
     double eta_s() const {
@@ -487,7 +486,7 @@ class CasePool {
         }
         return fmt::format("[{}/{} done, {} failed, {} running{}, elapsed {}, ETA {}]", done_, total_,
                            failed_, running_.size() - static_cast<std::size_t>(finishing_), which,
-                           io::format_duration(seconds_since(start_)), io::format_duration(eta_s()));
+                           run::format_duration(seconds_since(start_)), run::format_duration(eta_s()));
     }
 };
 

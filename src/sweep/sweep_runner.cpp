@@ -12,7 +12,7 @@
 
 #include "common/csv_table.hpp"
 #include "common/error.hpp"
-#include "sensors/mill_checkpoint.hpp"
+#include "run/checkpoint.hpp"
 #include "sweep/case_pool.hpp"
 #include "sweep/mpi_context.hpp"
 #include "sweep/sweep_state.hpp"
@@ -119,7 +119,7 @@ int run_sweep(const SweepOptions& opt) {
                        c.speed_frac, c.fill_frac,
                        case_done(opt.out_dir, c.name)                 ? "done"
                        : fs::exists(failed_path(opt.out_dir, c.name)) ? "failed (will be re-run)"
-                       : fs::exists(sensors::checkpoint_path(case_dir(opt.out_dir, c.name)))
+                       : fs::exists(run::checkpoint_path(case_dir(opt.out_dir, c.name)))
                            ? "interrupted (continues from its checkpoint)"
                        : fs::exists(case_dir(opt.out_dir, c.name)) ? "unfinished (will be re-run)"
                                                                    : "to run");

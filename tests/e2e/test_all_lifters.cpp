@@ -6,7 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "io/case_spec.hpp"
-#include "sensors/mill_scene.hpp"
+#include "run/mill_job.hpp"
+#include "sensors/virtual_sensors.hpp"
 
 using namespace ms;
 
@@ -18,10 +19,11 @@ TEST(E2E, AllLiftersSheetForcesSumToTheRing) {
                                                                         {"schedule.ramp_s", "0.05"},
                                                                         {"sensors.sample_rate_hz", "1000"}});
     dem::World w;
-    sensors::MillScene sc = sensors::build_mill_scene(spec, w);
-    w.setup(sc.settings);
-    ASSERT_EQ(sc.layout.sensors.size(), 30u);
-    sensors::SignalRecorder rec(sc.layout, 1e-3, sc.motion);
+    const mill::MillScene sc = run::build_mill_world(spec, w);
+    w.setup(run::mill_settings(spec));
+    const sensors::SensorLayout layout = sensors::make_layout(sc.mesh, spec.mill->geometry, spec.mill->sensors);
+    ASSERT_EQ(layout.sensors.size(), 30u);
+    sensors::SignalRecorder rec(layout, 1e-3, sc.motion);
     const std::uint16_t ring_wall = 0;
     double fx_slots = 0, fy_slots = 0, t_acc = 0;
     int samples = 0;

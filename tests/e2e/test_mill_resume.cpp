@@ -24,9 +24,8 @@
 #include "io/case_spec.hpp"
 #include "io/csv_writer.hpp"
 #include "io/file_util.hpp"
-#include "io/progress.hpp"
+#include "run/progress.hpp"
 #include "quick_run.hpp"
-#include "sensors/mill_output.hpp"
 
 extern char** environ;
 
@@ -328,10 +327,10 @@ TEST(MillProgress, ProgressJsonWhileRunningGoneWhenComplete) {
     EXPECT_LT(j["fraction"].get<double>(), 1);
     EXPECT_GE(j["eta_s"].get<double>(), 0);
     EXPECT_GT(j["particle_steps_per_s"].get<double>(), 0);
-    const double f = io::progress_fraction(dir);
+    const double f = run::progress_fraction(dir);
     EXPECT_GT(f, 0);
     EXPECT_LE(f, 1);
-    EXPECT_EQ(io::progress_fraction(dir + "/absent"), -1);
+    EXPECT_EQ(run::progress_fraction(dir + "/absent"), -1);
     ASSERT_EQ(wait_for(pid), 0) << text_of(dir + ".log");
     EXPECT_FALSE(fs::exists(dir + "/progress.json"));
     EXPECT_TRUE(fs::exists(dir + "/summary.json"));

@@ -18,10 +18,11 @@
 #include "dem/stl.hpp"
 #include "dem/world.hpp"
 #include "io/case_spec.hpp"
-#include "io/scene_builder.hpp"
+#include "run/scene_builder.hpp"
 
 using namespace ms;
 using namespace ms::io;
+using namespace ms::run;
 namespace fs = std::filesystem;
 
 namespace {

@@ -1,4 +1,4 @@
-// io::Progress: the one progress reporter of generic and mill runs.
+// run::Progress: the one progress reporter of generic and mill runs.
 #include <cmath>
 #include <filesystem>
 #include <thread>
@@ -6,11 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "io/file_util.hpp"
-#include "io/progress.hpp"
-#include "io_test_util.hpp"
+#include "run/progress.hpp"
+#include "../io/io_test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace ms::io;
+using namespace ms::run;
 using ms::io::test::temp_dir;
 
 TEST(Progress, DurationsReadAsAUserExpects) {

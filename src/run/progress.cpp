@@ -1,4 +1,4 @@
-#include "io/progress.hpp"
+#include "run/progress.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@
 #include "common/error.hpp"
 #include "io/file_util.hpp"
 
-namespace ms::io {
+namespace ms::run {
 
 std::string format_duration(double s) {
     if (!std::isfinite(s) || s < 0) return "?";
@@ -78,7 +78,7 @@ void Progress::update(double t_s, std::uint64_t particle_steps) {
     if (!opt_.json_path.empty() && since_file >= 10.0) {
         last_file_ = now;
         try {
-            write_file_atomic(opt_.json_path, status(t_s, particle_steps).dump(2) + "\n");
+            io::write_file_atomic(opt_.json_path, status(t_s, particle_steps).dump(2) + "\n");
         } catch (const Error&) {
             // progress is a courtesy: a full disk shows up where it matters (signals, checkpoints)
         }
@@ -116,7 +116,7 @@ std::string progress_path(const std::string& run_dir) {
 
 double progress_fraction(const std::string& run_dir) {
     try {
-        const auto j = nlohmann::json::parse(read_file(progress_path(run_dir)));
+        const auto j = nlohmann::json::parse(io::read_file(progress_path(run_dir)));
         const double f = j.at("fraction").get<double>();
         return std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : -1;
     } catch (const std::exception&) {
@@ -124,4 +124,4 @@ double progress_fraction(const std::string& run_dir) {
     }
 }
 
-} // namespace ms::io
+} // namespace ms::run

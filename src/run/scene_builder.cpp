@@ -1,4 +1,4 @@
-#include "io/scene_builder.hpp"
+#include "run/scene_builder.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,9 @@
 #include "dem/stl.hpp"
 #include "dem/triangle_contact.hpp"
 
-namespace ms::io {
+namespace ms::run {
+
+using namespace ms::io; // the case types this file turns into a World
 namespace {
 
 /// Uniform hash grid of spheres; cell >= the largest diameter, so only the
@@ -259,4 +261,4 @@ void check_initial_state(const dem::World& w, double overlap_tol) {
     throw Error(msg);
 }
 
-} // namespace ms::io
+} // namespace ms::run

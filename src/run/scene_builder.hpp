@@ -9,7 +9,10 @@
 #include "dem/world.hpp"
 #include "io/case_spec.hpp"
 
-namespace ms::io {
+namespace ms::run {
+
+using io::BlockSpec;
+using io::CaseSpec;
 
 dem::EngineSettings settings_from(const CaseSpec& c);
 
@@ -37,4 +40,4 @@ std::vector<std::string> initial_state_problems(const dem::World& w, double over
 /// Throws ms::Error listing the problems if there are any.
 void check_initial_state(const dem::World& w, double overlap_tol = 1e-3);
 
-} // namespace ms::io
+} // namespace ms::run

@@ -14,7 +14,9 @@
 
 #include "io/run_folder.hpp"
 
-namespace ms::io {
+namespace ms::run {
+
+using io::RunLog;
 
 std::string format_duration(double seconds); // "1m12s", "2h03m", "8.2s"
 
@@ -63,4 +65,4 @@ std::string progress_path(const std::string& run_dir);
 /// -1 when there is none or it does not parse.
 double progress_fraction(const std::string& run_dir);
 
-} // namespace ms::io
+} // namespace ms::run

@@ -1,12 +1,14 @@
 #pragma once
-// What `millsense simulate` was asked to do, shared by the generic-scene run
-// (io/generic_run) and the mill run (sensors/mill_run).
+// What `millsense simulate` was asked to do, for the run driver (run/driver)
+// and its two scenes (run/generic_job, run/mill_job).
 #include <string>
 #include <vector>
 
 #include "io/case_spec.hpp"
 
-namespace ms::io {
+namespace ms::run {
+
+using io::Override;
 
 struct SimulateOptions {
     std::string case_path;           // the case file as given ("" with --resume: DIR/case.resolved.toml)
@@ -21,4 +23,4 @@ struct SimulateOptions {
     std::vector<Override> overrides; // --speed, --fill, --set key=value (already applied to the case)
 };
 
-} // namespace ms::io
+} // namespace ms::run

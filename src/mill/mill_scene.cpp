@@ -1,33 +1,22 @@
-#include "sensors/mill_scene.hpp"
-
-#include <fmt/format.h>
+#include "mill/mill_scene.hpp"
 
 #include "common/error.hpp"
-#include "io/scene_builder.hpp"
 #include "mill/filling.hpp"
 
-namespace ms::sensors {
+namespace ms::mill {
 
-namespace {
-
-dem::EngineSettings engine_settings(const io::CaseSpec& spec) {
-    dem::EngineSettings e = io::settings_from(spec);
-    // the drum axis: torques of wall groups are about z through the origin,
-    // and the ring's time-averaged force per triangle is always written
+dem::EngineSettings mill_engine_settings(dem::EngineSettings e) {
     e.torque_axis_point = {0, 0, 0};
     e.torque_axis_dir = {0, 0, 1};
     e.accumulate_triangle_forces = true;
     return e;
 }
 
-MillScene describe(const io::CaseSpec& spec) {
-    if (!spec.mill) throw Error(fmt::format("{}: the case has no [mill] table", spec.source_path));
-    const io::MillCaseSpec& m = *spec.mill;
+MillScene describe_mill_scene(const MillCaseSpec& m) {
     MillScene sc;
-    sc.mesh = m.geometry.user_stl.empty()
-                  ? mill::build_mill_mesh(m.geometry, 0)
-                  : mill::load_mill_mesh_from_stl(m.geometry.user_stl, 0, m.geometry.length_m);
-    sc.op = mill::resolve_operating(m.geometry, m.operating);
+    sc.mesh = m.geometry.user_stl.empty() ? build_mill_mesh(m.geometry, 0)
+                                          : load_mill_mesh_from_stl(m.geometry.user_stl, 0, m.geometry.length_m);
+    sc.op = resolve_operating(m.geometry, m.operating);
     sc.motion.axis_point = {0, 0, 0};
     sc.motion.axis_dir = {0, 0, 1};
     sc.motion.omega_rad_s = sc.op.omega_rad_s;
@@ -35,24 +24,11 @@ MillScene describe(const io::CaseSpec& spec) {
     sc.motion.ramp_end_s = m.schedule.settle_s + m.schedule.ramp_s;
     sc.ramp_end_s = sc.motion.ramp_end_s;
     sc.revolution_s = 2 * kPi / sc.op.omega_rad_s;
-    sc.layout = make_layout(sc.mesh, m.geometry, m.sensors);
-    sc.settings = engine_settings(spec);
     return sc;
 }
 
-} // namespace
-
-MillScene describe_mill_scene(const io::CaseSpec& spec) {
-    return describe(spec);
-}
-
-MillScene build_mill_scene(const io::CaseSpec& spec, dem::World& w) {
-    MillScene sc = describe(spec);
-    const io::MillCaseSpec& m = *spec.mill;
-    for (const auto& mat : spec.materials)
-        w.materials.add(mat);
-    for (const auto& in : spec.interactions)
-        w.materials.set_interaction(w.materials.id(in.material_a), w.materials.id(in.material_b), in.values);
+MillScene build_mill_scene(const MillCaseSpec& m, dem::World& w) {
+    MillScene sc = describe_mill_scene(m);
     const dem::MaterialId ball = w.materials.id(m.ball_material);
     const dem::MaterialId ring = w.materials.id(m.ring_material);
     const dem::MaterialId cover = w.materials.id(m.cover_material);
@@ -60,7 +36,7 @@ MillScene build_mill_scene(const io::CaseSpec& spec, dem::World& w) {
     // walls first, then groups in mesh order so world ids = mesh ids
     const auto base_wall = static_cast<std::uint16_t>(w.walls.size());
     if (!w.groups.empty()) throw Error("a mill case cannot be combined with other walls");
-    auto walls = mill::make_mill_walls(sc.mesh, ring, cover, sc.motion);
+    auto walls = make_mill_walls(sc.mesh, ring, cover, sc.motion);
     // The covers are flat discs: simulate them as planes of the same group (one
     // exact contact instead of a triangle search; the disc meshes stay for
     // output). The drum's ring keeps every particle within the disc radius.
@@ -77,12 +53,12 @@ MillScene build_mill_scene(const io::CaseSpec& spec, dem::World& w) {
     // a user's liner is filled clear of its own triangles, not of the parametric profile
     const auto seed = static_cast<unsigned>(m.schedule.seed);
     const auto pos = m.geometry.user_stl.empty()
-                         ? mill::fill_positions(m.geometry, sc.op.ball_count, sc.op.ball_radius_m, seed)
-                         : mill::fill_positions_clear_of(m.geometry, sc.mesh.ring, sc.op.ball_count,
-                                                         sc.op.ball_radius_m, seed);
+                         ? fill_positions(m.geometry, sc.op.ball_count, sc.op.ball_radius_m, seed)
+                         : fill_positions_clear_of(m.geometry, sc.mesh.ring, sc.op.ball_count,
+                                                   sc.op.ball_radius_m, seed);
     for (const Vec3& x : pos)
         w.particles.add(x, {}, {}, sc.op.ball_radius_m, density, ball);
     return sc;
 }
 
-} // namespace ms::sensors
+} // namespace ms::mill

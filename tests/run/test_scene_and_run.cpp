@@ -1,6 +1,6 @@
 // Scene builder (blocks without overlaps, initial-state checks), the run
 // folder's no-overwrite rule, and a short generic run with checkpoint/resume.
-#include "io_test_util.hpp"
+#include "../io/io_test_util.hpp"
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -17,12 +17,14 @@
 #include "io/case_spec.hpp"
 #include "io/csv_writer.hpp"
 #include "io/file_util.hpp"
-#include "io/generic_run.hpp"
+#include "run/checkpoint.hpp"
+#include "run/generic_job.hpp"
 #include "io/run_folder.hpp"
-#include "io/scene_builder.hpp"
+#include "run/scene_builder.hpp"
 
 using namespace ms;
 using namespace ms::io;
+using namespace ms::run;
 namespace fs = std::filesystem;
 
 namespace {

@@ -1,0 +1,209 @@
+#include "run/mill_job.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+#include "dem/contact_models.hpp"
+#include "dem/health.hpp"
+#include "io/engine_stats.hpp"
+#include "mill/mill_measure.hpp"
+#include "mill/mill_scene.hpp"
+#include "run/driver.hpp"
+#include "run/frames.hpp"
+#include "run/mill_window.hpp"
+#include "run/scene_builder.hpp"
+#include "run/signals_csv.hpp"
+#include "sensors/virtual_sensors.hpp"
+
+namespace ms::run {
+namespace {
+
+constexpr double kSpeedFactor = 10; // speed bound: 10 x (drum tip speed + free-fall speed over D)
+constexpr double kOverlapFloor = 0.05;
+constexpr double kOverlapFactor = 2; // overlap bound: 2 x the Hertz overlap of a head-on impact at the
+                                     // fastest healthy speed (soft reduced moduli reach ~0.15 normally)
+
+nlohmann::json condition_json(const io::CaseSpec& spec, const mill::MillScene& sc,
+                              const sensors::SensorLayout& layout, double dt) {
+    const auto& m = *spec.mill;
+    nlohmann::json j;
+    j["speed_frac"] = m.operating.speed_frac;
+    j["omega_rad_s"] = sc.op.omega_rad_s;
+    j["critical_speed_rad_s"] = sc.op.critical_speed_rad_s;
+    j["fill_frac"] = m.operating.fill_frac;
+    j["load_mass_kg"] = sc.op.loaded_mass_kg;
+    j["table_load_mass_kg"] = sc.op.load_mass_kg;
+    j["ball_count"] = sc.op.ball_count;
+    j["ball_diameter_m"] = 2 * sc.op.ball_radius_m;
+    j["dt_s"] = dt;
+    j["n_triangles"] = sc.mesh.n_triangles();
+    j["normal_model"] = io::normal_model_name(spec.simulation.normal_model);
+    j["rolling_model"] = io::rolling_model_name(spec.simulation.rolling_model);
+    j["geometry"] = {{"diameter_m", m.geometry.diameter_m},
+                     {"length_m", m.geometry.length_m},
+                     {"n_lifters", m.geometry.n_lifters},
+                     {"lifter_height_m", m.geometry.lifter.height_m},
+                     {"lifter_base_width_m", m.geometry.lifter.base_width_m},
+                     {"front_face_angle_deg", m.geometry.lifter.front_face_angle_deg},
+                     {"first_lifter_back_face_deg", m.geometry.first_lifter_back_face_deg}};
+    nlohmann::json sensors = nlohmann::json::array();
+    for (const auto& s : layout.sensors)
+        sensors.push_back({{"name", s.name}, {"lifter", s.lifter}, {"theta0_deg", s.theta0_deg}});
+    j["sensors"] = sensors;
+    return j;
+}
+
+// dt the engine will choose, computed without building the load (dry run)
+double planned_dt(const io::CaseSpec& spec, const mill::MillScene& sc) {
+    if (spec.simulation.dt_s > 0) return spec.simulation.dt_s;
+    for (const auto& mat : spec.materials)
+        if (mat.name == spec.mill->ball_material)
+            return spec.simulation.rayleigh_fraction *
+                   dem::rayleigh_time(sc.op.ball_radius_m, mat.density_kg_m3, mat.youngs_modulus_pa,
+                                      mat.poisson_ratio);
+    throw Error(
+        fmt::format("{}: ball material '{}' is not defined", spec.source_path, spec.mill->ball_material));
+}
+
+int dry_run(const io::CaseSpec& spec, const SimulateOptions& opt) {
+    const mill::MillScene sc = mill::describe_mill_scene(*spec.mill);
+    const auto layout = sensors::make_layout(sc.mesh, spec.mill->geometry, spec.mill->sensors);
+    nlohmann::json j = condition_json(spec, sc, layout, planned_dt(spec, sc));
+    if (sc.mesh.n_lifters > 0) {
+        const auto a = mill::measure_face_angles(sc.mesh, 0);
+        j["gamma_deg"] = a.gamma_deg;
+        j["epsilon_deg"] = a.epsilon_deg;
+        j["beta_deg"] = a.beta_deg;
+        j["xi_deg"] = a.xi_deg;
+    }
+    j["internal_volume_m3"] = mill::ring_enclosed_volume_m3(sc.mesh.ring);
+    if (opt.json) {
+        fmt::print("{}\n", j.dump());
+        return 0;
+    }
+    // as for a generic scene: the resolved case, then what it builds
+    fmt::print("{}", io::resolved_toml(spec));
+    fmt::print(
+        "\n# dry run: {} balls of {:.1f} mm ({:.2f} kg), speed {:.0f} % of critical ({:.4f} rad/s), fill "
+        "{:.1f} %, dt = {:.3g} s, drum internal volume {:.6f} m3; --json gives every value\n",
+        j.value("ball_count", 0), 1e3 * j.value("ball_diameter_m", 0.0), j.value("load_mass_kg", 0.0),
+        100 * j.value("speed_frac", 0.0), j.value("omega_rad_s", 0.0), 100 * j.value("fill_frac", 0.0),
+        j.value("dt_s", 0.0), j.value("internal_volume_m3", 0.0));
+    return 0;
+}
+
+dem::HealthLimits mill_health_limits(const dem::World& w, const mill::MillScene& sc, const io::MillCaseSpec& m) {
+    const double d = m.geometry.diameter_m;
+    const double tip = sc.op.omega_rad_s * 0.5 * d;
+    const double fall = std::sqrt(2 * norm(w.settings().gravity) * d);
+    dem::HealthLimits lim;
+    lim.max_speed_m_s = kSpeedFactor * (tip + fall);
+    const double v_impact = std::max(w.settings().expected_impact_speed_m_s, tip + fall);
+    lim.max_overlap_ratio = std::max(kOverlapFloor, kOverlapFactor * dem::impact_overlap_ratio(w, v_impact));
+    lim.check_container = true;
+    lim.axis_point = sc.motion.axis_point;
+    lim.axis_dir = sc.motion.axis_dir;
+    lim.container_radius_m = 0.5 * d;
+    lim.axial_min_m = 0;
+    lim.axial_max_m = m.geometry.length_m;
+    return lim;
+}
+
+class MillJobScene final : public Scene {
+  public:
+    MillJobScene(const io::CaseSpec& spec, dem::World& w, const mill::MillScene& sc, sensors::SensorLayout layout)
+        : spec_(spec), m_(*spec.mill), w_(w), sc_(sc), layout_(std::move(layout)),
+          limits_(mill_health_limits(w, sc, m_)) {}
+    void set_phases(const MillPhases* p) { phases_ = p; }
+    dem::World& world() override { return w_; }
+    std::string kind() const override { return "mill"; }
+    bool done() const override { return phases_->done(); }
+    double end_estimate_s() const override { return phases_->end_estimate_s(); }
+    dem::HealthLimits health_limits() const override { return limits_; }
+    std::vector<std::string> start_lines(bool resumed) const override {
+        return {fmt::format("millsense mill run{}: {} balls of {:.1f} mm, {} triangles, speed {:.0f} % of "
+                            "critical ({:.4f} rad/s), fill {:.1f} %, dt = {:.3g} s, {}",
+                            resumed ? " (resumed)" : "", sc_.op.ball_count, 2e3 * sc_.op.ball_radius_m,
+                            sc_.mesh.n_triangles(), 100 * m_.operating.speed_frac, sc_.op.omega_rad_s,
+                            100 * m_.operating.fill_frac, w_.dt(), io::threads_text(w_))};
+    }
+    void write_inputs(const std::string& dir) const override {
+        mill::export_stl(sc_.mesh, (std::filesystem::path(dir) / "geometry").string(), false);
+    }
+    nlohmann::json describe() const override { return condition_json(spec_, sc_, layout_, w_.dt()); }
+    void summarize(nlohmann::json& s, std::uint64_t) const override {
+        s["wall_slot_overflows"] = w_.slot_overflows();
+        s["sign_convention"] =
+            "torques *_tz_nm: z-torque of the force exerted by the particles on the wall; powers: "
+            "power the drive delivers, -tz * omega";
+    }
+    std::string done_line(const nlohmann::json& s) const override {
+        return fmt::format(
+            "done: P_DEM,Ring = {:.2f} W, P_DEM,Mill = {:.2f} W, energy balance {}, {:.1f} s wall, {:.3g} "
+            "particle-steps/s",
+            s["p_dem_ring_w"].get<double>(), s["p_dem_mill_w"].get<double>(),
+            s["energy_balance_rel_err"].is_number()
+                ? fmt::format("{:+.2f} %", 100 * s["energy_balance_rel_err"].get<double>())
+                : std::string("none (no drive power)"),
+            s["wall_s_this_sitting"].get<double>(), s["particle_steps_per_s"].get<double>());
+    }
+
+  private:
+    const io::CaseSpec& spec_;
+    const io::MillCaseSpec& m_;
+    dem::World& w_;
+    const mill::MillScene& sc_;
+    sensors::SensorLayout layout_;
+    dem::HealthLimits limits_;
+    const MillPhases* phases_ = nullptr;
+};
+
+} // namespace
+
+mill::MillScene build_mill_world(const io::CaseSpec& c, dem::World& w) {
+    if (!c.mill) throw Error(fmt::format("{}: the case has no [mill] table", c.source_path));
+    add_materials(c, w);
+    return mill::build_mill_scene(*c.mill, w);
+}
+
+dem::EngineSettings mill_settings(const io::CaseSpec& c) {
+    return mill::mill_engine_settings(settings_from(c));
+}
+
+int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
+    if (opt.dry_run) return dry_run(spec, opt);
+    const std::string dir = claim_run_folder(opt);
+    const io::MillCaseSpec& m = *spec.mill;
+    dem::World w;
+    apply_thread_options(opt, spec, w);
+    const mill::MillScene sc = build_mill_world(spec, w);
+    w.setup(mill_settings(spec));
+    const sensors::SensorLayout layout = sensors::make_layout(sc.mesh, m.geometry, m.sensors);
+    MillJobScene scene(spec, w, sc, layout);
+
+    // In this order: the sensors read the step, the front view sees the
+    // window as it was during the step, then the phases move on.
+    auto phases = std::make_unique<MillPhases>(sc, m, layout);
+    std::vector<std::unique_ptr<Observer>> obs;
+    obs.push_back(std::make_unique<SignalsCsv>(layout, 1.0 / m.sensors.sample_rate_hz, sc.motion));
+    obs.push_back(std::make_unique<FrontViewSampler>(*phases, 0.5 * m.geometry.diameter_m, 2 * sc.op.ball_radius_m,
+                                                     m.geometry.length_m));
+    scene.set_phases(phases.get());
+    obs.push_back(std::move(phases));
+    // The mill's triangle force sums belong to the window average
+    // (vtk/ring_force_avg.vtp): frames carry particles only.
+    obs.push_back(std::make_unique<VtkFrames>(
+        VtkFrames::Options{.interval_s = spec.output.vtk_particles ? spec.output.vtk_interval_s : 0.0,
+                           .particles = true,
+                           .meshes = false,
+                           .final_particles = true},
+        w.dt()));
+    RunDriver driver(spec, opt, dir, scene, std::move(obs));
+    return driver.run();
+}
+
+} // namespace ms::run

@@ -1,0 +1,186 @@
+#include "run/mill_window.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "common/error.hpp"
+#include "io/file_util.hpp"
+#include "io/vtk_writer.hpp"
+#include "run/binary_io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ms::run {
+namespace {
+
+constexpr double kEnergyBalanceWarn = 0.05; // |energy_balance_rel_err| above this is a warning
+
+/// Time-averaged force per triangle over the window (Fig. 4b "nodal forces").
+void write_mesh_average(const dem::World& w, const std::string& dir) {
+    const double n = static_cast<double>(std::max<std::uint64_t>(w.triangle_force_steps(), 1));
+    for (std::size_t wi = 0; wi < w.walls.size(); ++wi) {
+        const dem::Wall& wall = w.walls[wi];
+        if (wall.mesh.triangles.empty()) continue; // plane walls (covers) have no triangles
+        const dem::WallPose pose = wall.pose_at(w.time());
+        io::MeshFrame f;
+        for (const Vec3& v : wall.mesh.vertices)
+            f.points.push_back(pose.to_world(v));
+        f.triangles = wall.mesh.triangles;
+        f.force.assign(wall.mesh.n_triangles(), Vec3{});
+        f.force_time_avg = w.triangle_force_sums()[wi];
+        for (auto& x : f.force_time_avg)
+            x = x / n;
+        for (dem::GroupId g : wall.mesh.triangle_group)
+            f.group.push_back(g);
+        f.wall.assign(wall.mesh.n_triangles(), static_cast<std::int32_t>(wi));
+        io::write_mesh_vtp((fs::path(dir) / "vtk" / fmt::format("{}_force_avg.vtp", wall.name)).string(), f);
+    }
+}
+
+} // namespace
+
+MillPhases::MillPhases(const mill::MillScene& scene, const mill::MillCaseSpec& mill, sensors::SensorLayout layout)
+    : sc_(scene), m_(mill), layout_(std::move(layout)), revs_(std::max(mill.schedule.revolutions, 1)),
+      next_boundary_s_(scene.ramp_end_s + scene.revolution_s) {}
+
+void MillPhases::after_step(RunContext& ctx) {
+    dem::World& w = ctx.world;
+    const double t = w.time(), dt = w.dt();
+    if (t > sc_.ramp_end_s) {
+        rev_torque_nms_ += sensors::ring_torque_nm(layout_, w.group_loads()) * dt;
+        rev_time_s_ += dt;
+    }
+    if (in_window_) win_.add_step(w, layout_, dt);
+    if (t < next_boundary_s_) return;
+    const double mean = rev_time_s_ > 0 ? rev_torque_nms_ / rev_time_s_ : 0;
+    rev_torque_nms_ = rev_time_s_ = 0;
+    next_boundary_s_ += sc_.revolution_s;
+    if (in_window_) {
+        if (t >= window_end_s_ - 0.5 * dt) window_end_s_ = t, done_ = true;
+        return;
+    }
+    const bool start = m_.schedule.steady_start_s > 0 ? t >= sc_.ramp_end_s + m_.schedule.steady_start_s
+                                                      : detector_.add_revolution(mean);
+    if (!start) return;
+    in_window_ = true;
+    window_start_s_ = t;
+    window_end_s_ = t + revs_ * sc_.revolution_s;
+    win_.begin(w);
+    w.reset_triangle_force_sums();
+    ctx.log.info(fmt::format("steady state at t = {:.3f} s{}: window of {} revolutions to {:.3f} s", t,
+                             detector_.forced() ? " (not detected: started after the transient limit)" : "",
+                             revs_, window_end_s_));
+}
+
+double MillPhases::end_estimate_s() const {
+    return in_window_ ? window_end_s_
+                      : sc_.ramp_end_s +
+                            (static_cast<double>(detector_.means().size()) + 2 + revs_) * sc_.revolution_s;
+}
+
+void MillPhases::finish(RunContext& ctx, nlohmann::json& s) {
+    const double omega = sc_.op.omega_rad_s;
+    const sensors::WindowResult r = win_.result(ctx.world, omega);
+    s["p_dem_ring_w"] = r.p_ring_w;
+    s["p_dem_cover1_w"] = r.p_cover1_w;
+    s["p_dem_cover2_w"] = r.p_cover2_w;
+    s["p_dem_covers_w"] = r.p_cover1_w + r.p_cover2_w;
+    s["p_dem_mill_w"] = r.p_ring_w + r.p_cover1_w + r.p_cover2_w;
+    s["t_dem_ring_nm"] = r.p_ring_w / omega;
+    s["drive_power_w"] = r.drive_power_w;
+    s["dissipation_w"] = r.dissipation_w;
+    s["energy_change_w"] = r.energy_change_w;
+    // relative to the drive power: with none (a drum that did not turn in the
+    // window) there is no balance to state, and 0 would read as a perfect one
+    const bool balanced = std::isfinite(r.drive_power_w) && r.drive_power_w > 0;
+    s["energy_balance_rel_err"] = balanced
+                                      ? nlohmann::json((r.drive_power_w - r.dissipation_w) / r.drive_power_w)
+                                      : nlohmann::json(nullptr);
+    s["window_start_s"] = window_start_s_;
+    s["window_end_s"] = window_end_s_;
+    s["window_revolutions"] = revs_;
+    s["steady_state_detected"] = m_.schedule.steady_start_s > 0 ? false : !detector_.forced();
+    // how the window start was chosen: "detected" (consecutive revolution means
+    // agreed), "set" (schedule.steady_start_s) or "forced" (the transient limit
+    // was reached first: the load may still drift; analyze warns)
+    s["window_start_rule"] =
+        m_.schedule.steady_start_s > 0 ? "set" : (detector_.forced() ? "forced" : "detected");
+    s["revolution_mean_ring_tz_nm"] = detector_.means();
+    s["mean_overlap_ratio"] = r.mean_overlap_ratio;
+    s["max_overlap_ratio"] = r.max_overlap_ratio;
+    for (const auto& x : window_warnings(r))
+        s["warnings"].push_back(x);
+    write_mesh_average(ctx.world, ctx.dir);
+}
+
+void MillPhases::save(std::ostream& o) const {
+    put(o, next_boundary_s_);
+    put(o, rev_torque_nms_);
+    put(o, rev_time_s_);
+    put<std::uint8_t>(o, in_window_ ? 1 : 0);
+    put(o, window_start_s_);
+    put(o, window_end_s_);
+    put_vec(o, detector_.state());
+    put_vec(o, win_.state());
+}
+
+void MillPhases::restore(std::istream& i) {
+    next_boundary_s_ = get<double>(i);
+    rev_torque_nms_ = get<double>(i);
+    rev_time_s_ = get<double>(i);
+    in_window_ = get<std::uint8_t>(i) != 0;
+    window_start_s_ = get<double>(i);
+    window_end_s_ = get<double>(i);
+    detector_.set_state(get_vec(i));
+    win_.set_state(get_vec(i));
+}
+
+void FrontViewSampler::finish(RunContext& ctx, nlohmann::json&) {
+    io::write_file_atomic((fs::path(ctx.dir) / "front_view.csv").string(), grid_.to_csv());
+}
+
+void FrontViewSampler::save(std::ostream& o) const {
+    put_vec(o, grid_.state());
+}
+
+void FrontViewSampler::restore(std::istream& i) {
+    grid_.set_state(get_vec(i));
+}
+
+std::vector<std::string> window_warnings(const sensors::WindowResult& r) {
+    std::vector<std::string> out;
+    const bool balanced = std::isfinite(r.drive_power_w) && r.drive_power_w > 0;
+    if (!balanced) {
+        out.push_back(fmt::format("the drive delivered {} W over the analysis window: there is no energy "
+                                  "balance (energy_balance_rel_err is null)",
+                                  r.drive_power_w));
+        return out;
+    }
+    // The study's 81 conditions balance within 1.2 % and the reduced case
+    // within 0.6 %: 5 % means the run is not what it claims to be (a time
+    // step too large for the contacts, a charge not in steady state, a
+    // centrifuging mill), and its powers should not be used as they are.
+    const double err = (r.drive_power_w - r.dissipation_w) / r.drive_power_w;
+    if (std::abs(err) <= kEnergyBalanceWarn) return out;
+    // which of the two: the stored energy still changing (not steady), or
+    // a bookkeeping that does not close (a time step too large)
+    const double closure = (r.drive_power_w - r.dissipation_w - r.energy_change_w) / r.drive_power_w;
+    const std::string why =
+        std::abs(closure) <= kEnergyBalanceWarn
+            ? fmt::format("the stored energy still changes by {:+.2f} W: the charge is not steady over the "
+                          "window (a longer settle, ramp or steady_start_s)",
+                          r.energy_change_w)
+            : fmt::format("drive - dissipation - change of stored energy leaves {:+.1f} %: the time step "
+                          "is too large for the contacts (a smaller simulation.rayleigh_fraction)",
+                          100 * closure);
+    out.push_back(
+        fmt::format("energy balance {:+.1f} % over the analysis window (drive {:.2f} W, dissipation "
+                    "{:.2f} W): beyond {:.0f} %; {}; do not use the powers as they are",
+                    100 * err, r.drive_power_w, r.dissipation_w, 100 * kEnergyBalanceWarn, why));
+    return out;
+}
+
+} // namespace ms::run

@@ -1,0 +1,75 @@
+#pragma once
+// The phases of a mill run after the build: settle under gravity, ramp the
+// drive, wait for a steady state on whole revolutions, then the analysis
+// window of schedule.revolutions revolutions, over which the power meter
+// (sensors/power_meter.hpp) and the front view are summed. MillPhases says
+// when the run is done; FrontViewSampler samples the load only in the window.
+#include <string>
+#include <vector>
+
+#include "mill/mill_scene.hpp"
+#include "run/observer.hpp"
+#include "sensors/front_view.hpp"
+#include "sensors/power_meter.hpp"
+#include "sensors/steady_state.hpp"
+#include "sensors/virtual_sensors.hpp"
+
+namespace ms::run {
+
+class MillPhases final : public Observer {
+  public:
+    MillPhases(const mill::MillScene& scene, const mill::MillCaseSpec& mill, sensors::SensorLayout layout);
+    std::string name() const override { return "mill_phases"; }
+    /// Revolution bookkeeping after one step; logs the start of the window.
+    void after_step(RunContext& ctx) override;
+    /// The window's powers, energy balance and how the window was chosen into
+    /// summary.json; the ring's mean force per triangle (vtk/<wall>_force_avg.vtp).
+    void finish(RunContext& ctx, nlohmann::json& summary) override;
+    void save(std::ostream& o) const override;
+    void restore(std::istream& i) override;
+
+    bool done() const { return done_; }
+    bool in_window() const { return in_window_; }
+    /// Simulated time the run is expected to end at.
+    double end_estimate_s() const;
+
+  private:
+    const mill::MillScene& sc_;
+    const mill::MillCaseSpec& m_;
+    sensors::SensorLayout layout_;
+    sensors::SteadyStateDetector detector_;
+    sensors::WindowSums win_;
+    int revs_;                  // revolutions in the window
+    double next_boundary_s_;    // next whole-revolution boundary after the ramp
+    double rev_torque_nms_ = 0; // integral of the ring torque over the current revolution, N m s
+    double rev_time_s_ = 0;     // time integrated into rev_torque_nms_
+    bool in_window_ = false, done_ = false;
+    double window_start_s_ = 0, window_end_s_ = 0;
+};
+
+/// The time-averaged front view of the load over the analysis window
+/// (front_view.csv), sampled every 20 steps. Runs before MillPhases, so it
+/// sees the window as it was during the step.
+class FrontViewSampler final : public Observer {
+  public:
+    FrontViewSampler(const MillPhases& phases, double half_width_m, double cell_m, double length_m)
+        : phases_(phases), grid_(half_width_m, cell_m, length_m) {}
+    std::string name() const override { return "front_view"; }
+    Trigger trigger() const override { return Trigger::every_n_steps(20); }
+    void after_step(RunContext& ctx) override {
+        if (phases_.in_window()) grid_.add(ctx.world.particles);
+    }
+    void finish(RunContext& ctx, nlohmann::json& summary) override;
+    void save(std::ostream& o) const override;
+    void restore(std::istream& i) override;
+
+  private:
+    const MillPhases& phases_;
+    sensors::FrontViewGrid grid_;
+};
+
+/// What only the finished analysis window can tell: an energy balance that
+/// does not close, or none at all.
+std::vector<std::string> window_warnings(const sensors::WindowResult& r);
+
+} // namespace ms::run
