@@ -10,10 +10,10 @@
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
 #include "io/file_util.hpp"
-#include "run/progress.hpp"
 #include "mill/operating.hpp"
 #include "run/checkpoint.hpp"
 #include "run/mill_job.hpp"
+#include "run/progress.hpp"
 
 namespace fs = std::filesystem;
 
@@ -41,7 +41,8 @@ std::string bench_state_folder(const std::string& state_dir, const BenchCase& c)
     // FNV-1a of the case, the revolutions and the checkpoint format: the
     // digest names the engine, this names the load and how it is stored
     std::uint64_t h = 1469598103934665603ull;
-    for (unsigned char ch : bench_case_text(c) + fmt::format("rev {}{}", c.revolutions, run::kCheckpointFormat))
+    for (unsigned char ch :
+         bench_case_text(c) + fmt::format("rev {}{}", c.revolutions, run::kCheckpointFormat))
         h = (h ^ ch) * 1099511628211ull;
     return (fs::path(state_dir) / fmt::format("c{:.0f}-j{:.0f}-x{}-{}-{:08x}", 100 * c.speed, 100 * c.fill,
                                               c.scale, millsense_physics_digest(), h & 0xffffffffu))

@@ -73,10 +73,10 @@ struct WallSpec {
 };
 
 struct OutputSpec {
-    double particles_csv_interval_s = 0;   // 0: off
-    double vtk_interval_s = 0;             // 0: off
-    double groups_csv_interval_s = 1e-3;   // 0: off; each row is the mean over the interval
-    double checkpoint_interval_s = 0;      // simulated time; 0: off
+    double particles_csv_interval_s = 0; // 0: off
+    double vtk_interval_s = 0;           // 0: off
+    double groups_csv_interval_s = 1e-3; // 0: off; each row is the mean over the interval
+    double checkpoint_interval_s = 0;    // simulated time; 0: off
     // wall-clock time; 0: off. On by default: a kill -9 or a power cut costs at most this much
     double checkpoint_interval_wall_s = 300;
     bool vtk_particles = true;

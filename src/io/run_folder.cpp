@@ -49,7 +49,8 @@ void prepare_run_folder(const std::string& dir, bool force) {
         // a file that cannot be removed would be read as this run's (a stale
         // summary.json, an old frame in vtk/): stop and say which
         std::vector<std::string> names = markers;
-        for (const char* extra : {"log.txt", "progress.json", "vtk", "particles", "front_view.csv", "analysis", "report", "geometry"})
+        for (const char* extra : {"log.txt", "progress.json", "vtk", "particles", "front_view.csv",
+                                  "analysis", "report", "geometry"})
             names.emplace_back(extra);
         for (const auto& m : names) {
             fs::remove_all(fs::path(dir) / m, ec);

@@ -28,9 +28,9 @@ std::string checkpoint_path(const std::string& run_dir);
 std::uint64_t case_fingerprint(const io::CaseSpec& c);
 
 struct CheckpointIdentity {
-    std::string kind;              // Scene::kind()
-    std::uint64_t case_fp = 0;     // case_fingerprint()
-    double wall_s = 0;             // wall-clock seconds of every sitting up to this state
+    std::string kind;          // Scene::kind()
+    std::uint64_t case_fp = 0; // case_fingerprint()
+    double wall_s = 0;         // wall-clock seconds of every sitting up to this state
 };
 
 /// Write run_dir/checkpoint.bin atomically (temporary name, fsync, rename):

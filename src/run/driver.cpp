@@ -64,8 +64,9 @@ int apply_thread_options(const SimulateOptions& opts, const io::CaseSpec& c, dem
 
 RunDriver::RunDriver(const io::CaseSpec& c, const SimulateOptions& opts, std::string dir, Scene& scene,
                      std::vector<std::unique_ptr<Observer>> observers)
-    : case_(c), opts_(opts), dir_(std::move(dir)), scene_(scene), observers_(std::move(observers)),
-      ctx_{scene.world(), log_, dir_, !opts.resume_dir.empty(), scene.health_limits()},
+    : case_(c), opts_(opts), dir_(std::move(dir)), scene_(scene),
+      observers_(std::move(observers)), ctx_{scene.world(), log_, dir_, !opts.resume_dir.empty(),
+                                             scene.health_limits()},
       case_fp_(case_fingerprint(c)) {}
 
 std::vector<Observer*> RunDriver::observer_list() const {
@@ -131,7 +132,8 @@ int RunDriver::run() {
         log_.info(line);
     const dem::HealthLimits& limits = ctx_.limits;
     if (resume) {
-        log_.info(fmt::format("resumed from the checkpoint at t = {:.6g} s, step {}", w.time(), w.step_count()));
+        log_.info(
+            fmt::format("resumed from the checkpoint at t = {:.6g} s, step {}", w.time(), w.step_count()));
     } else {
         for (const auto& m : case_.warnings)
             log_.warn(m);
@@ -139,8 +141,9 @@ int RunDriver::run() {
             log_.warn(m);
         io::write_file_atomic((fs::path(dir_) / "case.resolved.toml").string(), io::resolved_toml(case_));
         scene_.write_inputs(dir_);
-        std::string bounds = fmt::format("health bounds: speed {:.3g} m/s, contact overlap {:.3g} of the radius",
-                                         limits.max_speed_m_s, limits.max_overlap_ratio);
+        std::string bounds =
+            fmt::format("health bounds: speed {:.3g} m/s, contact overlap {:.3g} of the radius",
+                        limits.max_speed_m_s, limits.max_overlap_ratio);
         if (limits.check_container)
             bounds += fmt::format(", inside the drum (r <= {:.4g} m + ball radius, {:.4g} <= z <= {:.4g} m)",
                                   limits.container_radius_m, limits.axial_min_m, limits.axial_max_m);
@@ -172,8 +175,9 @@ int RunDriver::run() {
     auto last_ckpt_wall = wall0_;
     const std::uint64_t step0 = w.step_count(), n = w.particles.size();
     last_good_step_ = step0;
-    progress_ = std::make_unique<Progress>(w.time(), scene_.end_estimate_s(), &log_,
-                                           ProgressOptions{.quiet = opts_.quiet, .json_path = progress_path(dir_)});
+    progress_ =
+        std::make_unique<Progress>(w.time(), scene_.end_estimate_s(), &log_,
+                                   ProgressOptions{.quiet = opts_.quiet, .json_path = progress_path(dir_)});
     auto particle_steps = [&] { return (w.step_count() - step0) * n; };
     StopSignals stop;
     while (!scene_.done()) {
@@ -203,7 +207,8 @@ int RunDriver::run() {
         // Every kHealthEvery steps and before a checkpoint: everything; a
         // checkpoint is only taken of a state that passed it.
         const bool full = ckpt || s % kHealthEvery == 0;
-        if (const dem::HealthReport r = dem::check_health(w, full ? limits : per_step); !r.ok()) return fail(r);
+        if (const dem::HealthReport r = dem::check_health(w, full ? limits : per_step); !r.ok())
+            return fail(r);
         if (full) {
             for (auto& o : observers_)
                 o->commit(ctx_);
@@ -214,9 +219,10 @@ int RunDriver::run() {
             progress_->stop();
             for (auto& o : observers_)
                 o->close(ctx_);
-            log_.info(fmt::format("stopped by signal {} at t = {:.6g} s (step {}); checkpoint written, continue "
-                                  "with: millsense simulate --resume {}",
-                                  stop_sig, w.time(), w.step_count(), dir_));
+            log_.info(
+                fmt::format("stopped by signal {} at t = {:.6g} s (step {}); checkpoint written, continue "
+                            "with: millsense simulate --resume {}",
+                            stop_sig, w.time(), w.step_count(), dir_));
             return 128 + stop_sig;
         }
         progress_->set_end(scene_.end_estimate_s());

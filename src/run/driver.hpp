@@ -62,8 +62,8 @@ class RunDriver {
     io::RunLog log_;
     RunContext ctx_;
     std::uint64_t case_fp_;
-    double wall_before_ = 0;     // wall time of the earlier sittings of a resumed run
-    double last_ckpt_t_ = -1;    // simulated time of the last checkpoint (< 0: none)
+    double wall_before_ = 0;  // wall time of the earlier sittings of a resumed run
+    double last_ckpt_t_ = -1; // simulated time of the last checkpoint (< 0: none)
     std::uint64_t last_good_step_ = 0;
     std::chrono::steady_clock::time_point wall0_; // the start of this sitting
     std::unique_ptr<Progress> progress_;

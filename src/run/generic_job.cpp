@@ -78,7 +78,8 @@ dem::HealthLimits generic_health_limits(const dem::World& w, double end_time_s) 
 class GenericScene final : public Scene {
   public:
     GenericScene(const io::CaseSpec& c, dem::World& w)
-        : c_(c), w_(w), end_step_(static_cast<std::uint64_t>(std::ceil(c.simulation.end_time_s / w.dt() - 1e-9))),
+        : c_(c), w_(w),
+          end_step_(static_cast<std::uint64_t>(std::ceil(c.simulation.end_time_s / w.dt() - 1e-9))),
           limits_(generic_health_limits(w, c.simulation.end_time_s)) {}
     dem::World& world() override { return w_; }
     std::string kind() const override { return "generic"; }
@@ -168,9 +169,10 @@ int run_generic_case(const io::CaseSpec& c, const SimulateOptions& opts) {
     if (!w.groups.empty() && o.groups_csv_interval_s > 0)
         obs.push_back(std::make_unique<GroupsCsv>(o.groups_csv_interval_s, w.dt(), w.groups.size()));
     if (o.vtk_interval_s > 0)
-        obs.push_back(std::make_unique<VtkFrames>(
-            VtkFrames::Options{.interval_s = o.vtk_interval_s, .particles = o.vtk_particles, .meshes = o.vtk_meshes},
-            w.dt()));
+        obs.push_back(std::make_unique<VtkFrames>(VtkFrames::Options{.interval_s = o.vtk_interval_s,
+                                                                     .particles = o.vtk_particles,
+                                                                     .meshes = o.vtk_meshes},
+                                                  w.dt()));
     if (o.particles_csv_interval_s > 0)
         obs.push_back(std::make_unique<ParticleCsvFrames>(o.particles_csv_interval_s, w.dt()));
     RunDriver driver(c, opts, dir, scene, std::move(obs));

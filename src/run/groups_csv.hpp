@@ -12,8 +12,8 @@ namespace ms::run {
 
 class GroupsCsv final : public Observer {
   public:
-    GroupsCsv(double interval_s, double dt_s, std::size_t n_groups) : rows_(Trigger::sim_time(interval_s, dt_s)),
-                                                                    sum_(4 * n_groups, 0.0) {}
+    GroupsCsv(double interval_s, double dt_s, std::size_t n_groups)
+        : rows_(Trigger::sim_time(interval_s, dt_s)), sum_(4 * n_groups, 0.0) {}
     std::string name() const override { return "groups"; }
     void begin(RunContext& ctx) override;
     void after_step(RunContext& ctx) override;

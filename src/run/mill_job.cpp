@@ -96,7 +96,8 @@ int dry_run(const io::CaseSpec& spec, const SimulateOptions& opt) {
     return 0;
 }
 
-dem::HealthLimits mill_health_limits(const dem::World& w, const mill::MillScene& sc, const io::MillCaseSpec& m) {
+dem::HealthLimits mill_health_limits(const dem::World& w, const mill::MillScene& sc,
+                                     const io::MillCaseSpec& m) {
     const double d = m.geometry.diameter_m;
     const double tip = sc.op.omega_rad_s * 0.5 * d;
     const double fall = std::sqrt(2 * norm(w.settings().gravity) * d);
@@ -115,7 +116,8 @@ dem::HealthLimits mill_health_limits(const dem::World& w, const mill::MillScene&
 
 class MillJobScene final : public Scene {
   public:
-    MillJobScene(const io::CaseSpec& spec, dem::World& w, const mill::MillScene& sc, sensors::SensorLayout layout)
+    MillJobScene(const io::CaseSpec& spec, dem::World& w, const mill::MillScene& sc,
+                 sensors::SensorLayout layout)
         : spec_(spec), m_(*spec.mill), w_(w), sc_(sc), layout_(std::move(layout)),
           limits_(mill_health_limits(w, sc, m_)) {}
     void set_phases(const MillPhases* p) { phases_ = p; }
@@ -190,8 +192,8 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     auto phases = std::make_unique<MillPhases>(sc, m, layout);
     std::vector<std::unique_ptr<Observer>> obs;
     obs.push_back(std::make_unique<SignalsCsv>(layout, 1.0 / m.sensors.sample_rate_hz, sc.motion));
-    obs.push_back(std::make_unique<FrontViewSampler>(*phases, 0.5 * m.geometry.diameter_m, 2 * sc.op.ball_radius_m,
-                                                     m.geometry.length_m));
+    obs.push_back(std::make_unique<FrontViewSampler>(*phases, 0.5 * m.geometry.diameter_m,
+                                                     2 * sc.op.ball_radius_m, m.geometry.length_m));
     scene.set_phases(phases.get());
     obs.push_back(std::move(phases));
     // The mill's triangle force sums belong to the window average

@@ -42,7 +42,8 @@ void write_mesh_average(const dem::World& w, const std::string& dir) {
 
 } // namespace
 
-MillPhases::MillPhases(const mill::MillScene& scene, const mill::MillCaseSpec& mill, sensors::SensorLayout layout)
+MillPhases::MillPhases(const mill::MillScene& scene, const mill::MillCaseSpec& mill,
+                       sensors::SensorLayout layout)
     : sc_(scene), m_(mill), layout_(std::move(layout)), revs_(std::max(mill.schedule.revolutions, 1)),
       next_boundary_s_(scene.ramp_end_s + scene.revolution_s) {}
 

@@ -22,9 +22,10 @@ namespace ms::run {
 struct RunContext {
     dem::World& world;
     io::RunLog& log;
-    std::string dir;            // the run folder
-    bool resumed = false;       // this sitting continues from a checkpoint
-    dem::HealthLimits limits{}; // the full health bounds (an observer that finds a bad value diagnoses with them)
+    std::string dir;      // the run folder
+    bool resumed = false; // this sitting continues from a checkpoint
+    dem::HealthLimits
+        limits{}; // the full health bounds (an observer that finds a bad value diagnoses with them)
 };
 
 /// Thrown by an observer that finds the run unsound (a non-finite signal):

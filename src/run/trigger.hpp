@@ -25,10 +25,14 @@ class Trigger {
     /// Due after step s (s >= 1: the steps taken so far).
     bool due(std::uint64_t s) const {
         switch (kind_) {
-        case Kind::EveryStep: return true;
-        case Kind::Never: return false;
-        case Kind::Steps: return s % static_cast<std::uint64_t>(period_) == 0;
-        case Kind::SimTime: return s > 0 && index(s) > index(s - 1);
+        case Kind::EveryStep:
+            return true;
+        case Kind::Never:
+            return false;
+        case Kind::Steps:
+            return s % static_cast<std::uint64_t>(period_) == 0;
+        case Kind::SimTime:
+            return s > 0 && index(s) > index(s - 1);
         }
         return false;
     }
@@ -36,9 +40,12 @@ class Trigger {
     /// frame written at s (a SimTime trigger's k-th crossing is frame k).
     std::uint64_t index(std::uint64_t s) const {
         switch (kind_) {
-        case Kind::EveryStep: return s;
-        case Kind::Never: return 0;
-        case Kind::Steps: return s / static_cast<std::uint64_t>(period_);
+        case Kind::EveryStep:
+            return s;
+        case Kind::Never:
+            return 0;
+        case Kind::Steps:
+            return s / static_cast<std::uint64_t>(period_);
         case Kind::SimTime:
             // the 1e-9 keeps t = k * interval on the k-th crossing despite rounding
             return static_cast<std::uint64_t>(std::floor(static_cast<double>(s) * dt_ / period_ + 1e-9));

@@ -21,7 +21,8 @@ TEST(E2E, AllLiftersSheetForcesSumToTheRing) {
     dem::World w;
     const mill::MillScene sc = run::build_mill_world(spec, w);
     w.setup(run::mill_settings(spec));
-    const sensors::SensorLayout layout = sensors::make_layout(sc.mesh, spec.mill->geometry, spec.mill->sensors);
+    const sensors::SensorLayout layout =
+        sensors::make_layout(sc.mesh, spec.mill->geometry, spec.mill->sensors);
     ASSERT_EQ(layout.sensors.size(), 30u);
     sensors::SignalRecorder rec(layout, 1e-3, sc.motion);
     const std::uint16_t ring_wall = 0;

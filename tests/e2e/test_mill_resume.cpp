@@ -24,8 +24,8 @@
 #include "io/case_spec.hpp"
 #include "io/csv_writer.hpp"
 #include "io/file_util.hpp"
-#include "run/progress.hpp"
 #include "quick_run.hpp"
+#include "run/progress.hpp"
 
 extern char** environ;
 

@@ -164,7 +164,8 @@ TEST(Checkpoint, RefusesAbsentOldFormatOtherVersionPhysicsCaseKindMissingSection
     msg = refused(good, {"mill", 2, 0});
     EXPECT_NE(msg.find("written for another case"), std::string::npos) << msg;
     msg = refused(good, {"generic", 1, 0});
-    EXPECT_NE(msg.find("a checkpoint of a mill run, and this case is a generic run"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("a checkpoint of a mill run, and this case is a generic run"), std::string::npos)
+        << msg;
 
     std::string text = good;
     replace_once(text, std::string("millsense_version ") + kMillsenseVersion, "millsense_version 0.0.9");
@@ -220,9 +221,10 @@ TEST(Checkpoint, CaseFingerprintNamesTheValuesNotTheFile) {
     const std::string text = "[mill]\n[operating]\nspeed_frac = 0.75\n";
     const auto fp = case_fingerprint(io::parse_case(text, "a/case.toml"));
     EXPECT_EQ(case_fingerprint(io::parse_case(text, "b/case.resolved.toml")), fp);
-    EXPECT_NE(case_fingerprint(io::parse_case("[mill]\n[operating]\nspeed_frac = 0.76\n", "a/case.toml")), fp);
-    EXPECT_NE(case_fingerprint(io::parse_case(text + "[output]\ncheckpoint_interval_wall_s = 60\n", "a.toml")),
+    EXPECT_NE(case_fingerprint(io::parse_case("[mill]\n[operating]\nspeed_frac = 0.76\n", "a/case.toml")),
               fp);
+    EXPECT_NE(
+        case_fingerprint(io::parse_case(text + "[output]\ncheckpoint_interval_wall_s = 60\n", "a.toml")), fp);
 }
 
 TEST(Checkpoint, SensorStatesRoundTrip) {

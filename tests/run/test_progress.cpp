@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "../io/io_test_util.hpp"
 #include "io/file_util.hpp"
 #include "run/progress.hpp"
-#include "../io/io_test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace ms::io;

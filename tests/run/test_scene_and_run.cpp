@@ -17,9 +17,10 @@
 #include "io/case_spec.hpp"
 #include "io/csv_writer.hpp"
 #include "io/file_util.hpp"
-#include "run/checkpoint.hpp"
-#include "run/generic_job.hpp"
 #include "io/run_folder.hpp"
+#include "run/checkpoint.hpp"
+#include "run/driver.hpp"
+#include "run/generic_job.hpp"
 #include "run/scene_builder.hpp"
 
 using namespace ms;
@@ -251,4 +252,50 @@ TEST(GenericRun, InterruptedRunResumesToTheSameSignals) {
         EXPECT_NE(std::string(e.what()).find("the run is complete"), std::string::npos) << e.what();
     }
     EXPECT_EQ(read_file(groups), read_file((d / "whole" / "groups.csv").string()));
+}
+
+// A generic scene has the health checks of a mill run: a time step 0.86 of
+// the Rayleigh time makes the contacts gain energy until a ball flies off at
+// 27 m/s (step ~187); the run stops there with exit code 2, a diagnostic in
+// summary.json, the last good checkpoint, and groups.csv cut at the last
+// passed full check (rows are held back until then).
+TEST(GenericRun, UnstableRunStopsWithADiagnosticAndKeepsOnlySoundRows) {
+    const fs::path d = temp_dir("unstable");
+    const std::string text = replace_end_time(with_block(60), "1.0") +
+                             "[output]\ngroups_csv_interval_s = 0.001\ncheckpoint_interval_s = 0.02\n";
+    CaseSpec c = parse_case(text, (d / "case.toml").string());
+    c.simulation.dt_s = 4e-4;
+    SimulateOptions o;
+    o.threads = 1;
+    o.quiet = true;
+    o.out_dir = (d / "out").string();
+    ASSERT_EQ(run_generic_case(c, o), kExitUnstable);
+    const auto j = nlohmann::json::parse(read_file((d / "out" / "summary.json").string()));
+    EXPECT_EQ(j["status"], "failed");
+    EXPECT_EQ(j["diagnostic"]["problem"], "too_fast");
+    const std::string msg = j["diagnostic"]["message"];
+    EXPECT_NE(msg.find("time step too large for the stiffness"), std::string::npos) << msg;
+    const auto last_good = j["last_healthy_step"].get<std::uint64_t>();
+    EXPECT_GT(last_good, 0u);
+    EXPECT_GT(j["diagnostic"]["step"].get<std::uint64_t>(), last_good);
+    ASSERT_FALSE(j["last_checkpoint_s"].is_null());
+    EXPECT_LE(j["last_checkpoint_s"].get<double>(), static_cast<double>(last_good) * 4e-4 + 1e-12);
+    EXPECT_TRUE(fs::exists(d / "out" / "checkpoint.bin"));
+    const CsvTable g = read_csv((d / "out" / "groups.csv").string());
+    ASSERT_GT(g.rows(), 0u);
+    // every row ends at or before the last passed check, and the rows reach it
+    EXPECT_LE(g.data[0].back(), static_cast<double>(last_good) * 4e-4 + 1e-12);
+    EXPECT_GT(g.data[0].back(), static_cast<double>(last_good) * 4e-4 - 1e-3 - 1e-12);
+    EXPECT_NE(read_file((d / "out" / "log.txt").string()).find("group rows"), std::string::npos);
+}
+
+// Checkpoints are on by default, by wall-clock time: a killed run loses at
+// most five minutes, and the resolved case says so.
+TEST(GenericRun, WallClockCheckpointsAreOnByDefault) {
+    const CaseSpec c = parse_case(with_block(4), "case.toml");
+    EXPECT_EQ(c.output.checkpoint_interval_wall_s, 300.0);
+    EXPECT_NE(resolved_toml(c).find("checkpoint_interval_wall_s = 300"), std::string::npos);
+    const CaseSpec off =
+        parse_case(with_block(4) + "[output]\ncheckpoint_interval_wall_s = 0\n", "case.toml");
+    EXPECT_EQ(off.output.checkpoint_interval_wall_s, 0.0);
 }
