@@ -72,8 +72,10 @@ void write_checkpoint(const std::string& run_dir, const CheckpointIdentity& id, 
                       const std::vector<Observer*>& observers) {
     std::ostringstream o(std::ios::binary);
     std::string names;
-    for (const Observer* ob : observers)
-        names += (names.empty() ? "" : ",") + ob->name();
+    for (const Observer* ob : observers) {
+        if (!names.empty()) names += ',';
+        names += ob->name();
+    }
     // Text header first: `head checkpoint.bin` tells a user what the file is.
     o << kCheckpointFormat << "\nkind " << id.kind << "\nmillsense_version " << kMillsenseVersion
       << "\nphysics " << millsense_physics_digest() << "\ncase " << hex(id.case_fp) << "\ntime_s "
