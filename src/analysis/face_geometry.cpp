@@ -7,20 +7,6 @@
 
 namespace ms::analysis {
 
-const char* face_name(Face f) {
-    switch (f) {
-    case Face::FF:
-        return "FF";
-    case Face::AL:
-        return "AL";
-    case Face::BF:
-        return "BF";
-    case Face::TF:
-        return "TF";
-    }
-    return "?";
-}
-
 double FaceAngles::offset_rad(Face f) const {
     switch (f) {
     case Face::FF:

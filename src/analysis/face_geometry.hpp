@@ -5,14 +5,20 @@
 #include <array>
 #include <string>
 
+#include "common/file_schema.hpp"
+
 namespace ms::analysis {
 
-enum class Face { FF = 0, AL = 1, BF = 2, TF = 3 };
-inline constexpr std::array<Face, 4> kFaces{Face::FF, Face::AL, Face::BF, Face::TF};
+/// The one face enum (common/file_schema.hpp). The analysis reports the
+/// faces in the paper's order, kFaces; its per-face arrays follow it.
+using Face = ms::LifterFace;
+using ms::face_name;
+inline constexpr std::array<Face, 4> kFaces = ms::kPaperFaceOrder;
 inline constexpr int face_index(Face f) {
-    return static_cast<int>(f);
+    for (int i = 0; i < 4; ++i)
+        if (kFaces[static_cast<std::size_t>(i)] == f) return i;
+    return 0;
 }
-const char* face_name(Face f); // "FF", "AL", "BF", "TF"
 
 struct LifterGeometry {
     double diameter_m = 0.945;                        // D_M

@@ -27,10 +27,6 @@ std::optional<double> optional_number(const json& j, const std::string& key, con
 
 } // namespace
 
-std::string sheet_column(const std::string& sensor, Face f, const std::string& quantity) {
-    return sensor + "_" + face_name(f) + "_" + quantity;
-}
-
 RunInput load_run(const std::filesystem::path& run_dir) {
     RunInput in;
     in.source = run_dir.string();

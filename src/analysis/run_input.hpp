@@ -37,7 +37,8 @@ struct RunInput {
 /// RUN_DIR/front_view.csv; ms::Error naming the file and key on bad input.
 RunInput load_run(const std::filesystem::path& run_dir);
 
-/// Column name of one sheet quantity, e.g. sheet_column("vs1", Face::FF, "fx_n") -> "vs1_FF_fx_n".
-std::string sheet_column(const std::string& sensor, Face f, const std::string& quantity);
+/// Column name of one sheet quantity, e.g. sheet_column("vs1", Face::FF, "fx_n") -> "vs1_FF_fx_n"
+/// (common/file_schema.hpp names every column of signals.csv).
+using schema::sheet_column;
 
 } // namespace ms::analysis

@@ -18,6 +18,7 @@
 
 #include "cli/command_registry.hpp"
 #include "common/error.hpp"
+#include "common/file_schema.hpp"
 
 extern char** environ;
 
@@ -86,6 +87,8 @@ int run_process(const std::vector<std::string>& args) {
     for (const auto& a : args)
         argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    // the report takes every file's column names from here (report_io.SCHEMA)
+    ::setenv("MILLSENSE_SCHEMA_JSON", ms::schema::schema_json().dump().c_str(), 1);
     pid_t pid = 0;
     const int err = posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
     if (err != 0)

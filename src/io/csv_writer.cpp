@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "common/file_schema.hpp"
 #include "io/file_util.hpp"
 
 namespace ms::io {
@@ -165,11 +166,10 @@ void write_particles_csv(const std::string& path, const dem::Particles& p,
 }
 
 std::vector<std::string> group_columns(const std::vector<dem::WallGroup>& groups) {
-    std::vector<std::string> c{"t_s"};
+    std::vector<std::string> names;
     for (const auto& g : groups)
-        for (const char* s : {"_fx_N", "_fy_N", "_fz_N", "_torque_axis_Nm"})
-            c.push_back(g.name + s);
-    return c;
+        names.push_back(g.name);
+    return schema::groups_columns(names);
 }
 
 std::vector<std::string> group_comments(const dem::EngineSettings& s) {

@@ -10,20 +10,6 @@
 
 namespace ms::mill {
 
-const char* face_name(LifterFace f) {
-    switch (f) {
-    case LifterFace::FF:
-        return "FF";
-    case LifterFace::BF:
-        return "BF";
-    case LifterFace::TF:
-        return "TF";
-    case LifterFace::AL:
-        return "AL";
-    }
-    return "?";
-}
-
 LifterCorners lifter_corners(const MillGeometrySpec& spec) {
     const double R = spec.diameter_m / 2;
     const double h = spec.lifter.height_m;

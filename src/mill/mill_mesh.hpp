@@ -11,16 +11,18 @@
 #include <string>
 #include <vector>
 
+#include "common/file_schema.hpp"
 #include "common/vec3.hpp"
 #include "dem/walls.hpp"
 #include "mill/mill_spec.hpp"
 
 namespace ms::mill {
 
-/// The four wall groups of one lifter, in the order of their group ids.
-enum class LifterFace : int { FF = 0, BF = 1, TF = 2, AL = 3 };
-inline constexpr int kFacesPerLifter = 4;
-const char* face_name(LifterFace f); // "FF", "BF", "TF", "AL"
+/// The four wall groups of one lifter, in the order of their group ids
+/// (the one face enum, common/file_schema.hpp).
+using ms::face_name;
+using ms::kFacesPerLifter;
+using ms::LifterFace;
 
 /// One lifter's corners in its own frame: n along the back face's radial
 /// direction (distance from the axis), s perpendicular to it, positive CCW.

@@ -8,6 +8,7 @@ import numpy as np
 
 import report_frontview as fv
 import report_io as rio
+import report_schema as rschema
 import report_stats as rstats
 import report_style as st
 
@@ -46,6 +47,7 @@ class RunContext:
     def local_ff_forces(self):
         """t, theta_FF (rad, unwrapped), F_N,FF, F_P,FF of the first sensor (eqs. 12-16, corrected 17)."""
         name, theta0_deg = self.first_sensor()
+        ff_fx, ff_fy = rschema.sheet_column(name, "FF", "fx_n"), rschema.sheet_column(name, "FF", "fy_n")
         g = self.need_summary().get("geometry") or {}
         try:
             d, h, wb0 = float(g["diameter_m"]), float(g["lifter_height_m"]), float(g["lifter_base_width_m"])
@@ -56,10 +58,10 @@ class RunContext:
         eps = math.atan((2 * wb0 - h * math.tan(alpha)) / (d - h))  # eq. 9
         if self._signals is None:
             self._signals = rio.Table(self.path("signals.csv"),
-                                      ["t_s", "mill_angle_rad", f"{name}_FF_fx_n", f"{name}_FF_fy_n"])
+                                      ["t_s", "mill_angle_rad", ff_fx, ff_fy])
         s = self._signals
         theta = math.radians(theta0_deg) + s["mill_angle_rad"] + eps
-        fx, fy = s[f"{name}_FF_fx_n"], s[f"{name}_FF_fy_n"]
+        fx, fy = s[ff_fx], s[ff_fy]
         fn = fx * np.sin(alpha + theta) - fy * np.cos(alpha + theta)
         fp = -fx * np.cos(alpha + theta) - fy * np.sin(alpha + theta)
         return name, s["t_s"], theta, fn, fp

@@ -8,14 +8,16 @@ import matplotlib
 matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 
+import report_schema as schema  # noqa: E402
+
 SINGLE_COLUMN_IN = 3.5
 DOUBLE_COLUMN_IN = 7.0
 PNG_DPI = 300
 
 # Okabe-Ito colours (distinguishable with colour-vision deficiency).
 FACE_COLOURS = {"FF": "#0072B2", "AL": "#009E73", "BF": "#D55E00", "TF": "#CC79A7"}
-FACE_NAMES = {"FF": "front face (FF)", "AL": "adjacent liner (AL)", "BF": "back face (BF)", "TF": "top face (TF)"}
-FACES = ("FF", "AL", "BF", "TF")
+FACES = schema.PAPER_FACE_ORDER  # FF, AL, BF, TF
+FACE_NAMES = {f: f"{schema.FACE_LONG_NAMES[f]} ({f})" for f in FACES}
 SIGNAL_COLOUR = "#0072B2"  # a recorded signal (paper: blue)
 AVERAGE_COLOUR = "#D62728"  # an average (paper: red)
 RANDOM_COLOUR = "#E69F00"  # the random part (paper: yellow)

@@ -15,13 +15,11 @@ import numpy as np
 
 import report_frontview as fv
 import report_io as rio
+import report_schema as rschema
 import report_stats as rstats
 import report_style as st
 
-SUMMARY_COLUMNS = ["speed_frac", "omega_rad_s", "fill_frac", "load_mass_kg", "ball_count", "p_dem_ring_w",
-                   "p_dem_covers_w", "p_dem_mill_w", "p_forces_w", "diff_forces_dem_pct", "t_ff_nm", "t_al_nm",
-                   "t_bf_nm", "t_tf_nm", "toe_deg", "shoulder_deg", "energy_balance_rel_err", "wall_s",
-                   "diff_forces_exact_dem_pct", "p_forces_stderr_w", "impact_deg"]
+SUMMARY_COLUMNS = rschema.SUMMARY_COLUMNS  # summary.csv's columns (src/common/file_schema.hpp)
 PAPER_PROFILE_SPEEDS = (0.55, 0.65, 0.75, 0.85, 0.95)  # Fig. 25e-f
 PAPER_FRONT_VIEW_SPEEDS = (0.65, 0.75, 0.85, 0.95)  # Fig. 26
 TARGET_FILL = 0.35

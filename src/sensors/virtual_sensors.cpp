@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "common/file_schema.hpp"
 #include "mill/mill_measure.hpp"
 
 namespace ms::sensors {
@@ -65,14 +66,10 @@ SignalRecorder::SignalRecorder(SensorLayout layout, double interval_s, const dem
 }
 
 std::vector<std::string> SignalRecorder::columns() const {
-    std::vector<std::string> c{"t_s", "mill_angle_rad", "omega_rad_s"};
+    std::vector<std::string> names;
     for (const auto& s : layout_.sensors)
-        for (int f = 0; f < mill::kFacesPerLifter; ++f) // sheet order of the accumulator: mill::LifterFace
-            for (const char* comp : {"fx_n", "fy_n", "fz_n", "tz_nm"})
-                c.push_back(
-                    fmt::format("{}_{}_{}", s.name, mill::face_name(static_cast<mill::LifterFace>(f)), comp));
-    c.insert(c.end(), {"ring_tz_nm", "cover1_tz_nm", "cover2_tz_nm"});
-    return c;
+        names.push_back(s.name);
+    return schema::signals_columns(names); // sheet order of the accumulator: kSheetOrder
 }
 
 bool SignalRecorder::accumulate(const dem::World& w) {

@@ -6,18 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "common/file_schema.hpp"
 #include "sweep/sweep_spec.hpp"
 #include "sweep/sweep_state.hpp"
 
 namespace ms::sweep {
 
-/// The summary columns, in order: issue 5 item 3, then three more.
-inline constexpr std::array<const char*, 21> kSummaryColumns{
-    "speed_frac", "omega_rad_s", "fill_frac", "load_mass_kg", "ball_count", "p_dem_ring_w", "p_dem_covers_w",
-    "p_dem_mill_w", "p_forces_w", "diff_forces_dem_pct", "t_ff_nm", "t_al_nm", "t_bf_nm", "t_tf_nm",
-    "toe_deg", "shoulder_deg", "energy_balance_rel_err", "wall_s",
-    // added: the exact-torque check, the pulse statistics and the impact point
-    "diff_forces_exact_dem_pct", "p_forces_stderr_w", "impact_deg"};
+/// The summary columns, in order (common/file_schema.hpp).
+using schema::kSummaryColumns;
 
 struct SummaryRow {
     SweepCase c;

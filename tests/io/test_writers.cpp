@@ -2,6 +2,9 @@
 // values), PVD index, CSV appender robustness (partial lines, kill -9), atomic files.
 #include "io_test_util.hpp"
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "common/file_schema.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -352,4 +355,26 @@ TEST(WriteErrors, ForceStopsWhenTheOldRunCannotBeRemoved) {
     if (WEXITSTATUS(status) == 3) GTEST_SKIP() << "cannot drop root";
     EXPECT_EQ(WEXITSTATUS(status), 0)
         << "1: --force went on, 2: the message does not say why, 4: set-up failed";
+}
+
+// The one schema of the files: signals.csv columns in sheet order (FF, BF,
+// TF, AL, as the wall groups), the paper's order for results, and the JSON
+// the report reads them from.
+TEST(FileSchema, SignalsColumnsFollowTheSheetOrderAndTheJsonSaysSo) {
+    const auto c = ms::schema::signals_columns({"vs1", "vs2"});
+    ASSERT_EQ(c.size(), 3u + 2 * 16 + 3);
+    EXPECT_EQ(c[3], "vs1_FF_fx_n");
+    EXPECT_EQ(c[7], "vs1_BF_fx_n");
+    EXPECT_EQ(c[11], "vs1_TF_fx_n");
+    EXPECT_EQ(c[15], "vs1_AL_fx_n");
+    EXPECT_EQ(c[19], "vs2_FF_fx_n");
+    EXPECT_EQ(c.back(), "cover2_tz_nm");
+    EXPECT_EQ(
+        ms::schema::groups_columns({"floor"}),
+        (std::vector<std::string>{"t_s", "floor_fx_N", "floor_fy_N", "floor_fz_N", "floor_torque_axis_Nm"}));
+    const nlohmann::json j = ms::schema::schema_json();
+    EXPECT_EQ(j["faces"][3]["name"], "AL");
+    EXPECT_EQ(j["faces_paper_order"], (nlohmann::json{"FF", "AL", "BF", "TF"}));
+    EXPECT_EQ(j["sweep_summary"]["columns"].size(), ms::schema::kSummaryColumns.size());
+    EXPECT_EQ(j["signals"]["sheet_column"], "{sensor}_{face}_{component}");
 }

@@ -733,6 +733,7 @@ def main():
     ap.add_argument("tests", nargs="*")
     args = ap.parse_args()
     MILLSENSE = os.path.abspath(args.millsense)
+    os.environ["MILLSENSE"] = MILLSENSE  # report_schema asks it for the file names when imported directly
     loader = unittest.TestLoader()
     suite = loader.loadTestsFromNames(args.tests, sys.modules[__name__]) if args.tests \
         else loader.loadTestsFromTestCase(ReportTest)
