@@ -8,6 +8,7 @@
 #include "common/error.hpp"
 #include "common/vec3.hpp"
 #include "io/case_internal.hpp"
+#include "io/case_keys.hpp"
 
 namespace ms::io {
 
@@ -28,13 +29,6 @@ void add_table2_materials(CaseSpec& c) {
 }
 
 namespace {
-
-void positive(const TomlReader& r, std::string_view key, double v) {
-    if (!(v > 0)) r.fail(key, fmt::format("must be > 0, got {}", v));
-}
-void non_negative(const TomlReader& r, std::string_view key, double v) {
-    if (v < 0) r.fail(key, fmt::format("must be >= 0, got {}", v));
-}
 
 const dem::Material* find_material(const CaseSpec& c, const std::string& name) {
     for (const auto& m : c.materials)
@@ -66,16 +60,7 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
     {
         const TomlReader r = table("mill");
         mill::MillGeometrySpec& g = m.geometry;
-        g.diameter_m = r.number("diameter_m", g.diameter_m);
-        positive(r, "diameter_m", g.diameter_m);
-        g.length_m = r.number("length_m", g.length_m);
-        positive(r, "length_m", g.length_m);
-        g.n_lifters = r.integer("n_lifters", g.n_lifters);
-        // two at least: the face angles of eqs. 8-11 use the pitch between lifters
-        if (g.n_lifters < 2) r.fail("n_lifters", fmt::format("must be >= 2, got {}", g.n_lifters));
-        g.liner_segments = r.integer("liner_segments", g.liner_segments);
-        non_negative(r, "liner_segments", g.liner_segments); // 0: automatic (facets <= 1.5 deg)
-        g.first_lifter_back_face_deg = r.number("first_lifter_back_face_deg", g.first_lifter_back_face_deg);
+        read_plain_keys(r, "mill", &m);
         g.user_stl = r.strings("user_stl", {});
         for (auto& p : g.user_stl) {
             p = resolve_path(p);
@@ -88,16 +73,10 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
 
         const TomlReader lr = r.sub("lifter");
         mill::LifterProfile& l = g.lifter;
-        l.height_m = lr.number("height_m", l.height_m);
-        positive(lr, "height_m", l.height_m);
+        // front_face_angle_deg in [0, 80), the mesher's range (mill_mesh.cpp): 0 is a
+        // rectangular lifter; near 90 the face lies flat
+        read_plain_keys(lr, "mill.lifter", &m);
         if (l.height_m >= 0.5 * g.diameter_m) lr.fail("height_m", "must be smaller than the mill radius");
-        l.base_width_m = lr.number("base_width_m", l.base_width_m);
-        positive(lr, "base_width_m", l.base_width_m);
-        l.front_face_angle_deg = lr.number("front_face_angle_deg", l.front_face_angle_deg);
-        // the mesher's range (mill_mesh.cpp): 0 is a rectangular lifter; near 90 the face lies flat
-        if (!(l.front_face_angle_deg >= 0 && l.front_face_angle_deg < 80))
-            lr.fail("front_face_angle_deg",
-                    fmt::format("must be in [0, 80), got {}", l.front_face_angle_deg));
         const double top_width = l.base_width_m - l.height_m * std::tan(deg2rad(l.front_face_angle_deg));
         if (!(top_width > 0))
             lr.fail(
@@ -109,11 +88,7 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
     {
         const TomlReader r = table("operating");
         mill::OperatingSpec& o = m.operating;
-        o.speed_frac = r.number("speed_frac", o.speed_frac);
-        positive(r, "speed_frac", o.speed_frac);
-        o.fill_frac = r.number("fill_frac", o.fill_frac);
-        if (!(o.fill_frac > 0 && o.fill_frac < 1))
-            r.fail("fill_frac", fmt::format("must be in (0, 1), got {}", o.fill_frac));
+        read_plain_keys(r, "operating", &m);
         // 0.0396, the old default, is what case.resolved.toml of earlier runs
         // holds: those still parse (analyze, report, --resume)
         if (r.has("internal_volume_m3") && r.number("internal_volume_m3") != 0.0396)
@@ -121,8 +96,6 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
                    "is no longer a key (it had no effect): the load mass comes from table_fill / "
                    "table_mass_kg (the paper's Table 1, which refers to its 0.0396 m3); the drum's own "
                    "internal volume is written to summary.json as internal_volume_m3");
-        o.table_fill = r.numbers("table_fill", o.table_fill);
-        o.table_mass_kg = r.numbers("table_mass_kg", o.table_mass_kg);
         if (o.table_fill.size() < 2) r.fail("table_fill", "needs at least 2 fill levels");
         if (o.table_fill.size() != o.table_mass_kg.size())
             r.fail("table_mass_kg", fmt::format("has {} values but table_fill has {}", o.table_mass_kg.size(),
@@ -131,15 +104,12 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
             if (i > 0 && !(o.table_fill[i] > o.table_fill[i - 1])) r.fail("table_fill", "must be increasing");
             if (!(o.table_mass_kg[i] > 0)) r.fail("table_mass_kg", "masses must be > 0");
         }
-        o.allow_fill_extrapolation = r.boolean("allow_fill_extrapolation", o.allow_fill_extrapolation);
         if (!o.allow_fill_extrapolation &&
             (o.fill_frac < o.table_fill.front() - 1e-12 || o.fill_frac > o.table_fill.back() + 1e-12))
             r.fail("fill_frac", fmt::format("{} is outside the load-mass table [{}, {}]; extend "
                                             "operating.table_fill and operating.table_mass_kg, or set "
                                             "operating.allow_fill_extrapolation = true",
                                             o.fill_frac, o.table_fill.front(), o.table_fill.back()));
-        o.ball_diameter_m = r.number("ball_diameter_m", o.ball_diameter_m);
-        positive(r, "ball_diameter_m", o.ball_diameter_m);
         const double material_density = find_material(c, m.ball_material)->density_kg_m3;
         o.ball_density_kg_m3 = r.number("ball_density_kg_m3", material_density);
         if (o.ball_density_kg_m3 != material_density)
@@ -147,30 +117,10 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
                    fmt::format("{} differs from the density of ball material '{}' ({}); "
                                "set it in [[materials]] only",
                                o.ball_density_kg_m3, m.ball_material, material_density));
-        o.mass_scale = r.number("mass_scale", o.mass_scale);
-        if (!(o.mass_scale > 0 && o.mass_scale <= 1))
-            r.fail("mass_scale", fmt::format("must be in (0, 1], got {}", o.mass_scale));
     }
     {
-        const TomlReader r = table("sensors");
-        mill::SensorSpec& s = m.sensors;
-        s.theta0_deg = r.numbers("theta0_deg", s.theta0_deg);
-        s.all_lifters = r.boolean("all_lifters", s.all_lifters);
-        s.sample_rate_hz = r.number("sample_rate_hz", s.sample_rate_hz);
-        positive(r, "sample_rate_hz", s.sample_rate_hz);
-    }
-    {
-        const TomlReader r = table("schedule");
-        mill::ScheduleSpec& s = m.schedule;
-        s.settle_s = r.number("settle_s", s.settle_s);
-        non_negative(r, "settle_s", s.settle_s);
-        s.ramp_s = r.number("ramp_s", s.ramp_s);
-        non_negative(r, "ramp_s", s.ramp_s);
-        s.steady_start_s = r.number("steady_start_s", s.steady_start_s);
-        non_negative(r, "steady_start_s", s.steady_start_s);
-        s.revolutions = r.integer("revolutions", s.revolutions);
-        positive(r, "revolutions", s.revolutions);
-        s.seed = r.integer("seed", s.seed);
+        read_plain_keys(table("sensors"), "sensors", &m);
+        read_plain_keys(table("schedule"), "schedule", &m);
     }
     return m;
 }

@@ -14,6 +14,7 @@
 #include "common/error.hpp"
 #include "dem/model_list.hpp"
 #include "io/case_internal.hpp"
+#include "io/case_keys.hpp"
 #include "io/case_schema.hpp"
 #include "io/case_spec.hpp"
 #include "io/toml_reader.hpp"
@@ -129,6 +130,7 @@ struct Parser {
 void Parser::simulation() {
     const TomlReader r = table("simulation");
     SimulationSpec& s = spec.simulation;
+    read_plain_keys(r, "simulation", &s);
     const bool is_mill = root.contains("mill");
     if (is_mill) {
         // A mill run ends after schedule.revolutions analysis revolutions; an
@@ -149,46 +151,18 @@ void Parser::simulation() {
     s.rolling_model = static_cast<dem::RollingModel>(
         choice(r, "rolling_model", r.string("rolling_model", is_mill ? "epsd" : "none"),
                dem::RollingModels::names()));
-    s.dt_s = r.number("dt_s", 0);
-    non_negative(r, "dt_s", s.dt_s);
-    s.rayleigh_fraction = r.number("rayleigh_fraction", 0.2);
-    if (!(s.rayleigh_fraction > 0 && s.rayleigh_fraction <= 1))
-        r.fail("rayleigh_fraction", fmt::format("must be in (0, 1], got {}", s.rayleigh_fraction));
-    s.gravity_m_s2 = r.vec3("gravity_m_s2", s.gravity_m_s2);
-    s.threads = r.integer("threads", 0);
-    non_negative(r, "threads", s.threads);
-    s.skin_fraction = r.number("skin_fraction", s.skin_fraction);
-    positive(r, "skin_fraction", s.skin_fraction);
-    s.expected_impact_speed_m_s = r.number("expected_impact_speed_m_s", s.expected_impact_speed_m_s);
-    positive(r, "expected_impact_speed_m_s", s.expected_impact_speed_m_s);
-    s.sort_every_rebuilds = r.integer("sort_every_rebuilds", s.sort_every_rebuilds);
-    non_negative(r, "sort_every_rebuilds", s.sort_every_rebuilds);
-    s.linear_stiffness_scale_pa = r.number("linear_stiffness_scale_pa", 0);
-    non_negative(r, "linear_stiffness_scale_pa", s.linear_stiffness_scale_pa);
-    s.tangential_stiffness_ratio = r.number("tangential_stiffness_ratio", 1.0);
-    positive(r, "tangential_stiffness_ratio", s.tangential_stiffness_ratio);
-    s.rolling_damping_ratio = r.number("rolling_damping_ratio", 0.3);
-    non_negative(r, "rolling_damping_ratio", s.rolling_damping_ratio);
     s.hertz_damping_formula =
         choice(r, "hertz_damping", r.string("hertz_damping", "calibrated"), {"calibrated", "formula"}) == 1;
-    s.torque_axis_point_m = r.vec3("torque_axis_point_m", s.torque_axis_point_m);
-    s.torque_axis_dir = unit(r, "torque_axis_dir", r.vec3("torque_axis_dir", s.torque_axis_dir));
+    s.torque_axis_dir = unit(r, "torque_axis_dir", s.torque_axis_dir);
 }
 
 void Parser::materials() {
     std::set<std::string> seen;
     for (const TomlReader& r : array("materials")) {
         dem::Material m;
-        m.name = r.string("name");
+        read_plain_keys(r, "materials", &m);
         check_name(r, "name", m.name);
         if (!seen.insert(m.name).second) r.fail("name", "material '" + m.name + "' is defined twice");
-        m.density_kg_m3 = r.number("density_kg_m3");
-        positive(r, "density_kg_m3", m.density_kg_m3);
-        m.youngs_modulus_pa = r.number("youngs_modulus_pa");
-        positive(r, "youngs_modulus_pa", m.youngs_modulus_pa);
-        m.poisson_ratio = r.number("poisson_ratio", 0.3);
-        if (!(m.poisson_ratio > -1 && m.poisson_ratio < 0.5))
-            r.fail("poisson_ratio", fmt::format("must be in (-1, 0.5), got {}", m.poisson_ratio));
         spec.materials.push_back(m);
     }
 }
@@ -231,19 +205,13 @@ void Parser::interactions() {
             if ((other.material_a == in.material_a && other.material_b == in.material_b) ||
                 (other.material_a == in.material_b && other.material_b == in.material_a))
                 r.fail("materials", "pair '" + in.material_a + "'-'" + in.material_b + "' is given twice");
+        read_plain_keys(r, "interactions", &in);
         dem::Interaction& v = in.values;
-        v.restitution = r.number("restitution");
-        if (!(v.restitution > 0 && v.restitution <= 1))
-            r.fail("restitution", fmt::format("must be in (0, 1], got {}", v.restitution));
-        v.mu_static = r.number("mu_static");
-        non_negative(r, "mu_static", v.mu_static);
         v.mu_dynamic = r.number("mu_dynamic", v.mu_static);
         non_negative(r, "mu_dynamic", v.mu_dynamic);
         if (v.mu_dynamic > v.mu_static)
             r.fail("mu_dynamic",
                    fmt::format("must not exceed mu_static ({} > {})", v.mu_dynamic, v.mu_static));
-        v.mu_rolling = r.number("mu_rolling", 0);
-        non_negative(r, "mu_rolling", v.mu_rolling);
         v.set = true;
         spec.interactions.push_back(in);
     }
@@ -252,12 +220,8 @@ void Parser::interactions() {
 void Parser::particles() {
     for (const TomlReader& r : array("particles")) {
         ParticleSpec p;
-        p.position_m = r.vec3("position_m");
-        p.velocity_m_s = r.vec3("velocity_m_s", {});
-        p.angular_velocity_rad_s = r.vec3("angular_velocity_rad_s", {});
-        p.radius_m = r.number("radius_m");
-        positive(r, "radius_m", p.radius_m);
-        p.material = material_ref(spec, r, "material", r.string("material"));
+        read_plain_keys(r, "particles", &p);
+        p.material = material_ref(spec, r, "material", p.material);
         spec.particles.push_back(p);
     }
 }
@@ -265,7 +229,8 @@ void Parser::particles() {
 void Parser::blocks() {
     for (const TomlReader& r : array("blocks")) {
         BlockSpec b;
-        b.material = material_ref(spec, r, "material", r.string("material"));
+        read_plain_keys(r, "blocks", &b);
+        b.material = material_ref(spec, r, "material", b.material);
         if (r.has("radius_m")) {
             if (r.has("radius_min_m") || r.has("radius_max_m"))
                 r.fail("radius_m", "give either radius_m or radius_min_m/radius_max_m, not both");
@@ -281,8 +246,6 @@ void Parser::blocks() {
                 r.fail("radius_max_m",
                        fmt::format("must be >= radius_min_m ({} < {})", b.radius_max_m, b.radius_min_m));
         }
-        b.min_corner_m = r.vec3("min_corner_m");
-        b.max_corner_m = r.vec3("max_corner_m");
         for (int k = 0; k < 3; ++k)
             if (b.max_corner_m[k] - b.min_corner_m[k] < 2 * b.radius_max_m)
                 r.fail("max_corner_m",
@@ -304,8 +267,6 @@ void Parser::blocks() {
                        fmt::format("must be >= 2 radius_max_m = {} m or the lattice overlaps, got {}",
                                    2 * b.radius_max_m, b.spacing_m));
         }
-        b.velocity_m_s = r.vec3("velocity_m_s", {});
-        b.seed = r.integer("seed", 1);
         spec.blocks.push_back(b);
     }
 }
@@ -314,11 +275,11 @@ void Parser::walls() {
     std::set<std::string> names, groups;
     for (const TomlReader& r : array("walls")) {
         WallSpec w;
-        w.name = r.string("name");
+        read_plain_keys(r, "walls", &w);
         check_name(r, "name", w.name);
         if (!names.insert(w.name).second) r.fail("name", "wall '" + w.name + "' is defined twice");
         w.type = static_cast<WallType>(choice(r, "type", r.string("type"), {"plane", "stl"}));
-        w.material = material_ref(spec, r, "material", r.string("material"));
+        w.material = material_ref(spec, r, "material", w.material);
         const std::vector<std::string> plane_keys{"point_m", "normal"}, stl_keys{"file", "scale", "group"};
         for (const auto& k : w.type == WallType::Plane ? stl_keys : plane_keys)
             if (r.has(k))
@@ -343,11 +304,8 @@ void Parser::walls() {
         if (const toml::table* rot = r.table().get_as<toml::table>("rotation")) {
             const TomlReader rr(*rot, file, r.prefix() + ".rotation", &overridden);
             dem::Kinematics& k = w.rotation;
-            k.axis_point = rr.vec3("axis_point_m", {});
-            k.axis_dir = unit(rr, "axis_dir", rr.vec3("axis_dir", {0, 0, 1}));
-            k.omega_rad_s = rr.number("omega_rad_s");
-            k.ramp_start_s = rr.number("ramp_start_s", 0);
-            non_negative(rr, "ramp_start_s", k.ramp_start_s);
+            read_plain_keys(rr, "walls.rotation", &k);
+            k.axis_dir = unit(rr, "axis_dir", k.axis_dir);
             k.ramp_end_s = rr.number("ramp_end_s", k.ramp_start_s);
             if (k.ramp_end_s < k.ramp_start_s)
                 rr.fail("ramp_end_s",
@@ -358,19 +316,7 @@ void Parser::walls() {
 }
 
 void Parser::output() {
-    const TomlReader r = table("output");
-    OutputSpec& o = spec.output;
-    auto interval = [&](const char* key, double& v) {
-        v = r.number(key, v);
-        non_negative(r, key, v);
-    };
-    interval("particles_csv_interval_s", o.particles_csv_interval_s);
-    interval("vtk_interval_s", o.vtk_interval_s);
-    interval("groups_csv_interval_s", o.groups_csv_interval_s);
-    interval("checkpoint_interval_s", o.checkpoint_interval_s);
-    interval("checkpoint_interval_wall_s", o.checkpoint_interval_wall_s);
-    o.vtk_particles = r.boolean("vtk_particles", o.vtk_particles);
-    o.vtk_meshes = r.boolean("vtk_meshes", o.vtk_meshes);
+    read_plain_keys(table("output"), "output", &spec.output);
 }
 
 } // namespace

@@ -4,43 +4,23 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "io/case_keys.hpp"
 #include "io/toml_reader.hpp"
 
 namespace ms::io {
 
+// From the one declaration of the case keys (case_keys.cpp).
 const std::vector<TableSchema>& case_schema() {
-    static const std::vector<TableSchema> schema = {
-        {"simulation",
-         false,
-         {"end_time_s", "normal_model", "rolling_model", "dt_s", "rayleigh_fraction", "gravity_m_s2",
-          "threads", "skin_fraction", "expected_impact_speed_m_s", "sort_every_rebuilds",
-          "linear_stiffness_scale_pa", "tangential_stiffness_ratio", "rolling_damping_ratio", "hertz_damping",
-          "torque_axis_point_m", "torque_axis_dir"}},
-        {"materials", true, {"name", "density_kg_m3", "youngs_modulus_pa", "poisson_ratio"}},
-        {"interactions", true, {"materials", "restitution", "mu_static", "mu_dynamic", "mu_rolling"}},
-        {"particles", true, {"position_m", "velocity_m_s", "angular_velocity_rad_s", "radius_m", "material"}},
-        {"blocks",
-         true,
-         {"material", "radius_m", "radius_min_m", "radius_max_m", "min_corner_m", "max_corner_m",
-          "arrangement", "count", "spacing_m", "velocity_m_s", "seed"}},
-        {"walls", true, {"name", "type", "material", "point_m", "normal", "file", "scale", "group"}},
-        {"walls.rotation", false, {"axis_point_m", "axis_dir", "omega_rad_s", "ramp_start_s", "ramp_end_s"}},
-        {"output",
-         false,
-         {"particles_csv_interval_s", "vtk_interval_s", "groups_csv_interval_s", "checkpoint_interval_s",
-          "checkpoint_interval_wall_s", "vtk_particles", "vtk_meshes"}},
-        {"mill",
-         false,
-         {"diameter_m", "length_m", "n_lifters", "liner_segments", "first_lifter_back_face_deg", "user_stl",
-          "ball_material", "ring_material", "cover_material"}},
-        {"mill.lifter", false, {"height_m", "base_width_m", "front_face_angle_deg"}},
-        {"operating",
-         false,
-         {"speed_frac", "fill_frac", "internal_volume_m3", "table_fill", "table_mass_kg", "ball_diameter_m",
-          "ball_density_kg_m3", "mass_scale", "allow_fill_extrapolation"}},
-        {"sensors", false, {"theta0_deg", "all_lifters", "sample_rate_hz"}},
-        {"schedule", false, {"settle_s", "ramp_s", "steady_start_s", "revolutions", "seed"}},
-    };
+    static const std::vector<TableSchema> schema = [] {
+        std::vector<TableSchema> out;
+        for (const CaseTable& t : case_tables()) {
+            TableSchema ts{t.path, t.array_of_tables, {}};
+            for (const CaseKey* k : keys_of(t.path))
+                ts.keys.push_back(k->name);
+            out.push_back(std::move(ts));
+        }
+        return out;
+    }();
     return schema;
 }
 

@@ -13,7 +13,10 @@
 #include "common/csv_table.hpp"
 
 #include "common/error.hpp"
+#include "io/case_keys.hpp"
+#include "io/case_schema.hpp"
 #include "io/case_spec.hpp"
+#include "io/file_util.hpp"
 
 using namespace ms;
 using namespace ms::io;
@@ -408,4 +411,48 @@ TEST(CaseParser, MillCaseRefusesKeysWithoutEffect) {
     const std::string r = resolved_toml(parse_case("[mill]\n", "x.toml"));
     EXPECT_EQ(r.find("end_time_s"), std::string::npos);
     EXPECT_EQ(r.find("internal_volume_m3"), std::string::npos);
+}
+
+// The key tables of docs/case-format.md are generated from the declaration of
+// the keys (`millsense case-keys --update docs/case-format.md`).
+TEST(CaseKeys, TheDocumentsKeyTablesAreTheGeneratedOnes) {
+    const std::string doc = read_file(std::string(MILLSENSE_SOURCE_DIR) + "/docs/case-format.md");
+    EXPECT_TRUE(with_generated_key_tables(doc) == doc)
+        << "docs/case-format.md: run `millsense case-keys --update docs/case-format.md`";
+    for (const auto& t : case_tables())
+        EXPECT_NE(doc.find("<!-- case-keys " + t.path + " -->"), std::string::npos) << t.path;
+}
+
+// Every declared key of a table is in the schema the parser checks, and
+// every plain key is written to case.resolved.toml (a key that is declared
+// but neither read nor written would be a silent no-op).
+TEST(CaseKeys, EveryPlainKeyIsCheckedReadAndWritten) {
+    const CaseSpec mill = parse_case("[mill]\n", "m.toml");
+    const std::string resolved = resolved_toml(mill);
+    for (const CaseKey* k : keys_of("simulation"))
+        if (k->ref) {
+            EXPECT_NE(resolved.find("\n" + k->name + " = "), std::string::npos) << k->name;
+        }
+    for (const char* t : {"output", "mill", "mill.lifter", "operating", "sensors", "schedule"})
+        for (const CaseKey* k : keys_of(t))
+            if (!k->removed) {
+                EXPECT_NE(resolved.find("\n" + k->name + " = "), std::string::npos) << t << "." << k->name;
+            }
+    for (const auto& ts : case_schema())
+        EXPECT_EQ(ts.keys.size(), keys_of(ts.path).size()) << ts.path;
+    // a plain key's range is checked by the declaration, with the message of its range
+    try {
+        parse_case("[mill]\n[schedule]\nrevolutions = 0\n", "m.toml");
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("key 'schedule.revolutions': must be > 0, got 0"),
+                  std::string::npos)
+            << e.what();
+    }
+    try {
+        parse_case("[mill]\n[operating]\nfill_frac = nan\n", "m.toml");
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("fill_frac"), std::string::npos) << e.what();
+    }
 }
