@@ -2,6 +2,7 @@
 // reads, writes and documents the plain ones.
 #include "io/case_keys.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -189,7 +190,7 @@ std::vector<CaseKey> declare() {
          .doc = "two names, e.g. `[\"steel\", \"technyl\"]` (order does not matter)",
          .default_doc = req,
          .write = text<InteractionSpec>([](const InteractionSpec& in, const CaseSpec&) {
-             return "[" + toml_string(in.material_a) + ", " + toml_string(in.material_b) + "]";
+             return fmt::format("[{}, {}]", toml_string(in.material_a), toml_string(in.material_b));
          })},
         {.table = "interactions",
          .name = "restitution",
@@ -943,7 +944,7 @@ std::string doc_default(const CaseKey& k) {
     if (!k.default_doc.empty() || !k.ref) return k.default_doc;
     std::string v = toml_value(ref_of(k, default_object(k.table)));
     if (v == "[]") return "[] (none)";
-    return "`" + v + "`";
+    return fmt::format("`{}`", v);
 }
 
 std::string doc_allowed(const CaseKey& k) {
@@ -951,8 +952,7 @@ std::string doc_allowed(const CaseKey& k) {
 }
 
 std::string cell(std::string s) {
-    for (std::size_t p = s.find('\n'); p != std::string::npos; p = s.find('\n', p))
-        s.replace(p, 1, " ");
+    std::replace(s.begin(), s.end(), '\n', ' ');
     return s;
 }
 
