@@ -62,7 +62,7 @@ std::string prepare_world(const BenchOptions& o, ms::dem::World& w) {
     ms::io::CaseSpec spec = ms::io::parse_case(text, origin);
     if (!spec.mill) throw ms::Error(fmt::format("bench: {} is not a mill case", origin));
     const std::uint64_t fingerprint = ms::run::case_fingerprint(spec); // of the case as the run wrote it
-    if (!o.from_dir.empty() && o.skin_given) spec.simulation.skin_fraction = c.skin_fraction;
+    if (!o.from_dir.empty() && o.skin_given) spec.simulation.engine.skin_fraction = c.skin_fraction;
     ms::run::build_mill_world(spec, w);
     w.setup(ms::run::mill_settings(spec));
     const auto& op = spec.mill->operating;

@@ -165,8 +165,8 @@ void check_case_references(CaseSpec& c, const std::string& file) {
     bool any_rolling = false;
     for (const auto& in : c.interactions)
         any_rolling |= in.values.mu_rolling > 0;
-    if (any_rolling && c.simulation.rolling_model == dem::RollingModel::None)
-        c.warnings.push_back("mu_rolling is set in [[interactions]] but simulation.rolling_model = \"none\": "
+    if (any_rolling && c.simulation.engine.rolling == dem::RollingModel::None)
+        c.warnings.push_back("mu_rolling is set in [[interactions]] but simulation.engine.rolling = \"none\": "
                              "rolling resistance is off");
     if (particle_mats.empty() && !c.mill) c.warnings.push_back("the case has no particles");
     if (c.mill && c.mill->operating.speed_frac > 1)

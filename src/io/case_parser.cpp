@@ -146,14 +146,14 @@ void Parser::simulation() {
         s.end_time_s = r.number("end_time_s");
         positive(r, "end_time_s", s.end_time_s);
     }
-    s.normal_model = static_cast<dem::NormalModel>(
+    s.engine.normal = static_cast<dem::NormalModel>(
         choice(r, "normal_model", r.string("normal_model", "hertz_mindlin"), dem::NormalModels::names()));
-    s.rolling_model = static_cast<dem::RollingModel>(
+    s.engine.rolling = static_cast<dem::RollingModel>(
         choice(r, "rolling_model", r.string("rolling_model", is_mill ? "epsd" : "none"),
                dem::RollingModels::names()));
-    s.hertz_damping_formula =
+    s.engine.uniform_hertz_damping_formula =
         choice(r, "hertz_damping", r.string("hertz_damping", "calibrated"), {"calibrated", "formula"}) == 1;
-    s.torque_axis_dir = unit(r, "torque_axis_dir", s.torque_axis_dir);
+    s.engine.torque_axis_dir = unit(r, "torque_axis_dir", s.engine.torque_axis_dir);
 }
 
 void Parser::materials() {

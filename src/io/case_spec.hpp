@@ -14,23 +14,12 @@
 
 namespace ms::io {
 
+/// [simulation]: the run's end and threads, and the engine's own settings,
+/// into which its keys go straight (case_keys.cpp binds them to the members).
 struct SimulationSpec {
     double end_time_s = 0; // required for generic scenes; 0 in a mill case: derived from [schedule]
-    dem::NormalModel normal_model = dem::NormalModel::HertzMindlin;
-    dem::RollingModel rolling_model = dem::RollingModel::None; // mill cases default to EPSD
-    double dt_s = 0;                                           // 0: automatic from the Rayleigh time
-    double rayleigh_fraction = 0.2;
-    Vec3 gravity_m_s2{0, -9.81, 0};
-    int threads = 0; // 0: all available
-    double skin_fraction = 0.4;
-    double expected_impact_speed_m_s = 5;
-    int sort_every_rebuilds = 10;
-    double linear_stiffness_scale_pa = 0; // linear model: k_l = scale * 2R*; 0 -> E*
-    double tangential_stiffness_ratio = 1.0;
-    double rolling_damping_ratio = 0.3;
-    bool hertz_damping_formula = false; // true: printed beta formula instead of the calibrated one
-    Vec3 torque_axis_point_m{0, 0, 0};
-    Vec3 torque_axis_dir{0, 0, 1};
+    int threads = 0;       // 0: all available
+    dem::EngineSettings engine{};
 };
 
 struct InteractionSpec {

@@ -105,8 +105,8 @@ class GenericScene final : public Scene {
         j["dt_s"] = w_.dt();
         j["end_time_s"] = c_.simulation.end_time_s;
         j["steps_planned"] = end_step_;
-        j["normal_model"] = io::normal_model_name(c_.simulation.normal_model);
-        j["rolling_model"] = io::rolling_model_name(c_.simulation.rolling_model);
+        j["normal_model"] = io::normal_model_name(c_.simulation.engine.normal);
+        j["rolling_model"] = io::rolling_model_name(c_.simulation.engine.rolling);
         return j;
     }
     void summarize(nlohmann::json& j, std::uint64_t steps_this_sitting) const override {

@@ -41,8 +41,8 @@ nlohmann::json condition_json(const io::CaseSpec& spec, const mill::MillScene& s
     j["ball_diameter_m"] = 2 * sc.op.ball_radius_m;
     j["dt_s"] = dt;
     j["n_triangles"] = sc.mesh.n_triangles();
-    j["normal_model"] = io::normal_model_name(spec.simulation.normal_model);
-    j["rolling_model"] = io::rolling_model_name(spec.simulation.rolling_model);
+    j["normal_model"] = io::normal_model_name(spec.simulation.engine.normal);
+    j["rolling_model"] = io::rolling_model_name(spec.simulation.engine.rolling);
     j["geometry"] = {{"diameter_m", m.geometry.diameter_m},
                      {"length_m", m.geometry.length_m},
                      {"n_lifters", m.geometry.n_lifters},
@@ -59,10 +59,10 @@ nlohmann::json condition_json(const io::CaseSpec& spec, const mill::MillScene& s
 
 // dt the engine will choose, computed without building the load (dry run)
 double planned_dt(const io::CaseSpec& spec, const mill::MillScene& sc) {
-    if (spec.simulation.dt_s > 0) return spec.simulation.dt_s;
+    if (spec.simulation.engine.dt_s > 0) return spec.simulation.engine.dt_s;
     for (const auto& mat : spec.materials)
         if (mat.name == spec.mill->ball_material)
-            return spec.simulation.rayleigh_fraction *
+            return spec.simulation.engine.rayleigh_fraction *
                    dem::rayleigh_time(sc.op.ball_radius_m, mat.density_kg_m3, mat.youngs_modulus_pa,
                                       mat.poisson_ratio);
     throw Error(

@@ -63,23 +63,8 @@ double max_radius(const std::vector<Sphere>& s, double r) {
 } // namespace
 
 dem::EngineSettings settings_from(const CaseSpec& c) {
-    const SimulationSpec& s = c.simulation;
-    dem::EngineSettings e;
-    e.normal = s.normal_model;
-    e.rolling = s.rolling_model;
-    e.gravity = s.gravity_m_s2;
-    e.dt_s = s.dt_s;
-    e.rayleigh_fraction = s.rayleigh_fraction;
-    e.expected_impact_speed_m_s = s.expected_impact_speed_m_s;
-    e.skin_fraction = s.skin_fraction;
-    e.sort_every_rebuilds = s.sort_every_rebuilds;
-    e.linear_stiffness_scale = s.linear_stiffness_scale_pa;
-    e.tangential_ratio = s.tangential_stiffness_ratio;
-    e.rolling_damping_ratio = s.rolling_damping_ratio;
-    e.torque_axis_point = s.torque_axis_point_m;
-    e.torque_axis_dir = s.torque_axis_dir;
+    dem::EngineSettings e = c.simulation.engine; // [simulation] parses straight into it
     e.accumulate_triangle_forces = c.output.vtk_meshes && c.output.vtk_interval_s > 0;
-    e.uniform_hertz_damping_formula = s.hertz_damping_formula;
     return e;
 }
 

@@ -101,9 +101,9 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 TEST(CaseParser, ValidCaseFillsDefaults) {
     const CaseSpec c = parse_case(valid_case(), "case.toml");
     EXPECT_EQ(c.simulation.end_time_s, 0.1);
-    EXPECT_EQ(c.simulation.rayleigh_fraction, 0.2);
-    EXPECT_EQ(c.simulation.normal_model, dem::NormalModel::HertzMindlin);
-    EXPECT_EQ(c.simulation.rolling_model, dem::RollingModel::None);
+    EXPECT_EQ(c.simulation.engine.rayleigh_fraction, 0.2);
+    EXPECT_EQ(c.simulation.engine.normal, dem::NormalModel::HertzMindlin);
+    EXPECT_EQ(c.simulation.engine.rolling, dem::RollingModel::None);
     ASSERT_EQ(c.materials.size(), 2u);
     EXPECT_EQ(c.materials[0].poisson_ratio, 0.3);
     EXPECT_EQ(c.interactions[0].values.mu_dynamic, 0.4); // defaults to mu_static
@@ -278,7 +278,7 @@ TEST(CaseParser, OverridesAreValidatedAndReportedAsCommandLine) {
     // a bare word is taken as a string
     const CaseSpec c2 =
         parse_case(valid_case(), "case.toml", {{"simulation.normal_model", "linear_hysteretic"}});
-    EXPECT_EQ(c2.simulation.normal_model, dem::NormalModel::LinearHysteretic);
+    EXPECT_EQ(c2.simulation.engine.normal, dem::NormalModel::LinearHysteretic);
 }
 
 TEST(CaseParser, ResolvedTomlRoundTrip) {
@@ -293,7 +293,7 @@ TEST(CaseParser, ResolvedTomlRoundTrip) {
     EXPECT_EQ(b.blocks[0].radius_max_m, 0.0061);
     EXPECT_EQ(b.walls[0].rotation.axis_dir.z, 1.0);
     EXPECT_EQ(b.walls[0].rotation.ramp_end_s, 0.3);
-    EXPECT_EQ(b.simulation.gravity_m_s2.y, -9.81);
+    EXPECT_EQ(b.simulation.engine.gravity.y, -9.81);
 }
 
 TEST(CaseParser, MillCaseDefaultsAndOverrides) {
@@ -302,7 +302,7 @@ TEST(CaseParser, MillCaseDefaultsAndOverrides) {
     EXPECT_EQ(c.mill->operating.speed_frac, 0.6);
     EXPECT_EQ(c.mill->operating.fill_frac, 0.35);
     EXPECT_EQ(c.mill->geometry.n_lifters, 30);
-    EXPECT_EQ(c.simulation.rolling_model, dem::RollingModel::EPSD);
+    EXPECT_EQ(c.simulation.engine.rolling, dem::RollingModel::EPSD);
     ASSERT_EQ(c.materials.size(), 3u); // Table 2
     ASSERT_EQ(c.interactions.size(), 3u);
     EXPECT_EQ(c.interactions[0].values.restitution, 0.91);

@@ -264,7 +264,7 @@ TEST(GenericRun, UnstableRunStopsWithADiagnosticAndKeepsOnlySoundRows) {
     const std::string text = replace_end_time(with_block(60), "1.0") +
                              "[output]\ngroups_csv_interval_s = 0.001\ncheckpoint_interval_s = 0.02\n";
     CaseSpec c = parse_case(text, (d / "case.toml").string());
-    c.simulation.dt_s = 4e-4;
+    c.simulation.engine.dt_s = 4e-4;
     SimulateOptions o;
     o.threads = 1;
     o.quiet = true;
