@@ -496,6 +496,16 @@ std::vector<CaseKey> declare() {
          .ref = MS_AT(OutputSpec, checkpoint_interval_wall_s),
          .range = non_negative()},
         {.table = "output",
+         .name = "vtk_window_frames_per_revolution",
+         .type = K::Integer,
+         .unit = "",
+         .doc =
+             "mill runs: VTK frames (balls and the turned ring) per revolution over the first revolution of "
+             "the analysis window, so that one revolution plays smoothly; 0: none (frames elsewhere every "
+             "`vtk_interval_s`)",
+         .ref = MS_AT(OutputSpec, vtk_window_frames_per_revolution),
+         .range = non_negative()},
+        {.table = "output",
          .name = "vtk_particles",
          .type = K::Boolean,
          .unit = "",
@@ -505,7 +515,8 @@ std::vector<CaseKey> declare() {
          .name = "vtk_meshes",
          .type = K::Boolean,
          .unit = "",
-         .doc = "mesh .vtp files",
+         .doc = "mesh .vtp files (a mill run: the ring turned to the mill angle of each frame, "
+                "`vtk/ring_NNNNNN.vtp`)",
          .ref = MS_AT(OutputSpec, vtk_meshes)},
 
         // ---- [mill]

@@ -68,6 +68,7 @@ struct OutputSpec {
     double checkpoint_interval_s = 0;    // simulated time; 0: off
     // wall-clock time; 0: off. On by default: a kill -9 or a power cut costs at most this much
     double checkpoint_interval_wall_s = 300;
+    int vtk_window_frames_per_revolution = 24; // mill runs: frames over the window's first revolution
     bool vtk_particles = true;
     bool vtk_meshes = true;
 };

@@ -13,9 +13,8 @@ namespace ms::run {
 
 void VtkFrames::begin(RunContext& ctx) {
     const fs::path dir = fs::path(ctx.dir) / "vtk";
-    if (!due_.on() && !opt_.final_particles) return;
-    fs::create_directories(dir);
     if (!due_.on()) return;
+    fs::create_directories(dir);
     const dem::World& w = ctx.world;
     meshes_ = opt_.meshes && io::has_mesh_walls(w);
     if (opt_.particles) pvd_particles_ = std::make_unique<io::PvdSeries>((dir / "particles.pvd").string());
@@ -43,12 +42,6 @@ void VtkFrames::write_frame(RunContext& ctx, std::uint64_t index) {
         pvd_mesh_->add(w.time(), "mesh_" + name + ".vtp");
         w.reset_triangle_force_sums(); // force_time_avg: the mean over the interval before each frame
     }
-}
-
-void VtkFrames::finish(RunContext& ctx, nlohmann::json&) {
-    if (opt_.final_particles)
-        io::write_particles_vtp((fs::path(ctx.dir) / "vtk" / "particles_final.vtp").string(),
-                                ctx.world.particles);
 }
 
 void ParticleCsvFrames::begin(RunContext& ctx) {

@@ -20,14 +20,12 @@ class VtkFrames final : public Observer {
         /// previous frame (the frame resets the engine's triangle sums: off
         /// where another output owns those sums, the mill's window average).
         bool meshes = false;
-        bool final_particles = false; // vtk/particles_final.vtp of a completed run
     };
     VtkFrames(Options o, double dt_s) : opt_(o), due_(Trigger::sim_time(o.interval_s, dt_s)) {}
     std::string name() const override { return "vtk"; }
     Trigger trigger() const override { return due_; }
     void begin(RunContext& ctx) override;
     void after_step(RunContext& ctx) override { write_frame(ctx, due_.index(ctx.world.step_count())); }
-    void finish(RunContext& ctx, nlohmann::json& summary) override;
 
   private:
     void write_frame(RunContext& ctx, std::uint64_t index);

@@ -13,7 +13,7 @@
 #include "mill/mill_measure.hpp"
 #include "mill/mill_scene.hpp"
 #include "run/driver.hpp"
-#include "run/frames.hpp"
+#include "run/mill_frames.hpp"
 #include "run/mill_window.hpp"
 #include "run/scene_builder.hpp"
 #include "run/signals_csv.hpp"
@@ -195,15 +195,15 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     obs.push_back(std::make_unique<FrontViewSampler>(*phases, 0.5 * m.geometry.diameter_m,
                                                      2 * sc.op.ball_radius_m, m.geometry.length_m));
     scene.set_phases(phases.get());
+    const MillPhases* phases_ptr = phases.get();
     obs.push_back(std::move(phases));
-    // The mill's triangle force sums belong to the window average
-    // (vtk/ring_force_avg.vtp): frames carry particles only.
-    obs.push_back(std::make_unique<VtkFrames>(
-        VtkFrames::Options{.interval_s = spec.output.vtk_particles ? spec.output.vtk_interval_s : 0.0,
-                           .particles = true,
-                           .meshes = false,
-                           .final_particles = true},
-        w.dt()));
+    const io::OutputSpec& o = spec.output;
+    obs.push_back(std::make_unique<MillVtkFrames>(
+        MillVtkFrames::Options{.interval_s = o.vtk_interval_s,
+                               .window_frames_per_rev = o.vtk_window_frames_per_revolution,
+                               .particles = o.vtk_particles,
+                               .ring = o.vtk_meshes},
+        *phases_ptr, sc.revolution_s, w.dt()));
     RunDriver driver(spec, opt, dir, scene, std::move(obs));
     return driver.run();
 }

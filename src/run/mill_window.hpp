@@ -30,6 +30,7 @@ class MillPhases final : public Observer {
 
     bool done() const { return done_; }
     bool in_window() const { return in_window_; }
+    double window_start_s() const { return window_start_s_; }
     /// Simulated time the run is expected to end at.
     double end_estimate_s() const;
 
