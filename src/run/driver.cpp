@@ -178,6 +178,7 @@ int RunDriver::run() {
     progress_ =
         std::make_unique<Progress>(w.time(), scene_.end_estimate_s(), &log_,
                                    ProgressOptions{.quiet = opts_.quiet, .json_path = progress_path(dir_)});
+    progress_->set_note([this] { return scene_.phase(); });
     auto particle_steps = [&] { return (w.step_count() - step0) * n; };
     StopSignals stop;
     while (!scene_.done()) {

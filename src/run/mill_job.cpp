@@ -125,6 +125,7 @@ class MillJobScene final : public Scene {
     std::string kind() const override { return "mill"; }
     bool done() const override { return phases_->done(); }
     double end_estimate_s() const override { return phases_->end_estimate_s(); }
+    std::string phase() const override { return phases_->phase(w_.time()); }
     dem::HealthLimits health_limits() const override { return limits_; }
     std::vector<std::string> start_lines(bool resumed) const override {
         return {fmt::format("millsense mill run{}: {} balls of {:.1f} mm, {} triangles, speed {:.0f} % of "

@@ -77,9 +77,27 @@ void MillPhases::after_step(RunContext& ctx) {
 }
 
 double MillPhases::end_estimate_s() const {
-    return in_window_ ? window_end_s_
-                      : sc_.ramp_end_s +
-                            (static_cast<double>(detector_.means().size()) + 2 + revs_) * sc_.revolution_s;
+    if (in_window_) return window_end_s_;
+    // boundary j (j = 1, 2, ...) at ramp_end + j rev adds revolution mean j
+    double j = 0;
+    if (m_.schedule.steady_start_s > 0)
+        j = std::max(1.0, std::ceil(m_.schedule.steady_start_s / sc_.revolution_s - 1e-9));
+    else
+        j = static_cast<double>(std::max<std::size_t>(
+            detector_.means().size() + 1, static_cast<std::size_t>(detector_.min_transient()) + 1));
+    return sc_.ramp_end_s + (j + revs_) * sc_.revolution_s;
+}
+
+std::string MillPhases::phase(double t) const {
+    if (t < m_.schedule.settle_s) return "settling";
+    if (t < sc_.ramp_end_s) return "ramp to speed";
+    if (!in_window_)
+        return m_.schedule.steady_start_s > 0
+                   ? "before the window"
+                   : fmt::format("waiting for steady state, revolution {}", detector_.means().size() + 1);
+    const int k = std::min(revs_, 1 + static_cast<int>((t - window_start_s_) / sc_.revolution_s));
+    return fmt::format("window revolution {}/{}, P_DEM,Mill {:.1f} W", k, revs_,
+                       win_.mill_power_w(sc_.op.omega_rad_s));
 }
 
 void MillPhases::finish(RunContext& ctx, nlohmann::json& s) {

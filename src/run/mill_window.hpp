@@ -31,8 +31,13 @@ class MillPhases final : public Observer {
     bool done() const { return done_; }
     bool in_window() const { return in_window_; }
     double window_start_s() const { return window_start_s_; }
-    /// Simulated time the run is expected to end at.
+    /// Simulated time the run is expected to end at: the window starts at the
+    /// earliest revolution boundary the steady-state rule allows from here, so
+    /// the estimate does not jump when the steady state is found on time.
     double end_estimate_s() const;
+    /// What the run is doing at time t, for the progress line ("ramp to
+    /// speed", "window revolution 2/5, P_DEM,Mill 331.9 W").
+    std::string phase(double t_s) const;
 
   private:
     const mill::MillScene& sc_;

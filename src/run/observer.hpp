@@ -74,6 +74,8 @@ class Scene {
     virtual bool done() const = 0;
     /// Simulated time the run is expected to end at (the progress line).
     virtual double end_estimate_s() const = 0;
+    /// What the run is doing now, for the progress line ("" if nothing to say).
+    virtual std::string phase() const { return {}; }
     /// Bounds of a healthy state (dem/health.hpp).
     virtual dem::HealthLimits health_limits() const = 0;
     /// Lines for the log when the run starts (sizes, condition, threads).

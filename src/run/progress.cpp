@@ -53,21 +53,25 @@ nlohmann::json Progress::status(double t_s, std::uint64_t particle_steps) const 
     const double here = std::clamp(span > 0 ? (t_s - t_start_) / span : 1.0, 0.0, 1.0);
     const double eta = here > 0 ? el * (1 - here) / here : NAN;
     const double rate = el > 0 ? static_cast<double>(particle_steps) / el : 0;
-    return {{"t_s", t_s},
-            {"t_end_estimate_s", t_end_},
-            {"fraction", t_end_ > 0 ? std::clamp(t_s / t_end_, 0.0, 1.0) : 1.0},
-            {"eta_s", std::isfinite(eta) ? nlohmann::json(eta) : nlohmann::json()},
-            {"particle_steps_per_s", rate},
-            {"elapsed_this_sitting_s", el},
-            {"updated_unix_s", static_cast<double>(std::time(nullptr))}};
+    nlohmann::json j = {{"t_s", t_s},
+                        {"t_end_estimate_s", t_end_},
+                        {"fraction", t_end_ > 0 ? std::clamp(t_s / t_end_, 0.0, 1.0) : 1.0},
+                        {"eta_s", std::isfinite(eta) ? nlohmann::json(eta) : nlohmann::json()},
+                        {"particle_steps_per_s", rate},
+                        {"elapsed_this_sitting_s", el},
+                        {"updated_unix_s", static_cast<double>(std::time(nullptr))}};
+    if (note_) j["phase"] = note_();
+    return j;
 }
 
 std::string Progress::line(double t_s, std::uint64_t particle_steps) const {
     const nlohmann::json j = status(t_s, particle_steps);
     const double eta = j["eta_s"].is_null() ? NAN : j["eta_s"].get<double>();
-    return fmt::format("t = {:.3f}/{:.3f} s  {:3.0f} %  ETA {}  {:.2f} M particle-steps/s", t_s, t_end_,
-                       100 * j["fraction"].get<double>(), format_duration(eta),
-                       j["particle_steps_per_s"].get<double>() * 1e-6);
+    std::string s = fmt::format("t = {:.3f}/{:.3f} s  {:3.0f} %  ETA {}  {:.2f} M particle-steps/s", t_s,
+                                t_end_, 100 * j["fraction"].get<double>(), format_duration(eta),
+                                j["particle_steps_per_s"].get<double>() * 1e-6);
+    if (const std::string n = j.value("phase", std::string()); !n.empty()) s += "  " + n;
+    return s;
 }
 
 void Progress::update(double t_s, std::uint64_t particle_steps) {

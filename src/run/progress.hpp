@@ -8,6 +8,7 @@
 // ETA and rate count this sitting only: a resumed run started at t_start.
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -35,6 +36,8 @@ class Progress {
     Progress& operator=(const Progress&) = delete;
     /// A run whose end is an estimate (a mill run's steady state) moves it.
     void set_end(double t_end_s) { t_end_ = t_end_s; }
+    /// Text appended to the line when it is printed (the run's phase), asked only then.
+    void set_note(std::function<std::string()> note) { note_ = std::move(note); }
     /// Cheap to call every step: reads the clock every 64 calls, prints only when due.
     void update(double t_s, std::uint64_t particle_steps);
     /// Clears the live line and logs a final one with the wall time.
@@ -51,6 +54,7 @@ class Progress {
     using Clock = std::chrono::steady_clock;
     double t_start_, t_end_;
     RunLog* log_;
+    std::function<std::string()> note_;
     ProgressOptions opt_;
     bool tty_;
     Clock::time_point start_, last_line_, last_file_;

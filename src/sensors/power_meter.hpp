@@ -25,6 +25,10 @@ class WindowSums {
     void begin(const dem::World& w);
     void add_step(const dem::World& w, const SensorLayout& layout, double dt);
     WindowResult result(const dem::World& w, double omega_rad_s) const;
+    /// P_DEM,Mill so far (cheap: the torque sums only), W; 0 before the first step.
+    double mill_power_w(double omega_rad_s) const {
+        return time_ > 0 ? -(ring_ + c1_ + c2_) / time_ * omega_rad_s : 0;
+    }
     /// Every sum, exactly (checkpoints); counts are stored as doubles (exact below 2^53).
     std::vector<double> state() const;
     void set_state(const std::vector<double>& s);

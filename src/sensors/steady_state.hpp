@@ -19,6 +19,8 @@ class SteadyStateDetector {
     /// the next revolution may start the analysis window.
     bool add_revolution(double mean_torque);
     bool forced() const { return forced_; }
+    /// Revolution means before the first that may start the window.
+    int min_transient() const { return min_; }
     const std::vector<double>& means() const { return means_; }
     /// forced flag, then the means (checkpoints).
     std::vector<double> state() const;

@@ -265,3 +265,22 @@ TEST(Checkpoint, TruncateCsvRowsKeepsHeaderAndExactlyNRows) {
     const std::string msg = error_of([&] { io::truncate_csv_rows(path, 1); });
     EXPECT_NE(msg.find("0 complete rows, the checkpoint was taken after 1"), std::string::npos) << msg;
 }
+
+// The progress line's end estimate does not jump when the window starts on
+// time: before it, the estimate is the earliest boundary the steady-state
+// rule allows plus the window; the phase names what the run is doing.
+TEST(MillPhases, EndEstimateHoldsWhenTheWindowStartsAndThePhaseIsNamed) {
+    TinyRun a;
+    a.begin();
+    const double before = a.phases->end_estimate_s();
+    EXPECT_EQ(a.phases->phase(0.0), "settling");
+    EXPECT_EQ(a.phases->phase(0.015), "ramp to speed");
+    EXPECT_EQ(a.phases->phase(0.5), "before the window");
+    while (!a.phases->in_window() && a.w.time() < 3)
+        a.steps(100);
+    ASSERT_TRUE(a.phases->in_window());
+    EXPECT_NEAR(a.phases->end_estimate_s(), before,
+                100 * a.w.dt()); // the window starts within the last 100 steps
+    EXPECT_EQ(a.phases->phase(a.w.time()).rfind("window revolution 1/", 0), 0u)
+        << a.phases->phase(a.w.time());
+}
