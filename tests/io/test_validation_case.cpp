@@ -142,11 +142,12 @@ TEST(ValidationCase, UnknownKeyInEveryTableSuggestsTheKey) {
 // A key nothing like any valid one lists what is valid instead of guessing.
 TEST(ValidationCase, UnknownKeyWithoutNearMatchListsTheValidKeys) {
     const std::string text = edit(kGeneric, "vtk_interval_s = 0.01", "colour = 1");
-    EXPECT_EQ(error_of(text),
-              "case.toml:" + std::to_string(line_of(text, "colour")) +
-                  ": key 'output.colour': unknown key in [output]; valid here: "
-                  "particles_csv_interval_s, vtk_interval_s, groups_csv_interval_s, "
-                  "checkpoint_interval_s, checkpoint_interval_wall_s, vtk_particles, vtk_meshes");
+    EXPECT_EQ(error_of(text), "case.toml:" + std::to_string(line_of(text, "colour")) +
+                                  ": key 'output.colour': unknown key in [output]; valid here: "
+                                  "particles_csv_interval_s, vtk_interval_s, groups_csv_interval_s, "
+                                  "checkpoint_interval_s, checkpoint_interval_wall_s, "
+                                  "vtk_window_frames_per_revolution, vtk_particles, "
+                                  "vtk_meshes");
 }
 
 // Every kind of value reader: number, integer, boolean, string, [x, y, z],
