@@ -70,4 +70,12 @@ double rayleigh_time(double radius, double density, double youngs, double poisso
     return kPi * radius * std::sqrt(density / g) / (0.1631 * poisson + 0.8766);
 }
 
+double steps_for_restitution(double e) {
+    // (e, steps) measured: (0.44, 10), (0.69, 6), (0.91, 4)
+    if (e >= 0.91) return 4;
+    if (e >= 0.69) return 4 + (0.91 - e) / (0.91 - 0.69) * 2;
+    if (e >= 0.44) return 6 + (0.69 - e) / (0.69 - 0.44) * 4;
+    return std::min(20.0, 10 + (0.44 - e) / 0.24 * 5); // 15 at e = 0.2 (measured 2.0 % at 13.8)
+}
+
 } // namespace ms::dem

@@ -124,6 +124,14 @@ double linear_damping_ratio(double e);
 
 /// Hertz contact duration for impact speed v: 2.868 (m*^2 / (R* E*^2 v))^(1/5).
 double hertz_contact_time(double m_eff, double r_eff, double e_star, double v);
+/// Steps per Hertz contact that keep the achieved restitution within 2 % of e
+/// (calibrated damping, velocity Verlet). Measured on head-on sphere-sphere
+/// and sphere-wall impacts at five entry phases within a step
+/// (docs/verification.md, "Steps per contact"): e = 0.91 needs 4 steps,
+/// 0.69 needs 6, 0.44 needs 10 (low e: the damping force peaks early in
+/// the contact, where few steps miss most). Linear in e between; below 0.44
+/// 5 more steps per 0.24 of e (e = 0.2 needed 14), at most 20.
+double steps_for_restitution(double e);
 /// Rayleigh time pi r sqrt(rho/G) / (0.1631 nu + 0.8766).
 double rayleigh_time(double radius, double density, double youngs, double poisson);
 

@@ -46,6 +46,51 @@ double rayleigh_time_step(const Particles& p, const MaterialTable& m, double fra
     return fraction * t;
 }
 
+namespace {
+
+/// The Hertz contacts that a time step resolves too coarsely for their
+/// restitution: for each pair of a particle material (its smallest sphere)
+/// with a particle or wall material, the contact duration at the expected
+/// impact speed in steps, against the steps that keep the achieved e within
+/// 2 % (steps_for_restitution). The worst pair is named; "" when all are fine.
+std::string time_step_warning(const Particles& p, const std::vector<Wall>& walls,
+                              const MaterialTable& materials, const World::Impl& im, double dt, double v) {
+    const std::size_t nm = materials.size();
+    std::vector<double> r_min(nm, 0), m_min(nm, 0);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const MaterialId a = p.material[i];
+        if (r_min[a] == 0 || p.radius[i] < r_min[a]) r_min[a] = p.radius[i], m_min[a] = p.mass[i];
+    }
+    std::string worst;
+    double worst_ratio = 1; // steps / steps needed
+    auto check = [&](MaterialId a, MaterialId b, double m_eff, double r_eff, const char* what) {
+        const PairConstants& c = im.constants(a, b);
+        if (!(c.e_star > 0)) return;
+        const double tc = hertz_contact_time(m_eff, r_eff, c.e_star, v);
+        const double need = steps_for_restitution(c.restitution);
+        if (tc / dt / need >= worst_ratio) return;
+        worst_ratio = tc / dt / need;
+        worst = fmt::format(
+            "time step {:.3g} s resolves a {} contact of '{}' with '{}' at {} m/s in {:.1f} steps; "
+            "its restitution {} needs {:.0f} for an error within 2 % (docs/verification.md): "
+            "lower simulation.rayleigh_fraction or dt_s",
+            dt, what, materials[a].name, materials[b].name, v, tc / dt, c.restitution, need);
+    };
+    for (std::size_t a = 0; a < nm; ++a) {
+        if (r_min[a] == 0) continue;
+        const auto ma = static_cast<MaterialId>(a);
+        for (std::size_t b = a; b < nm; ++b)
+            if (r_min[b] > 0)
+                check(ma, static_cast<MaterialId>(b), m_min[a] * m_min[b] / (m_min[a] + m_min[b]),
+                      r_min[a] * r_min[b] / (r_min[a] + r_min[b]), "sphere-sphere");
+        for (const Wall& w : walls)
+            check(ma, w.material, m_min[a], r_min[a], "sphere-wall");
+    }
+    return worst;
+}
+
+} // namespace
+
 void World::setup(const EngineSettings& s) {
     settings_ = s;
     governor_.reset(omp_get_max_threads(), adaptive_threads_);
@@ -88,22 +133,11 @@ void World::setup(const EngineSettings& s) {
     const std::size_t n = particles.size();
     const double rmax = n ? particles.max_radius() : 0;
     dt_ = s.dt_s > 0 ? s.dt_s : rayleigh_time_step(particles, materials, s.rayleigh_fraction);
-    if (n && s.normal == NormalModel::HertzMindlin) {
-        // Hertz contact duration of the stiffest-fastest pair at the expected impact speed
-        double tc = 1e300;
-        for (std::size_t i = 0; i < n; ++i) {
-            const double m = particles.mass[i], r = particles.radius[i];
-            const PairConstants& c = im.constants(particles.material[i], particles.material[i]);
-            if (c.e_star > 0)
-                tc =
-                    std::min(tc, hertz_contact_time(0.5 * m, 0.5 * r, c.e_star, s.expected_impact_speed_m_s));
-        }
-        if (dt_ > tc / 10)
-            warnings_.push_back(fmt::format(
-                "time step {:.3g} s is more than 1/10 of the Hertz contact duration {:.3g} s at {} m/s: "
-                "contacts are resolved with fewer than 10 steps",
-                dt_, tc, s.expected_impact_speed_m_s));
-    }
+    if (n && s.normal == NormalModel::HertzMindlin)
+        if (std::string w =
+                time_step_warning(particles, walls, materials, im, dt_, s.expected_impact_speed_m_s);
+            !w.empty())
+            warnings_.push_back(std::move(w));
     im.skin = s.skin_fraction * rmax;
     im.grids.assign(walls.size(), MeshGrid{});
     for (std::size_t w = 0; w < walls.size(); ++w)
