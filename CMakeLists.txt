@@ -187,7 +187,7 @@ target_compile_definitions(millsense PRIVATE
   MILLSENSE_REPORT_SCRIPT_SOURCE="${CMAKE_SOURCE_DIR}/src/report/millsense_report.py"
   MILLSENSE_PYTHON_DEFAULT="${report_python}")
 if(MILLSENSE_TESTS)
-  foreach(t run_report sweep_report collected_study half_step_fills_keep_their_digit missing_inputs errors_surface compare compare_sweeps experiment_report batch_means real_run)
+  foreach(t run_report run_report_lists_the_warnings_first sweep_report collected_study half_step_fills_keep_their_digit missing_inputs errors_surface compare compare_sweeps experiment_report batch_means real_run)
     add_test(NAME report.${t}
              COMMAND ${report_python} ${CMAKE_SOURCE_DIR}/tests/report/test_report.py
                      --millsense $<TARGET_FILE:millsense> ReportTest.test_${t})

@@ -104,6 +104,11 @@ def report_run(run_dir, out_dir):
                                  + (f", {', '.join(label)}" if label else "")
                                  + ". Torques: positive when they resist the rotation; angles from +x, "
                                  "counter-clockwise (the direction of rotation).", run_dir)
+    # every warning of the run, first: the simulation's (summary.json) and the analysis' (analysis.json)
+    warns = [f"simulate: {w}" for w in (s.get("warnings") or []) if isinstance(w, str)]
+    warns += [f"analyze: {w}" for w in ((ctx.analysis or {}).get("warnings") or []) if isinstance(w, str)]
+    if warns:
+        page.warnings(f"Warnings ({len(warns)})", warns)
     rows = rr.power_table(ctx)
     if rows:
         page.table("Power and energy", ["quantity", "value", "unit"], rows,
@@ -116,6 +121,18 @@ def report_run(run_dir, out_dir):
         rio.write_csv(os.path.join(out_dir, "summary_errors.csv"), [errors])
         page.links("Data", [("summary_errors.csv: powers and face torques with their standard errors",
                              "summary_errors.csv")])
+    # the run's own files, where they are (the report is RUN_DIR/report/ unless --out says otherwise)
+    run_files = [("case.resolved.toml: every value the run used", "case.resolved.toml"),
+                 ("log.txt: the run's log", "log.txt"),
+                 ("summary.json: the condition, powers and energy balance", "summary.json"),
+                 ("signals.csv: the virtual sensors' signals", "signals.csv"),
+                 ("analysis/analysis.json: the methodology's results", os.path.join("analysis", "analysis.json")),
+                 ("vtk/particles.pvd: the balls in ParaView", os.path.join("vtk", "particles.pvd")),
+                 ("vtk/ring.pvd: the turning ring with its face forces in ParaView", os.path.join("vtk", "ring.pvd"))]
+    present = [(text, os.path.relpath(os.path.join(run_dir, rel), out_dir)) for text, rel in run_files
+               if os.path.isfile(os.path.join(run_dir, rel))]
+    if present:
+        page.links("Run files", present)
     outcome = Outcome()
     for name, title, caption, fn in rr.RUN_FIGURES:
         draw(page, outcome, name, title, caption, lambda fn=fn: fn(ctx, out_dir))

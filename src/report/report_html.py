@@ -70,6 +70,11 @@ class IndexPage:
         self.sections.append(f"<h2>{html.escape(title)}</h2>\n"
                              f'<div class="skipped">{html.escape(self.rel(text))}</div>')
 
+    def warnings(self, heading, items):
+        """Warnings of the run the reader must see first: one box, one line each."""
+        lis = "".join(f"<li>{html.escape(self.rel(w))}</li>" for w in items)
+        self.sections.append(f'<h2>{html.escape(heading)}</h2>\n<div class="skipped"><ul>{lis}</ul></div>')
+
     def links(self, heading, items):
         lis = "".join(f'<li><a href="{html.escape(href)}">{html.escape(text)}</a></li>' for text, href in items)
         self.sections.append(f"<h2>{html.escape(heading)}</h2>\n<ul>{lis}</ul>")

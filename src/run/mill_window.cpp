@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 namespace ms::run {
 namespace {
 
-constexpr double kEnergyBalanceWarn = 0.05; // |energy_balance_rel_err| above this is a warning
+constexpr double kEnergyBalanceWarn = 0.03; // |energy_balance_rel_err| above this is a warning
 
 /// Time-averaged force per triangle over the window (Fig. 4b "nodal forces").
 void write_mesh_average(const dem::World& w, const std::string& dir) {
@@ -179,7 +179,7 @@ std::vector<std::string> window_warnings(const sensors::WindowResult& r) {
         return out;
     }
     // The study's 81 conditions balance within 1.2 % and the reduced case
-    // within 0.6 %: 5 % means the run is not what it claims to be (a time
+    // within 0.6 %: 3 % means the run is not what it claims to be (a time
     // step too large for the contacts, a charge not in steady state, a
     // centrifuging mill), and its powers should not be used as they are.
     const double err = (r.drive_power_w - r.dissipation_w) / r.drive_power_w;

@@ -14,6 +14,7 @@ import argparse
 import csv
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -111,6 +112,27 @@ class ReportTest(unittest.TestCase):
         se = float(errs[0]["p_dem_ring_stderr_w"])
         self.assertTrue(0 < se < abs(p_ring))
         self.assertIn(f"{se:.4g}", index)  # the same number as the power table's
+        # every link and image of the page resolves to a file (the run's own files among them)
+        for ref in re.findall(r'(?:href|src)="([^"#]+)"', index):
+            self.assertTrue(os.path.isfile(os.path.join(run, "report", ref)), ref)
+        self.assertIn('href="../summary.json"', index)
+        self.assertIn('href="../signals.csv"', index)
+
+    def test_run_report_lists_the_warnings_first(self):
+        """Every warning of the run, the simulation's and the analysis', in one box above the figures."""
+        run = os.path.join(self.tmp, "run_warned")
+        shutil.copytree(self.run_dir, run)
+        with open(os.path.join(run, "summary.json")) as f:
+            s = json.load(f)
+        s["warnings"] = ["energy balance +4.0 % over the analysis window: beyond 3 %"]
+        with open(os.path.join(run, "summary.json"), "w") as f:
+            json.dump(s, f)
+        self.report(run)
+        with open(os.path.join(run, "report", "index.html")) as f:
+            index = f.read()
+        self.assertIn("Warnings (", index)
+        self.assertIn("simulate: energy balance +4.0 % over the analysis window: beyond 3 %", index)
+        self.assertLess(index.index("Warnings ("), index.index("Power and energy"))
 
     def make_sweep(self, root, speeds, fills, missing_case=None):
         """cases/<name>/ from copies of the run, summary.csv shaped like the paper's trends."""
