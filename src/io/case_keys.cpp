@@ -621,7 +621,7 @@ std::vector<CaseKey> declare() {
          .name = "speed_frac",
          .type = K::Number,
          .unit = "",
-         .doc = "fraction of critical speed (eq. 1); above 1 a warning",
+         .doc = "fraction of critical speed (eq. 1); above 1 only with `allow_supercritical`",
          .ref = MS_AT(MillCaseSpec, operating.speed_frac),
          .range = positive()},
         {.table = "operating",
@@ -680,6 +680,12 @@ std::vector<CaseKey> declare() {
          .unit = "",
          .doc = "a fill outside the table is an error; true: the end segment is extended linearly",
          .ref = MS_AT(MillCaseSpec, operating.allow_fill_extrapolation)},
+        {.table = "operating",
+         .name = "allow_supercritical",
+         .type = K::Boolean,
+         .unit = "",
+         .doc = "a speed_frac above 1 (the charge centrifuges) is an error; true: it runs, with a warning",
+         .ref = MS_AT(MillCaseSpec, operating.allow_supercritical)},
 
         // ---- [sensors]
         {.table = "sensors",

@@ -104,6 +104,13 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
             if (i > 0 && !(o.table_fill[i] > o.table_fill[i - 1])) r.fail("table_fill", "must be increasing");
             if (!(o.table_mass_kg[i] > 0)) r.fail("table_mass_kg", "masses must be > 0");
         }
+        if (o.speed_frac > 1 && !o.allow_supercritical)
+            r.fail("speed_frac",
+                   fmt::format("{} is above the critical speed: the charge centrifuges against the "
+                               "shell, and the load shape and the pulses of the analysis assume a "
+                               "tumbling charge; set operating.allow_supercritical = true to run it "
+                               "anyway",
+                               o.speed_frac));
         if (!o.allow_fill_extrapolation &&
             (o.fill_frac < o.table_fill.front() - 1e-12 || o.fill_frac > o.table_fill.back() + 1e-12))
             r.fail("fill_frac", fmt::format("{} is outside the load-mass table [{}, {}]; extend "
@@ -166,15 +173,24 @@ void check_case_references(CaseSpec& c, const std::string& file) {
     for (const auto& in : c.interactions)
         any_rolling |= in.values.mu_rolling > 0;
     if (any_rolling && c.simulation.engine.rolling == dem::RollingModel::None)
-        c.warnings.push_back("mu_rolling is set in [[interactions]] but simulation.engine.rolling = \"none\": "
-                             "rolling resistance is off");
+        c.warnings.push_back(
+            "mu_rolling is set in [[interactions]] but simulation.engine.rolling = \"none\": "
+            "rolling resistance is off");
     if (particle_mats.empty() && !c.mill) c.warnings.push_back("the case has no particles");
     if (c.mill && c.mill->operating.speed_frac > 1)
-        c.warnings.push_back(
-            fmt::format("operating.speed_frac = {} is above the critical speed: the charge centrifuges "
-                        "against the shell, "
-                        "and the load shape and the pulses of the analysis assume a tumbling charge",
-                        c.mill->operating.speed_frac));
+        c.warnings.push_back(fmt::format(
+            "operating.speed_frac = {} is above the critical speed (allowed by "
+            "operating.allow_supercritical): the charge centrifuges against the shell, and the load "
+            "shape and the pulses of the analysis assume a tumbling charge",
+            c.mill->operating.speed_frac));
+    if (c.mill) {
+        const auto& o = c.mill->operating;
+        if (o.fill_frac < o.table_fill.front() - 1e-12 || o.fill_frac > o.table_fill.back() + 1e-12)
+            c.warnings.push_back(
+                fmt::format("operating.fill_frac = {} is outside the load-mass table [{}, {}] (allowed by "
+                            "operating.allow_fill_extrapolation): its load mass is extrapolated linearly",
+                            o.fill_frac, o.table_fill.front(), o.table_fill.back()));
+    }
 }
 
 } // namespace ms::io

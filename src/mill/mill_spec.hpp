@@ -32,6 +32,7 @@ struct OperatingSpec {
     double ball_density_kg_m3 = 7850;      // gives the issue's ~8,450-15,200 balls for Table 1
     double mass_scale = 1.0;               // reduced cases: fraction of the Table 1 mass to load
     bool allow_fill_extrapolation = false; // fill outside the table: extrapolate linearly instead of an error
+    bool allow_supercritical = false;      // speed_frac > 1: run it (a warning) instead of an error
 };
 
 struct SensorSpec {

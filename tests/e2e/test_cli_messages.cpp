@@ -61,16 +61,18 @@ TEST(CliMessages, MillDryRunIsReadableWithoutJson) {
     EXPECT_EQ(json.text.rfind("{", 0), 0u); // one JSON object
 }
 
-// Twice the critical speed runs (a user may study it) but is said twice: at
-// the start (the analysis assumes a tumbling charge) and at the end (the
-// energy balance of the window, 29 % here, and why). A normal run says
-// neither. About 8 s.
-TEST(CliMessages, CentrifugingRunIsWarned) {
+// Twice the critical speed is refused (the analysis assumes a tumbling
+// charge) unless the case allows it; then it runs and is said twice: at the
+// start and at the end (the energy balance of the window, 29 % here, and
+// why). The shipped quick case says nothing at all. About 8 s.
+TEST(CliMessages, CentrifugingRunIsRefusedOrWarned) {
     const std::string out = ::testing::TempDir() + "/tiny-speed2";
-    const Answer run = millsense("simulate " + std::string(MILLSENSE_SOURCE_DIR) +
-                                 "/cases/tiny.toml --speed 2.0 "
-                                 "--out " +
-                                 out + " --force --quiet");
+    const std::string cmd = "simulate " + std::string(MILLSENSE_SOURCE_DIR) +
+                            "/cases/tiny.toml --speed 2.0 --out " + out + " --force --quiet";
+    const Answer refused = millsense(cmd);
+    EXPECT_EQ(refused.code, 1) << refused.text;
+    EXPECT_NE(refused.text.find("operating.allow_supercritical = true"), std::string::npos) << refused.text;
+    const Answer run = millsense(cmd + " --set operating.allow_supercritical=true");
     ASSERT_EQ(run.code, 0) << run.text;
     const auto s = e2e::read_json(out + "/summary.json");
     std::string all;
@@ -80,8 +82,7 @@ TEST(CliMessages, CentrifugingRunIsWarned) {
     EXPECT_NE(all.find("energy balance"), std::string::npos) << all;
     EXPECT_NE(run.text.find("warning: energy balance"), std::string::npos); // and on the terminal
     const auto quick = e2e::read_json(e2e::quick_run_dir() + "/summary.json");
-    for (const auto& w : quick["warnings"])
-        EXPECT_EQ(w.get<std::string>().find("energy balance"), std::string::npos) << w;
+    EXPECT_TRUE(quick["warnings"].empty()) << quick["warnings"].dump();
 }
 
 } // namespace

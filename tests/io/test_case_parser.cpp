@@ -384,11 +384,20 @@ TEST(CaseParser, NamesThatWouldBreakACsvAreRefused) {
 }
 
 // A speed above critical is allowed (a user may study centrifuging), but said.
-TEST(CaseParser, SpeedAboveCriticalIsAWarning) {
-    const CaseSpec c = parse_case("[mill]\n[operating]\nspeed_frac = 2.0\n", "x.toml");
+TEST(CaseParser, SpeedAboveCriticalIsRefusedUnlessAllowedThenWarned) {
+    const std::string t = "[mill]\n[operating]\nspeed_frac = 2.0\n";
+    const std::string m = error_of(t);
+    expect_located(m, t, "speed_frac", "operating.speed_frac");
+    EXPECT_NE(m.find("operating.allow_supercritical = true"), std::string::npos) << m;
+    const CaseSpec c = parse_case(t + "allow_supercritical = true\n", "x.toml");
     ASSERT_EQ(c.warnings.size(), 1u);
     EXPECT_NE(c.warnings[0].find("above the critical speed"), std::string::npos) << c.warnings[0];
     EXPECT_TRUE(parse_case("[mill]\n[operating]\nspeed_frac = 0.95\n", "x.toml").warnings.empty());
+    // a fill outside the table likewise: refused, or with allow_fill_extrapolation warned
+    const CaseSpec f =
+        parse_case("[mill]\n[operating]\nfill_frac = 0.5\nallow_fill_extrapolation = true\n", "x.toml");
+    ASSERT_EQ(f.warnings.size(), 1u);
+    EXPECT_NE(f.warnings[0].find("extrapolated"), std::string::npos) << f.warnings[0];
 }
 
 // Mill-case keys that would have no effect are refused with what to do instead.
