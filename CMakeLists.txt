@@ -193,6 +193,13 @@ if(MILLSENSE_TESTS)
                      --millsense $<TARGET_FILE:millsense> ReportTest.test_${t})
     set_tests_properties(report.${t} PROPERTIES LABELS report TIMEOUT 120 SKIP_RETURN_CODE 77)
   endforeach()
+  # the Python package (python/millsense) on the quick run and the results kept in docs/results
+  add_test(NAME python.package COMMAND ${report_python} ${CMAKE_SOURCE_DIR}/tests/python/test_package.py)
+  set_tests_properties(python.package PROPERTIES LABELS python TIMEOUT 120
+                       ENVIRONMENT MILLSENSE_PY_RUN=${CMAKE_BINARY_DIR}/e2e-quick)
+  if(TEST e2e_quick_run)
+    set_tests_properties(python.package PROPERTIES FIXTURES_REQUIRED quick_run)
+  endif()
   if(TEST e2e_quick_run) # a copy of the end-to-end run of the reduced case, when it is built
     set_tests_properties(report.real_run PROPERTIES FIXTURES_REQUIRED quick_run
                          ENVIRONMENT MILLSENSE_REPORT_REAL_RUN=${CMAKE_BINARY_DIR}/e2e-quick)
