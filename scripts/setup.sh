@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PKGS=(build-essential cmake libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libgtest-dev
-      python3 python3-matplotlib python3-numpy
+      python3 python3-matplotlib python3-numpy python3-pil
       libopenmpi-dev openmpi-bin)  # MPI is optional for the build; the sweep tests run mpirun
 missing=()
 for p in "${PKGS[@]}"; do

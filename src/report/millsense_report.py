@@ -89,6 +89,7 @@ def draw(page, outcome, name, title, caption, make, keep_earlier_in=None):
 
 
 def report_run(run_dir, out_dir):
+    import report_frontview as fv
     import report_run as rr
 
     ctx = rr.RunContext(run_dir)
@@ -134,6 +135,11 @@ def report_run(run_dir, out_dir):
     if present:
         page.links("Run files", present)
     outcome = Outcome()
+    draw(page, outcome, "anim_window_revolution", "The charge over one revolution",
+         "The first revolution of the analysis window: the balls of each VTK frame seen along the drum axis "
+         "from the front cover, coloured by speed, with the lifters at the drum angle of the frame. In "
+         "ParaView: open vtk/particles.pvd and vtk/ring.pvd (the ring coloured by its face forces, "
+         "force_time_avg).", lambda: fv.window_animation(ctx, out_dir))
     for name, title, caption, fn in rr.RUN_FIGURES:
         draw(page, outcome, name, title, caption, lambda fn=fn: fn(ctx, out_dir))
     return page, outcome

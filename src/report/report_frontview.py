@@ -107,6 +107,60 @@ def speed_map_panel(ax, run_dir, radius_m, vmax, occupancy_min=0.02):
     return im, float(np.nanmax(fv["speed"]))
 
 
+def window_animation(ctx, out_dir, name="anim_window_revolution", fps=12):
+    """The first revolution of the analysis window as an animated GIF: the balls of each VTK frame
+    (vtk/particles.pvd) seen along the axis, coloured by speed, and the lifters turned to the drum
+    angle of that frame (signals.csv). Frames: output.vtk_window_frames_per_revolution."""
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import PillowWriter
+
+    s = ctx.need_summary()
+    omega = rio.json_number(s, "omega_rad_s", "summary.json")
+    t0 = rio.json_number(s, "window_start_s", "summary.json")
+    dt = rio.json_number(s, "dt_s", "summary.json")
+    rev = 2 * math.pi / abs(omega)
+    series = rio.read_pvd(os.path.join(ctx.run_dir, "vtk", "particles.pvd"))
+    frames = [(t, f) for t, f in series if t0 - dt <= t <= t0 + rev + dt]
+    if len(frames) < 4:
+        raise rio.MissingInput(f"vtk/particles.pvd: {len(frames)} frames in the window's first revolution, at "
+                               "least 4 wanted (output.vtk_window_frames_per_revolution)")
+    sig = rio.Table(os.path.join(ctx.run_dir, "signals.csv"), ["t_s", "mill_angle_rad"])
+    angle_t, angle = sig["t_s"], np.unwrap(sig["mill_angle_rad"])
+    radius_m = 0.5 * float((s.get("geometry") or {}).get("diameter_m", 0.945))
+    parts = [rio.read_vtp(f) for _, f in frames]
+    for p, (_, f) in zip(parts, frames):
+        if "velocity" not in p:
+            raise rio.MissingInput(f"{os.path.relpath(f, ctx.run_dir)}: no velocity array")
+    vmax = max(float(np.percentile(np.linalg.norm(p["velocity"], axis=1), 99)) for p in parts) or 1.0
+    fig, ax = plt.subplots(figsize=(st.SINGLE_COLUMN_IN, st.SINGLE_COLUMN_IN))
+    draw_mill(ax, radius_m, None)
+    fig_w_in = fig.get_size_inches()[0]
+    pts_per_m = ax.get_position().width * fig_w_in * 72 / (2.08 * radius_m)
+    xyz = parts[0]["points"]
+    sc = ax.scatter(xyz[:, 0], xyz[:, 1], s=(2 * parts[0].get("radius", np.full(len(xyz), 0.01)) * pts_per_m) ** 2,
+                    c=np.zeros(len(xyz)), cmap=st.SPEED_CMAP, vmin=0, vmax=vmax, linewidths=0.1, edgecolors="0.15")
+    fig.colorbar(sc, ax=ax, shrink=0.8, label="speed (m/s)")
+    lines = None
+    path = os.path.join(out_dir, name + ".gif")
+    writer = PillowWriter(fps=fps)
+    # every frame the same size: the figures' tight bounding box would change it from frame to frame
+    with plt.rc_context({"savefig.bbox": "standard"}), writer.saving(fig, path, dpi=100):
+        for (t, _), p in zip(frames, parts):
+            order = np.argsort(p["points"][:, 2])  # back to front along the axis
+            sc.set_offsets(p["points"][order, :2])
+            sc.set_array(np.linalg.norm(p["velocity"], axis=1)[order])
+            if lines is not None:
+                lines.remove()
+            section = ring_section(ctx.run_dir, float(np.interp(t, angle_t, angle)))
+            lines = LineCollection(section, colors="0.2", linewidths=0.5) if section is not None else None
+            if lines is not None:
+                ax.add_collection(lines)
+            ax.set_title(f"t = {t:.2f} s, {360 * (t - t0) / rev:.0f}° into the window")
+            writer.grab_frame()
+    plt.close(fig)
+    return [name + ".gif"]
+
+
 def front_view_figure(ctx, out_dir, name="fig24_front_view"):
     """Figs. 24/26: (a) particles at the end, (b) time-averaged speed map."""
     summary = ctx.summary

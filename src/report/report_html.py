@@ -46,7 +46,7 @@ class IndexPage:
     def figure(self, title, caption, files, notes=(), kept=None):
         """kept: why the files are an earlier report's (the figure's inputs are gone), shown instead of
         notes about this drawing."""
-        png = next((f for f in files if f.endswith(".png")), None)
+        png = next((f for f in files if f.endswith((".png", ".gif"))), None)
         links = " · ".join(f'<a href="{html.escape(f)}">{html.escape(os.path.splitext(f)[1][1:].upper())}</a>'
                            for f in files)
         out = [f"<h2>{html.escape(title)}</h2>", "<figure>"]

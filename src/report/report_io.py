@@ -154,6 +154,22 @@ _VTK_TYPES = {
 }
 
 
+def read_pvd(path):
+    """[(time, file path), ...] of a .pvd series, in time order (file paths joined to its folder)."""
+    need_file(path)
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as e:
+        raise MissingInput(f"{path}: unreadable ({e})") from e
+    out = []
+    for ds in root.iter("DataSet"):
+        try:
+            out.append((float(ds.get("timestep")), os.path.join(os.path.dirname(path), ds.get("file"))))
+        except (TypeError, ValueError):
+            raise MissingInput(f"{path}: a DataSet without timestep or file") from None
+    return sorted(out)
+
+
 def read_vtp(path):
     """Point coordinates and point arrays of a .vtp with raw appended data.
 

@@ -183,6 +183,20 @@ def make_run(run_dir, speed_frac=0.75, fill_frac=0.30, seed=3):
         "velocity": ("Float64", 3, vel),
         "angular_velocity": ("Float64", 3, np.zeros((n_balls, 3))),
         "force": ("Float64", 3, np.zeros((n_balls, 3)))})
+    # the VTK series over the window's first revolution (t = period + k period / 12): the load turned
+    # with the drum, as the mill's frames are written (vtk/particles.pvd)
+    entries = []
+    for k in range(13):
+        t_k = period + k * period / 12
+        a = omega * (t_k - period)
+        rot = np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
+        name = f"particles_{k:06d}.vtp"
+        write_vtp(os.path.join(run_dir, "vtk", name), pts @ rot.T, {
+            "radius": ("Float64", 1, np.full(n_balls, 0.011)), "velocity": ("Float64", 3, vel @ rot.T)})
+        entries.append(f'    <DataSet timestep="{t_k!r}" group="" part="0" file="{name}"/>')
+    with open(os.path.join(run_dir, "vtk", "particles.pvd"), "w") as f:
+        f.write('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
+                "  <Collection>\n" + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
     write_front_view(os.path.join(run_dir, "front_view.csv"), radius, omega, rng)
     write_ring_stl(os.path.join(run_dir, "geometry", "ring.stl"), g)
     dt = 1e-4

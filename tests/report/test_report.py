@@ -94,8 +94,13 @@ class ReportTest(unittest.TestCase):
         run = os.path.join(self.tmp, "run_copy")
         shutil.copytree(self.run_dir, run)
         r = self.report(run)
-        self.assertIn("6 figures, 0 skipped, 0 failed", r.stdout)
+        self.assertIn("7 figures, 0 skipped, 0 failed", r.stdout)
         index = self.assert_figures(run, RUN_FIGURES)
+        # the animation of the window's first revolution: one frame per VTK frame, shown on the page
+        from PIL import Image
+        with Image.open(os.path.join(run, "report", "anim_window_revolution.gif")) as im:
+            self.assertEqual(im.n_frames, 13)
+        self.assertIn('<img src="anim_window_revolution.gif"', index)
         # The power table carries the summary's and the analysis' powers.
         with open(os.path.join(run, "summary.json")) as f:
             p_ring = json.load(f)["p_dem_ring_w"]
@@ -286,10 +291,11 @@ class ReportTest(unittest.TestCase):
         for f in ("summary.json", "signals.csv"):
             shutil.copy(os.path.join(self.run_dir, f), run)
         r = self.report(run)
-        self.assertIn("1 figures, 5 skipped, 0 failed", r.stdout)
+        self.assertIn("1 figures, 6 skipped, 0 failed", r.stdout)  # the animation too: no vtk frames
         with open(os.path.join(run, "report", "index.html"), encoding="utf-8") as f:
             index = f.read()
-        self.assertEqual(index.count("Not drawn"), 5)
+        self.assertEqual(index.count("Not drawn"), 6)
+        self.assertIn("particles.pvd: no such file", index)
         self.assertIn("pulses_FF.csv: no such file", index)
         self.assertTrue(os.path.isfile(os.path.join(run, "report", "fig11_local_forces.png")))
         # A sweep whose 35 % fill is absent and whose summary.csv lacks a column: figures say so.
