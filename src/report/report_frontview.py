@@ -173,7 +173,7 @@ def front_view_figure(ctx, out_dir, name="fig24_front_view"):
     notes, mappable = [], None
     try:
         mappable, n, _ = particles_panel(axes[0, 0], ctx.run_dir, summary, radius_m, vmax)
-        axes[0, 0].set_title(f"particles at the end of the run ({n} balls)")
+        axes[0, 0].set_title(f"(a) particles at the end of the run ({n} balls)")
     except rio.MissingInput as e:
         notes.append(str(e))
         axes[0, 0].set_axis_off()
@@ -181,7 +181,7 @@ def front_view_figure(ctx, out_dir, name="fig24_front_view"):
         im, _ = speed_map_panel(axes[0, 1], ctx.run_dir, radius_m, vmax)
         mappable = mappable or im
         draw_load_angles(axes[0, 1], radius_m, ctx.analysis)
-        axes[0, 1].set_title("time-averaged speed (cells with solid fraction > 0.02)")
+        axes[0, 1].set_title("(b) time-averaged speed (solid fraction > 0.02)")
         if axes[0, 1].get_legend_handles_labels()[0]:
             axes[0, 1].legend(loc="upper left", bbox_to_anchor=(0.0, 0.93), fontsize=6, handlelength=2.5)
     except rio.MissingInput as e:
@@ -189,8 +189,6 @@ def front_view_figure(ctx, out_dir, name="fig24_front_view"):
         axes[0, 1].set_axis_off()
     if mappable is None:
         raise rio.MissingInput("; ".join(notes))
-    for ax, letter in zip(axes[0], "ab"):
-        if ax.axison:
-            st.panel_label(ax, letter)
+    # the panel letters lead the titles: a letter outside the square axes' corner ran into the title
     fig.colorbar(mappable, ax=axes[0, :].tolist(), shrink=0.85, label="speed $|v|$ (m/s)", extend="max")
     return st.save_figure(fig, out_dir, name), notes

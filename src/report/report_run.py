@@ -115,10 +115,13 @@ def fig12_pulses(ctx, out_dir):
         cols = pulses.columns_matching(comp + r"_.+")
         if not cols:
             raise rio.MissingInput(f"{pulses.path}: no {comp}_* pulse columns")
+        # translucent, so that 60-90 pulses show their spread instead of merging into a blob over the average
+        alpha = min(0.5, max(0.04, 6.0 / len(cols)))
         for k, c in enumerate(cols):
-            ax.plot(pulses["theta_deg"], pulses[c], color="k", lw=0.4, alpha=0.6,
+            ax.plot(pulses["theta_deg"], pulses[c], color="k", lw=0.4, alpha=alpha, zorder=1,
                     label=f"individual pulses ({len(cols)})" if k == 0 else None)
-        ax.plot(avg["theta_deg"], avg[comp + "_FF"], color=st.AVERAGE_COLOUR, lw=1.3, label="average pulse")
+        ax.plot(avg["theta_deg"], avg[comp + "_FF"], color=st.AVERAGE_COLOUR, lw=1.3, zorder=3,
+                label="average pulse")
         st.angle_axis(ax, "front-face position $\\theta_{FF}$ (deg)")
         ax.set_ylabel(f"$F_{{{comp[1]},FF}}$ (N)")
         st.panel_label(ax, letter)
@@ -246,7 +249,8 @@ RUN_FIGURES = [
      "compressive normal positive); dotted lines: pulse boundaries where the face passes θ_ref; "
      "grey: steady-state window used for averaging.", fig11_local_forces),
     ("fig12_pulses", "Fig. 12: individual pulses and their average",
-     "Every accepted pulse of every sensor (black) against the front-face angle, and the average pulse (red).",
+     "Every accepted pulse of every sensor (translucent black: where many overlap the band is dark) "
+     "against the front-face angle, and the average pulse (red) on top.",
      fig12_pulses),
     ("fig13_decomposition", "Fig. 13: average/random decomposition",
      "Front-face forces of the first sensor in the steady-state window (blue), the average pulse at the "
