@@ -153,9 +153,26 @@ def fig13_decomposition(ctx, out_dir):
 
 
 def fig15_torques(ctx, out_dir):
+    """(a) the torque of each face of one instrumented lifter over two revolutions of the window: pulses
+    as the lifter passes through the load (the sheet's exact torque of signals.csv, sign turned so that
+    resisting is positive); (b) each face summed over all lifters with the time delay of eq. 24
+    (analysis/torques.csv), nearly constant in steady state."""
     tq = rio.Table(ctx.path("analysis", "torques.csv"), ["t_s"] + [f"T_{f}" for f in st.FACES])
-    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 3.0)
+    name, _ = ctx.first_sensor()
+    cols = {f: rschema.sheet_column(name, f, "tz_nm") for f in st.FACES}
+    sig = rio.Table(ctx.path("signals.csv"), ["t_s", *cols.values()])
+    t0, t1 = ctx.window()
+    omega = rio.json_number(ctx.need_summary(), "omega_rad_s", "summary.json")
+    w = (sig["t_s"] >= t0) & (sig["t_s"] <= min(t1, t0 + 2 * 2 * math.pi / abs(omega)))
+    fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 4.6, 2, 1)
     ax = axes[0, 0]
+    for face in st.FACES:
+        ax.plot(sig["t_s"][w], -sig[cols[face]][w], color=st.FACE_COLOURS[face], lw=0.6, label=f"$T_{{{face}}}$")
+    ax.axhline(0, color="k", lw=0.4)
+    ax.set_ylabel(f"torque per face, lifter {name} (N m)")
+    ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5))
+    st.panel_label(ax, "a")
+    ax = axes[1, 0]
     for face in st.FACES:
         series = tq[f"T_{face}"]
         mean = (ctx.analysis or {}).get(f"t_{face.lower()}_nm")
@@ -169,6 +186,7 @@ def fig15_torques(ctx, out_dir):
     ax.set_ylabel("torque per face, all lifters (N m)\npositive = resisting the rotation")
     ax.set_xlim(tq["t_s"][0], tq["t_s"][-1])
     ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5))
+    st.panel_label(ax, "b")
     return st.save_figure(fig, out_dir, "fig15_torques")
 
 
@@ -256,8 +274,10 @@ RUN_FIGURES = [
      "Front-face forces of the first sensor in the steady-state window (blue), the average pulse at the "
      "face's angle (red) and the random part, their difference (yellow).", fig13_decomposition),
     ("fig15_torques", "Fig. 15: torque per face vs time",
-     "Torque of each face summed over all lifters with the time delay of eq. 24 (eqs. 27-31); dashed: "
-     "time means. Positive torques resist the rotation.", fig15_torques),
+     "(a) Torque of each face of the first instrumented lifter over two revolutions of the window (the "
+     "sheets' torques of signals.csv): a pulse each time the lifter passes through the load. (b) Each face "
+     "summed over all lifters with the time delay of eq. 24 (eqs. 27-31); dashed: time means. Positive "
+     "torques resist the rotation.", fig15_torques),
     ("fig21_average_forces", "Fig. 21: average forces on the four faces vs angle",
      "Normal (solid) and parallel (dashed) average forces on the front face, adjacent liner, back face and "
      "top face against the centre angle of that face (angles from +x, counter-clockwise, the direction "
