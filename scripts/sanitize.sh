@@ -3,9 +3,9 @@
 # UndefinedBehaviorSanitizer (GCC, -DMILLSENSE_SANITIZE=ON) in a separate build
 # folder and runs a short subset of the suite under them. Any sanitizer report
 # fails the run: UBSan halts on its first error, ASan on its first error and at
-# exit on leaks. Sized for CI (about 10 minutes on 2 cores, build included).
+# exit on leaks. Sized for CI (about 12 minutes on 2 cores, build included).
 #
-#   scripts/sanitize.sh            # dem, io and analysis tests, slow ones left out
+#   scripts/sanitize.sh            # dem, io, analysis and run tests, slow ones left out
 #   scripts/sanitize.sh -R Stl     # extra ctest arguments are passed through
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,9 +18,9 @@ JOBS=${JOBS:-$(nproc)}
 EXCLUDE=${SANITIZE_EXCLUDE:-'Verification(Impact|Friction|Ensemble)'}
 
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DMILLSENSE_SANITIZE=ON >/dev/null
-cmake --build "$BUILD_DIR" -j"$JOBS" --target test_dem test_io test_analysis
+cmake --build "$BUILD_DIR" -j"$JOBS" --target test_dem test_io test_analysis test_run
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 cd "$BUILD_DIR"
-ctest --output-on-failure -j"$JOBS" --timeout 300 -L '^(dem|io|analysis)$' -E "$EXCLUDE" "$@"
+ctest --output-on-failure -j"$JOBS" --timeout 300 -L '^(dem|io|analysis|run)$' -E "$EXCLUDE" "$@"
