@@ -286,6 +286,48 @@ def fmt(v, spec="{:.4g}"):
     return spec.format(v) if finite(v) else "–"
 
 
+# What a compare.csv column is, for the page: (name, unit, format). The paper's symbols where it has them.
+QUANTITY_NAMES = {
+    "omega_rad_s": ("drum speed ω", "rad/s", "{:.4f}"), "ball_count": ("balls", "", "{:.0f}"),
+    "load_mass_kg": ("load mass", "kg", "{:.2f}"), "p_dem_ring_w": ("P_DEM,Ring", "W", "{:.2f}"),
+    "p_dem_covers_w": ("P_DEM,Covers", "W", "{:.2f}"), "p_dem_mill_w": ("P_DEM,Mill", "W", "{:.2f}"),
+    "p_forces_w": ("P_Forces (eq. 32)", "W", "{:.2f}"), "diff_forces_dem_pct": ("diff_Forces,DEM (eq. 33)", "%", "{:.2f}"),
+    "toe_deg": ("toe θ_T", "deg", "{:.1f}"), "shoulder_deg": ("shoulder θ_S", "deg", "{:.1f}"),
+    "impact_deg": ("impact φ_E", "deg", "{:.1f}"), "energy_balance_rel_err": ("energy balance error", "%", "{:.2f}"),
+}
+UNIT_FORMATS = {"_w": ("W", "{:.2f}"), "_nm": ("N m", "{:.2f}"), "_n": ("N", "{:.2f}"), "_deg": ("deg", "{:.1f}"),
+                "_pct": ("%", "{:.2f}"), "_kg": ("kg", "{:.2f}")}
+
+
+FN_PARTS = {"peak_n": "peak", "peak_deg": "angle of the peak", "loaded_arc_deg": "loaded arc", "mean_n": "mean"}
+
+
+def quantity_name(key):
+    """The page's name of a compare.csv column: p_dem_ring_stderr_w -> standard error of P_DEM,Ring."""
+    if key in QUANTITY_NAMES:
+        return QUANTITY_NAMES[key][0]
+    if "_stderr" in key:
+        base = key.replace("_batch_stderr", "").replace("_stderr", "")
+        return f"standard error of {quantity_name(base)}" + (" (batch means)" if "_batch_" in key else "")
+    parts = key.split("_")
+    if parts[0] == "t" and len(parts) == 3:  # t_ff_nm
+        return f"T_{parts[1].upper()}"
+    if parts[0] == "fn" and len(parts) >= 3:  # fn_ff_peak_n
+        return f"F_N,{parts[1].upper()} {FN_PARTS.get('_'.join(parts[2:]), ' '.join(parts[2:]))}"
+    return key
+
+
+def quantity_row(key, rows):
+    """[name, unit, value per run] of one compare.csv column, in its unit at one precision."""
+    scale = 100.0 if key == "energy_balance_rel_err" else 1.0
+    if key in QUANTITY_NAMES:
+        _, unit, spec = QUANTITY_NAMES[key]
+    else:
+        unit, spec = next((u for suffix, u in UNIT_FORMATS.items() if key.endswith(suffix)), ("", "{:.4g}"))
+    return [quantity_name(key), unit] + [fmt(scale * r[key] if finite(r.get(key)) else r.get(key), spec)
+                                         for r in rows]
+
+
 def change_table(chg, keys=None, condition=None):
     """Rows of the change table: (condition,) run, quantity, baseline -> run, change, significance."""
     header = (["condition"] if condition else []) + ["run", "quantity", "baseline → run", "change",
@@ -342,11 +384,11 @@ def compare(run_dirs, labels, out_dir, draw):
     quantities = [k for k, _ in SCALARS if k not in ("speed_frac", "fill_frac")]
     quantities += [k for k in rows[0] if k.endswith(("_stderr_w", "_stderr_nm")) and k not in quantities]
     quantities += [k for k in rows[0] if k.startswith("fn_")]
-    page.table("Quantities", ["quantity"] + labels, [[k] + [fmt(r[k]) for r in rows] for k in quantities],
+    page.table("Quantities", ["quantity", "unit"] + labels, [quantity_row(k, rows) for k in quantities],
                "Speed and fill: " + "; ".join(f"{r['label']}: {fmt(100 * r['speed_frac'], '{:.1f}')} % / "
                                               f"{fmt(100 * r['fill_frac'], '{:.1f}')} %" for r in rows)
-               + f". fn_<face>_loaded_arc_deg: degrees of the turn where F_N exceeds {LOADED_FRACTION:.0%} of "
-               "its peak.")
+               + f". F_N,<face> loaded: the degrees of the turn where F_N exceeds {LOADED_FRACTION:.0%} of "
+               "its peak. Every value, at full precision, in compare.csv (column names as in summary.json).")
     if chg:
         header, trows = change_table(chg)
         page.table("Changes against the baseline", header, trows, STDERR_NOTE)

@@ -398,6 +398,14 @@ class ReportTest(unittest.TestCase):
         self.assertAlmostEqual(float(rows[1]["fn_bf_peak_n"]) / float(rows[0]["fn_bf_peak_n"]), 2.0, places=6)
         self.assertAlmostEqual(float(rows[1]["fn_bf_mean_n"]) / float(rows[0]["fn_bf_mean_n"]), 2.0, places=6)
         self.assertEqual(rows[1]["fn_ff_peak_n"], rows[0]["fn_ff_peak_n"])
+        # the page's quantities table: the paper's names with a unit column, not the CSV's keys
+        with open(os.path.join(out, "index.html"), encoding="utf-8") as f:
+            page = f.read()
+        self.assertIn("<th>quantity</th><th>unit</th>", page)
+        self.assertIn("<td>standard error of P_DEM,Ring</td><td>W</td>", page)
+        self.assertIn("<td>F_N,BF peak</td><td>N</td>", page)
+        for raw in ("<td>t_ff_nm</td>", "<td>p_forces_batch_stderr_w</td>"):
+            self.assertNotIn(raw, page)
         with open(os.path.join(out, "compare.json")) as f:
             cmp = json.load(f)
         # Output keys are not differences of the simulated case; array tables are keyed by name.
