@@ -338,7 +338,7 @@ def change_table(chg, keys=None, condition=None):
             e = c[key]
             sig = e.get("significant")
             rows.append(([condition] if condition else []) + [
-                c["label"], key, f"{fmt(e['baseline_value'])} → {fmt(e['value'])}",
+                c["label"], quantity_name(key), f"{fmt(e['baseline_value'])} → {fmt(e['value'])}",
                 f"{fmt(e['change'], '{:+.4g}')} ({fmt(e['change_pct'], '{:+.1f}')} %)",
                 "–" if sig is None else ("yes" if sig else f"no (±{fmt(2 * e['stderr'], '{:.3g}')})")])
     return header, rows
