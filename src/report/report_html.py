@@ -3,6 +3,7 @@ files, the tables, and a note for each figure that could not be made."""
 
 import html
 import os
+import re
 
 CSS = """
 body { font-family: sans-serif; max-width: 60em; margin: 1em auto; padding: 0 1em; color: #222; }
@@ -14,6 +15,7 @@ td, th { border: 1px solid #ccc; padding: 0.2em 0.6em; text-align: right; }
 td:first-child, th:first-child { text-align: left; }
 .skipped { background: #fff4e0; border-left: 4px solid #e69f00; padding: 0.4em 0.8em; margin: 0.6em 0; }
 .note { font-size: 0.85em; color: #555; }
+.wide { overflow-x: auto; max-width: 100%; }
 """
 
 
@@ -35,12 +37,12 @@ class IndexPage:
         out = [f"<h2>{html.escape(heading)}</h2>"]
         if note:
             out.append(f'<p class="note">{html.escape(self.rel(note))}</p>')
-        out.append("<table>")
+        out.append('<div class="wide"><table>')  # a table wider than the page scrolls, the page does not
         if header:
             out.append("<tr>" + "".join(f"<th>{html.escape(str(h))}</th>" for h in header) + "</tr>")
         for r in rows:
             out.append("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r) + "</tr>")
-        out.append("</table>")
+        out.append("</table></div>")
         self.sections.append("\n".join(out))
 
     def figure(self, title, caption, files, notes=(), kept=None):
@@ -61,6 +63,21 @@ class IndexPage:
         out.append("</figure>")
         self.sections.append("\n".join(out))
 
+    @staticmethod
+    def css_width(path):
+        """Display width of a figure in CSS pixels (96 per inch) from its pixel width and 300 dpi, so that a
+        single-column figure shows half as wide as a double-column one (None when unknown)."""
+        try:
+            with open(path, "rb") as f:
+                head = f.read(24)
+        except OSError:
+            return None
+        if head[:8] == b"\x89PNG\r\n\x1a\n":
+            return round(int.from_bytes(head[16:20], "big") * 96 / 300)
+        if head[:6] in (b"GIF87a", b"GIF89a"):  # an animation at 100 dpi
+            return round(int.from_bytes(head[6:8], "little") * 96 / 100)
+        return None
+
     def skipped(self, title, reason):
         self.sections.append(f"<h2>{html.escape(title)}</h2>\n"
                              f'<div class="skipped">Not drawn: {html.escape(self.rel(reason))}</div>')
@@ -80,7 +97,13 @@ class IndexPage:
         self.sections.append(f"<h2>{html.escape(heading)}</h2>\n<ul>{lis}</ul>")
 
     def write(self, path):
-        body = "\n".join(self.sections)
+        out_dir = os.path.dirname(path)
+
+        def sized(m):
+            width = self.css_width(os.path.join(out_dir, html.unescape(m.group(1))))
+            return m.group(0) + (f' width="{width}"' if width else "")
+
+        body = re.sub(r'<img src="([^"]+)"', sized, "\n".join(self.sections))
         page = (f'<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
                 f"<title>{html.escape(self.title)}</title>\n<style>{CSS}</style>\n</head>\n<body>\n"
                 f"<h1>{html.escape(self.title)}</h1>\n<p>{self.intro}</p>\n{body}\n</body>\n</html>\n")

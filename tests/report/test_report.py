@@ -121,6 +121,10 @@ class ReportTest(unittest.TestCase):
         for ref in re.findall(r'(?:href|src)="([^"#]+)"', index):
             self.assertTrue(os.path.isfile(os.path.join(run, "report", ref)), ref)
         self.assertIn('href="../summary.json"', index)
+        # figures show at their printed width (96 CSS px per inch at 300 dpi): double-column 7 in = 672 px,
+        # less the tight bounding box's trim
+        width = int(re.search(r'<img src="fig21_average_forces.png" width="(\d+)"', index).group(1))
+        self.assertTrue(600 <= width <= 680, width)
         self.assertIn('href="../signals.csv"', index)
 
     def test_run_report_lists_the_warnings_first(self):
