@@ -17,6 +17,8 @@ import tomllib
 
 import numpy as np
 
+from matplotlib.collections import LineCollection
+
 import report_html
 import report_io as rio
 import report_style as st
@@ -255,9 +257,17 @@ def fig_front_views(runs, out_dir):
     for ax, r, letter in zip(axes[0], runs, "abcdefghijklmnopqrstuvwxyz"):
         try:
             mappable, _ = fv.speed_map_panel(ax, r.path, radius, vmax)
+            # the run's own lifters (at the drum angle of its last frame), so that two liners are seen apart
+            try:
+                section = fv.ring_section(r.path, fv.final_mill_angle_rad(r.path, r.summary))
+            except rio.MissingInput:
+                section = None
+            if section is not None:
+                ax.add_collection(LineCollection(section, colors="0.35", linewidths=0.4))
             fv.draw_load_angles(ax, radius, r.analysis)
-            ax.set_title(r.label)
-            st.panel_label(ax, letter)
+            ax.set_title(f"({letter}) {r.label}")
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(loc="upper left", fontsize=5, handlelength=2.2, framealpha=0.8)
         except rio.MissingInput as e:
             notes.append(str(e))
             ax.set_axis_off()
@@ -278,7 +288,8 @@ FIGURES = [
      lambda runs, rows, d: fig_power_torque(rows, d)),
     ("compare_front_views", "Front view: time-averaged speed",
      "Time-averaged speed of the load seen along the drum axis (front_view.csv), toe, shoulder and impact "
-     "angles from the analysis; one colour scale for all runs.", lambda runs, rows, d: fig_front_views(runs, d)),
+     "angles from the analysis (legend), each run's own lifters at the drum angle of its last frame (grey); "
+     "one colour scale for all runs.", lambda runs, rows, d: fig_front_views(runs, d)),
 ]
 
 
