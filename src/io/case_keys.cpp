@@ -745,6 +745,7 @@ std::vector<CaseKey> declare() {
          .ref = MS_AT(MillCaseSpec, schedule.seed)},
     };
 }
+#undef MS_AT
 
 } // namespace
 

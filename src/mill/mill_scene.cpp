@@ -14,8 +14,9 @@ dem::EngineSettings mill_engine_settings(dem::EngineSettings e) {
 
 MillScene describe_mill_scene(const MillCaseSpec& m) {
     MillScene sc;
-    sc.mesh = m.geometry.user_stl.empty() ? build_mill_mesh(m.geometry, 0)
-                                          : load_mill_mesh_from_stl(m.geometry.user_stl, 0, m.geometry.length_m);
+    sc.mesh = m.geometry.user_stl.empty()
+                  ? build_mill_mesh(m.geometry, 0)
+                  : load_mill_mesh_from_stl(m.geometry.user_stl, 0, m.geometry.length_m);
     sc.op = resolve_operating(m.geometry, m.operating);
     sc.motion.axis_point = {0, 0, 0};
     sc.motion.axis_dir = {0, 0, 1};
@@ -52,10 +53,10 @@ MillScene build_mill_scene(const MillCaseSpec& m, dem::World& w) {
     const double density = w.materials[ball].density_kg_m3;
     // a user's liner is filled clear of its own triangles, not of the parametric profile
     const auto seed = static_cast<unsigned>(m.schedule.seed);
-    const auto pos = m.geometry.user_stl.empty()
-                         ? fill_positions(m.geometry, sc.op.ball_count, sc.op.ball_radius_m, seed)
-                         : fill_positions_clear_of(m.geometry, sc.mesh.ring, sc.op.ball_count,
-                                                   sc.op.ball_radius_m, seed);
+    const auto pos =
+        m.geometry.user_stl.empty()
+            ? fill_positions(m.geometry, sc.op.ball_count, sc.op.ball_radius_m, seed)
+            : fill_positions_clear_of(m.geometry, sc.mesh.ring, sc.op.ball_count, sc.op.ball_radius_m, seed);
     for (const Vec3& x : pos)
         w.particles.add(x, {}, {}, sc.op.ball_radius_m, density, ball);
     return sc;

@@ -76,9 +76,8 @@ std::vector<Observer*> RunDriver::observer_list() const {
     return v;
 }
 
+// Called only after a passed full health check, whose commit() has written every held row.
 void RunDriver::checkpoint() {
-    for (auto& o : observers_)
-        o->commit(ctx_);
     const CheckpointIdentity id{scene_.kind(), case_fp_, wall_before_ + seconds_since(wall0_)};
     write_checkpoint(dir_, id, ctx_.world, observer_list());
     last_ckpt_t_ = ctx_.world.time();

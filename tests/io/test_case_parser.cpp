@@ -447,8 +447,30 @@ TEST(CaseKeys, EveryPlainKeyIsCheckedReadAndWritten) {
             if (!k->removed) {
                 EXPECT_NE(resolved.find("\n" + k->name + " = "), std::string::npos) << t << "." << k->name;
             }
-    for (const auto& ts : case_schema())
-        EXPECT_EQ(ts.keys.size(), keys_of(ts.path).size()) << ts.path;
+    // the parser really reads each plain key: a changed value given on the command line reaches the
+    // resolved case (a key checked by the schema but never read would leave the default there)
+    for (const char* t : {"simulation", "output", "mill", "mill.lifter", "operating", "sensors", "schedule"})
+        for (const CaseKey* k : keys_of(t)) {
+            if (!k->ref || (k->type != KeyType::Number && k->type != KeyType::Integer)) continue;
+            const std::string line = "\n" + k->name + " = ";
+            const auto at = resolved.find(line, resolved.find(std::string("[") + t + "]"));
+            ASSERT_NE(at, std::string::npos) << t << "." << k->name;
+            const std::string old_value =
+                resolved.substr(at + line.size(), resolved.find('\n', at + 1) - at - line.size());
+            const double v = std::stod(old_value);
+            const std::string value = k->type == KeyType::Integer
+                                          ? std::to_string(static_cast<int>(v) + 1)
+                                          : fmt::format("{}", v == 0 ? 0.001 : 0.96 * v);
+            std::string text;
+            try {
+                text = resolved_toml(
+                    parse_case("[mill]\n", "m.toml", {{std::string(t) + "." + k->name, value}}));
+            } catch (const Error&) {
+                continue; // a value its range or a rule refuses: the range test covers those
+            }
+            EXPECT_NE(text, resolved)
+                << t << "." << k->name << " = " << value << " did not reach the resolved case";
+        }
     // a plain key's range is checked by the declaration, with the message of its range
     try {
         parse_case("[mill]\n[schedule]\nrevolutions = 0\n", "m.toml");
