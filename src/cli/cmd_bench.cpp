@@ -67,7 +67,7 @@ std::string prepare_world(const BenchOptions& o, ms::dem::World& w) {
     w.setup(ms::run::mill_settings(spec));
     const auto& op = spec.mill->operating;
     if (!o.from_dir.empty()) {
-        ms::run::read_checkpoint_world(o.from_dir, {"mill", fingerprint, 0}, w);
+        ms::run::read_checkpoint_world(o.from_dir, {"mill", fingerprint, 0}, w, /*any_physics=*/true);
         if (o.skin_given) w.rebuild_neighbor_lists(); // the saved lists were built for the run's skin
         return fmt::format(
             "{}: fill {:.1f} %, speed {:.0f} % of critical, from its checkpoint at t = {:.3f} s", o.from_dir,

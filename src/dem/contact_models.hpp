@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "common/vec3.hpp"
+#include "dem/lanes.hpp"
 
 namespace ms::dem {
 
@@ -25,41 +26,54 @@ struct ContactHistory {
     std::uint8_t pad_[6]{};
 };
 
-/// Constants of one material pair, precomputed at set-up.
-struct PairConstants {
-    double e_star = 0;        // Pa, effective Young's modulus
-    double g_star = 0;        // Pa, effective shear modulus
-    double restitution = 1;   // e
-    double damping_ratio = 0; // Hertz: calibrated |beta| so the achieved e is exact
-    double mu_static = 0, mu_dynamic = 0, mu_rolling = 0;
-    double linear_stiffness_scale = 0; // N/m per m of effective diameter (linear model)
-    double tangential_ratio = 1;       // k_t / k_n for the linear model
-    double rolling_damping_ratio = 0.3;
+/// Constants of one material pair, precomputed at set-up; S is double for
+/// the stored table, Pack when four contacts are resolved at once.
+template <class S> struct PairConstantsT {
+    S e_star{};        // Pa, effective Young's modulus
+    S g_star{};        // Pa, effective shear modulus
+    S restitution = S{} + 1.0; // e
+    S damping_ratio{}; // Hertz: calibrated |beta| so the achieved e is exact
+    S mu_static{}, mu_dynamic{}, mu_rolling{};
+    S linear_stiffness_scale{}; // N/m per m of effective diameter (linear model)
+    S tangential_ratio = S{} + 1.0; // k_t / k_n for the linear model
+    S rolling_damping_ratio = S{} + 0.3;
 };
+using PairConstants = PairConstantsT<double>;
 
-/// The state the loop hands to the evaluators for one contact and step.
-struct ContactState {
-    double overlap;   // m
-    double vn;        // m/s, dot(v_rel, n): negative while approaching
-    Vec3 vt;          // m/s, tangential part of v_rel
-    Vec3 n;           // unit normal
-    Vec3 omega_rel;   // rad/s, omega_i - omega_other, tangential part (rolling)
-    double r_eff;     // m, R* = r_i r_j / (r_i + r_j); r_i for a wall
-    double m_eff;     // kg
-    double i_rolling; // kg m^2, effective rolling inertia (Ai et al. 2011): 1/(1/(I_i+m_i r_i^2)+...)
-    double i_spin;    // kg m^2, 1/(1/I_i + 1/I_j): caps the constant torque (never over-stops)
-    double dt;        // s
+/// The state the loop hands to the evaluators for one contact (or a pack of
+/// four) and step.
+template <class S> struct ContactStateT {
+    S overlap;       // m
+    S vn;            // m/s, dot(v_rel, n): negative while approaching
+    V3<S> vt;        // m/s, tangential part of v_rel
+    V3<S> n;         // unit normal
+    V3<S> omega_rel; // rad/s, omega_i - omega_other, tangential part (rolling)
+    S r_eff;         // m, R* = r_i r_j / (r_i + r_j); r_i for a wall
+    S m_eff;         // kg
+    S i_rolling;     // kg m^2, effective rolling inertia (Ai et al. 2011): 1/(1/(I_i+m_i r_i^2)+...)
+    S i_spin;        // kg m^2, 1/(1/I_i + 1/I_j): caps the constant torque (never over-stops)
+    S dt;            // s
+};
+using ContactState = ContactStateT<double>;
+
+/// ContactHistory as the evaluators read and update it (flags as masks).
+template <class S> struct HistoryT {
+    V3<S> tangential_spring;
+    V3<S> rolling_torque;
+    S max_overlap;
+    MaskOf<S> sliding;
+    MaskOf<S> unloading;
 };
 
 /// Normal force result: total force (>= 0, repulsive), its elastic part, and
 /// the tangential spring stiffness/damping the normal model implies.
-struct NormalForce {
-    double fn = 0;         // N, total, clipped at 0 (no cohesion)
-    double fn_elastic = 0; // N
-    double kn_tangent = 0; // N/m, dF/d(overlap), used by the EPSD rolling spring
-    double kt = 0;         // N/m
-    double eta_t = 0;      // N s/m
-    double dissipated_j = 0;
+template <class S> struct NormalForceT {
+    S fn{};         // N, total, clipped at 0 (no cohesion)
+    S fn_elastic{}; // N
+    S kn_tangent{}; // N/m, dF/d(overlap), used by the EPSD rolling spring
+    S kt{};         // N/m
+    S eta_t{};      // N s/m
+    S dissipated_j{};
 };
 
 /// Hertz-Mindlin (no-slip): Fn = 4/3 E* sqrt(R*) d^1.5 + viscous damping of
@@ -69,7 +83,8 @@ struct NormalForce {
 /// + pi^2) is exact only for a linear spring and is kept as the initial guess.
 struct HertzMindlin {
     static constexpr const char* name = "hertz_mindlin";
-    static NormalForce normal(const PairConstants& p, const ContactState& c, ContactHistory& h);
+    template <class S>
+    static NormalForceT<S> normal(const PairConstantsT<S>& p, const ContactStateT<S>& c, HistoryT<S>& h);
 };
 
 /// Linear hysteretic spring (Walton & Braun 1986), the Rocky DEM normal model:
@@ -77,21 +92,24 @@ struct HertzMindlin {
 /// k_l = linear_stiffness_scale * 2 R* (stiffness proportional to size, as Rocky).
 struct LinearHysteretic {
     static constexpr const char* name = "linear_hysteretic";
-    static NormalForce normal(const PairConstants& p, const ContactState& c, ContactHistory& h);
+    template <class S>
+    static NormalForceT<S> normal(const PairConstantsT<S>& p, const ContactStateT<S>& c, HistoryT<S>& h);
 };
 
 /// Coulomb-limited tangential spring-dashpot shared by all normal models.
 /// Sticks while |Ft| <= mu_s Fn; once sliding, |Ft| = mu_k Fn until the trial
 /// force falls back below mu_k Fn. The spring is truncated to the limit so
 /// the stored energy matches the force; the energy removed is dissipation.
-Vec3 tangential_force(const PairConstants& p, const ContactState& c, const NormalForce& nf, ContactHistory& h,
-                      double& dissipated_j);
+template <class S>
+V3<S> tangential_force(const PairConstantsT<S>& p, const ContactStateT<S>& c, const NormalForceT<S>& nf,
+                       HistoryT<S>& h, S& dissipated_j);
 
 struct RollingNone {
     static constexpr const char* name = "none";
-    static Vec3 torque(const PairConstants&, const ContactState&, const NormalForce&, ContactHistory&,
-                       double&) {
-        return {};
+    template <class S>
+    static V3<S> torque(const PairConstantsT<S>&, const ContactStateT<S>&, const NormalForceT<S>&, HistoryT<S>&,
+                        S&) {
+        return {S{}, S{}, S{}};
     }
 };
 
@@ -102,8 +120,9 @@ struct RollingNone {
 /// brings the rolling to rest and never reverses it.
 struct RollingConstantTorque {
     static constexpr const char* name = "constant_torque";
-    static Vec3 torque(const PairConstants& p, const ContactState& c, const NormalForce& nf,
-                       ContactHistory& h, double& dissipated_j);
+    template <class S>
+    static V3<S> torque(const PairConstantsT<S>& p, const ContactStateT<S>& c, const NormalForceT<S>& nf,
+                        HistoryT<S>& h, S& dissipated_j);
 };
 
 /// Elastic-plastic spring-dashpot (Ai et al. 2011, EPSD2; Rocky type C):
@@ -111,8 +130,9 @@ struct RollingConstantTorque {
 /// damping 2 zeta sqrt(I_r k_r) while below the limit.
 struct RollingEPSD {
     static constexpr const char* name = "epsd";
-    static Vec3 torque(const PairConstants& p, const ContactState& c, const NormalForce& nf,
-                       ContactHistory& h, double& dissipated_j);
+    template <class S>
+    static V3<S> torque(const PairConstantsT<S>& p, const ContactStateT<S>& c, const NormalForceT<S>& nf,
+                        HistoryT<S>& h, S& dissipated_j);
 };
 
 /// |beta| that makes a Hertzian impact with the EDEM damping form rebound with

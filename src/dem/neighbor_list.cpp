@@ -111,9 +111,9 @@ void gather_rows(std::size_t n, std::vector<std::uint32_t>& start, std::vector<T
 
 } // namespace
 
-// Spatial sort + list rebuild. Called from World::step when any particle has
-// moved more than half the skin since the last build, or a whole skin in a
-// turning mesh's frame (World::kick_drift).
+// Spatial sort + list rebuild. Called from World::step when the two largest
+// moves since the last build sum to the skin, or a particle moved a whole
+// skin in a turning mesh's frame (World::kick_drift).
 void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlot>& slots) {
     Particles& p = w.particles;
     const std::size_t n = p.size();
@@ -188,26 +188,26 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
             im.cell_items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
     }
 
-    // half list: row i holds the partners j > i within the cutoff
+    // half list: row i holds the partners j > i within the cutoff. The three
+    // cells of a row along x are consecutive cells, so their items are one
+    // range of cell_items: nine ranges per particle instead of 27 cells.
     auto visit = [&](std::size_t i, std::vector<std::uint32_t>& out, std::vector<std::uint32_t>&) {
         int ix, iy, iz;
         g.cell_of(p.pos[i], ix, iy, iz);
-        for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int cx = ix + dx, cy = iy + dy, cz = iz + dz;
-                    if (cx < 0 || cy < 0 || cz < 0 || cx >= g.nx || cy >= g.ny || cz >= g.nz) continue;
-                    const int c = (cz * g.ny + cy) * g.nx + cx;
-                    const std::uint32_t k0 = im.cell_start[c], k1 = im.cell_start[c + 1];
-                    // a cell's items ascend (counting sort): skip it whole when its last is <= i
-                    if (k0 == k1 || im.cell_items[k1 - 1] <= i) continue;
-                    for (std::uint32_t k = k0; k < k1; ++k) {
-                        const std::uint32_t j = im.cell_items[k];
-                        if (j <= i) continue;
-                        const double reach = p.radius[i] + p.radius[j] + im.skin;
-                        if (norm2(p.pos[i] - p.pos[j]) < reach * reach) out.push_back(j);
-                    }
+        const int x0 = std::max(ix - 1, 0), x1 = std::min(ix + 1, g.nx - 1);
+        const Vec3 xi = p.pos[i];
+        const double ri = p.radius[i];
+        for (int cz = std::max(iz - 1, 0); cz <= std::min(iz + 1, g.nz - 1); ++cz)
+            for (int cy = std::max(iy - 1, 0); cy <= std::min(iy + 1, g.ny - 1); ++cy) {
+                const int row = (cz * g.ny + cy) * g.nx;
+                const std::uint32_t k0 = im.cell_start[row + x0], k1 = im.cell_start[row + x1 + 1];
+                for (std::uint32_t k = k0; k < k1; ++k) {
+                    const std::uint32_t j = im.cell_items[k];
+                    if (j <= i) continue;
+                    const double reach = ri + p.radius[j] + im.skin;
+                    if (norm2(xi - p.pos[j]) < reach * reach) out.push_back(j);
                 }
+            }
     };
     gather_rows(n, im.row_start, im.partner, im.pair_blocks, team, visit);
     const std::size_t npairs = im.row_start[n];

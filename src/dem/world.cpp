@@ -168,6 +168,26 @@ void World::rebuild_neighbor_lists() {
 
 namespace {
 using PhaseClock = std::chrono::steady_clock;
+
+/// The two largest squared moves of a set of particles: merging two sets'
+/// keeps the two largest of the four, so the result does not depend on how
+/// the threads split the particles.
+struct LargestTwo {
+    double first = 0, second = 0;
+    void add(double v) {
+        if (v > first) {
+            second = first;
+            first = v;
+        } else if (v > second) {
+            second = v;
+        }
+    }
+    void merge(const LargestTwo& o) {
+        add(o.first);
+        add(o.second);
+    }
+};
+#pragma omp declare reduction(largest_two:LargestTwo : omp_out.merge(omp_in)) initializer(omp_priv = LargestTwo{})
 /// Seconds since t, and t moved to now: one clock read per phase boundary.
 inline double lap(PhaseClock::time_point& t) {
     const auto now = PhaseClock::now();
@@ -180,7 +200,11 @@ inline double lap(PhaseClock::time_point& t) {
 // Opening kick, drift and the rebuild test in one pass over the particles.
 //
 // The rebuild test: two particles approach each other by at most the sum of
-// their moves, so pairs need half the skin each. A mesh is rigid in its body
+// their moves, so no pair outside the list can touch while the two largest
+// moves since the build sum to less than the skin. (Half the skin for the
+// largest move, the usual test, is the same bound with the second move taken
+// as large as the first: it rebuilt a cataracting charge for its single
+// fastest ball.) A mesh is rigid in its body
 // frame: a particle meets a triangle missing from its candidates (those
 // within r + skin at the build) only after moving a whole skin in that frame.
 // Balls falling past the rotating lifters move fastest in the drum's frame,
@@ -190,25 +214,30 @@ bool World::kick_drift() {
     Particles& p = particles;
     const double h = 0.5 * dt_, dt = dt_;
     const auto ni = static_cast<long>(p.size());
-    const double pair_lim2 = 0.25 * im.skin * im.skin, wall_lim2 = im.skin * im.skin;
+    const double wall_lim2 = im.skin * im.skin;
     const std::size_t nw = walls.size();
     long bad = -1;
     int flag = 0;
+    LargestTwo moved;
 #pragma omp parallel for schedule(static) reduction(max                                                      \
                                                     : bad) reduction(|                                       \
-                                                                     : flag) if (ni >= kParallelMin)         \
-    num_threads(governor_.team())
+                                                                     : flag) reduction(largest_two           \
+                                                                                       : moved)              \
+    if (ni >= kParallelMin) num_threads(governor_.team())
     for (long i = 0; i < ni; ++i) {
         p.vel[i] += p.force[i] * (p.inv_mass[i] * h);
         p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);
         const Vec3 x = p.pos[i] + p.vel[i] * dt;
         p.pos[i] = x;
         if (!std::isfinite(x.x + x.y + x.z)) bad = std::max(bad, i);
-        int f = norm2(x - im.ref_pos[i]) > pair_lim2;
+        moved.add(norm2(x - im.ref_pos[i]));
+        int f = 0;
         for (std::size_t w = 0; w < nw; ++w)
             if (!im.ref_body[w].empty()) f |= norm2(im.poses[w].to_body(x) - im.ref_body[w][i]) > wall_lim2;
         flag |= f;
     }
+    // a NaN move (a non-finite position) fails the comparison: it throws below
+    if (std::sqrt(moved.first) + std::sqrt(moved.second) >= im.skin) flag = 1;
     if (bad >= 0)
         throw Error(
             fmt::format("particle {} has a non-finite position at step {} (t = {:.6g} s): the time step "

@@ -3,10 +3,12 @@
 //
 // Step (velocity Verlet, Box2D-style: one lean loop over flat arrays):
 //   1. half kick v += F/m dt/2, w += T/I dt/2; drift x += v dt
-//   2. if any particle moved more than skin/2 (in the world frame, or in a
-//      moving wall's body frame): rebuild pair and wall lists, carrying history
-//   3. contacts: pair kernel over the half list, wall kernel per particle;
-//      each contact writes its own result slot (no atomics)
+//   2. if the two largest moves since the last build sum to the skin (or a
+//      particle moved a whole skin in a moving wall's body frame): rebuild
+//      pair and wall lists, carrying history
+//   3. contacts: the touching pairs of the half list compacted and resolved
+//      four at a time (pair_kernel.hpp), wall contacts per particle; each
+//      contact writes its own result slot (no atomics)
 //   4. gather: each particle sums its contact slots in a fixed order, so the
 //      result is bitwise identical for any thread count
 //   5. wall-group accounting from the per-particle wall slots, reduced in

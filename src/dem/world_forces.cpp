@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <omp.h>
+
 #include "dem/model_list.hpp"
 #include "dem/triangle_contact.hpp"
 #include "dem/wall_kinds.hpp"
@@ -62,6 +64,7 @@ template <class N, class R> void World::force_pass(bool in_step) {
     place_planes();
     const std::size_t n = particles.size();
     long overflow = 0;
+    if (impl_->pair_jobs.size() < static_cast<std::size_t>(team())) impl_->pair_jobs.resize(static_cast<std::size_t>(team()));
 #pragma omp parallel reduction(+ : overflow) if (static_cast <long>(n) >= kParallelMin) num_threads(team())
     {
         pair_pass<N, R>();
@@ -79,62 +82,63 @@ template <class N, class R> void World::force_pass(bool in_step) {
     slot_overflows_ += static_cast<std::uint64_t>(overflow);
 }
 
-// 1. Pair kernel: every listed pair resolved once, its result written to the
-// i side (slot k) and the j side (the partner's reverse slot).
+// 1. Pairs: each thread tests the listed pairs of its rows, forgets the
+// contacts that ended, and compacts the touching ones into its own job list,
+// which it then resolves four at a time (pair_kernel.hpp). A pair's result
+// goes to its i side (slot k) and its j side (the partner's reverse slot):
+// slots owned by that pair alone, so the threads need no order between them.
 template <class N, class R> void World::pair_pass() {
     Impl& im = *impl_;
     Particles& p = particles;
     const auto ni = static_cast<long>(p.size());
-    const double dt = dt_, h = 0.5 * dt_;
-#pragma omp for schedule(dynamic, 128)
+    std::vector<PairJob>& jobs = im.pair_jobs[static_cast<std::size_t>(omp_get_thread_num())];
+    std::size_t njobs = 0;
+#pragma omp for schedule(dynamic, 128) nowait
     for (long ii = 0; ii < ni; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
-        const Vec3 xi = p.pos[i], vi = predicted_velocity(p, i, h), wi = predicted_omega(p, i, h);
-        const double ri = p.radius[i], mi = p.mass[i], Ii = 1.0 / p.inv_inertia[i];
-        for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
+        const Vec3 xi = p.pos[i];
+        const double ri = p.radius[i];
+        const std::uint32_t k0 = im.row_start[i], k1 = im.row_start[i + 1];
+        if (jobs.size() < njobs + (k1 - k0)) jobs.resize(2 * (njobs + (k1 - k0)));
+        for (std::uint32_t k = k0; k < k1; ++k) {
             const std::uint32_t j = im.partner[k];
-            const Vec3 d = xi - p.pos[j];
-            const double rj = p.radius[j], rsum = ri + rj;
-            const double dist2 = norm2(d);
-            if (dist2 >= rsum * rsum) {
-                if (im.pair_active[k]) { // contact just ended: forget its history, zero its results
-                    im.pair_hist[k] = ContactHistory{};
-                    im.side_i[k] = PairSide{};
-                    im.side_j[im.rev_slot[k]] = PairSide{};
-                    im.pair_dissipated_j[k] = 0;
-                    im.pair_active[k] = 0;
-                }
-                continue;
+            const double rsum = ri + p.radius[j];
+            const bool touch = norm2(xi - p.pos[j]) < rsum * rsum;
+            // written always, kept when touching: a third of the listed pairs
+            // touch, and a branch on it was mispredicted
+            jobs[njobs] = {k, static_cast<std::uint32_t>(i)};
+            njobs += touch;
+            if (!touch && im.pair_active[k]) { // contact just ended: forget its history, zero its results
+                im.pair_hist[k] = ContactHistory{};
+                im.side_i[k] = PairSide{};
+                im.side_j[im.rev_slot[k]] = PairSide{};
+                im.pair_dissipated_j[k] = 0;
             }
-            im.pair_active[k] = 1;
-            const double dist = std::sqrt(dist2);
-            const Vec3 n = d / dist;
-            const double overlap = rsum - dist;
-            const Vec3 ci = n * -(ri - 0.5 * overlap), cj = n * (rj - 0.5 * overlap);
-            const Vec3 vj = predicted_velocity(p, j, h), wj = predicted_omega(p, j, h);
-            const Vec3 vrel = (vi + cross(wi, ci)) - (vj + cross(wj, cj));
-            ContactState c;
-            c.overlap = overlap;
-            c.n = n;
-            c.vn = dot(vrel, n);
-            c.vt = vrel - n * c.vn;
-            // rolling reads the half-step spin the torque will act on: the cap of
-            // the constant-torque model must not count the last torque twice
-            Vec3 wrel = p.omega[i] - p.omega[j];
-            c.omega_rel = wrel - n * dot(wrel, n);
-            const double mj = p.mass[j], Ij = 1.0 / p.inv_inertia[j];
-            c.r_eff = ri * rj / rsum;
-            c.m_eff = mi * mj / (mi + mj);
-            c.i_rolling = 1.0 / (1.0 / (Ii + mi * ri * ri) + 1.0 / (Ij + mj * rj * rj));
-            c.i_spin = 1.0 / (p.inv_inertia[i] + p.inv_inertia[j]);
-            c.dt = dt;
-            const ContactResult r =
-                resolve_contact<N, R>(im.constants(p.material[i], p.material[j]), c, im.pair_hist[k]);
-            im.side_i[k] = {r.force, cross(ci, r.force) + r.rolling};
-            im.side_j[im.rev_slot[k]] = {-r.force, cross(cj, -r.force) - r.rolling};
-            im.pair_dissipated_j[k] = r.dissipated_j;
+            im.pair_active[k] = touch;
         }
     }
+    const PairArrays arrays{p.pos.data(),
+                            p.vel.data(),
+                            p.force.data(),
+                            p.omega.data(),
+                            p.torque.data(),
+                            p.radius.data(),
+                            p.mass.data(),
+                            p.inv_mass.data(),
+                            p.inv_inertia.data(),
+                            p.material.data(),
+                            im.partner.data(),
+                            im.rev_slot.data(),
+                            im.pair_constants.data(),
+                            im.n_materials,
+                            im.pair_hist.data(),
+                            im.side_i.data(),
+                            im.side_j.data(),
+                            im.pair_dissipated_j.data(),
+                            dt_};
+    resolve_pairs<N, R>(arrays, jobs.data(), njobs);
+    // the particle pass reads every thread's results
+#pragma omp barrier
 }
 
 // 2. Per particle: gravity, its gathered pair results (both rows summed whole,
@@ -231,11 +235,11 @@ template <class N, class R> long World::particle_pass(bool kick) {
                     const Vec3 vrel = vi + cross(wi, arm) - vw;
                     ContactState c;
                     c.overlap = wc.overlap;
-                    c.n = n;
+                    c.n = lanes(n);
                     c.vn = dot(vrel, n);
-                    c.vt = vrel - n * c.vn;
+                    c.vt = lanes(vrel - n * c.vn);
                     const Vec3 wrel = p.omega[i] - pose.angular_velocity();
-                    c.omega_rel = wrel - n * dot(wrel, n);
+                    c.omega_rel = lanes(wrel - n * dot(wrel, n));
                     c.r_eff = ri;
                     c.m_eff = mi;
                     c.i_rolling = Ii + mi * ri * ri;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "dem/contact_kernel.hpp"
+#include "dem/pair_kernel.hpp"
 #include "dem/mesh_grid.hpp"
 #include "dem/wall_kinds.hpp"
 #include "dem/world.hpp"
@@ -13,12 +14,6 @@ namespace ms::dem {
 /// Below this many particles the loops run on one thread: opening a parallel
 /// region costs more than the work (measured: 9x CPU time on a 200-sphere gas).
 inline constexpr long kParallelMin = 2000;
-
-/// What one pair contributes to one of its two particles.
-struct PairSide {
-    Vec3 force{};
-    Vec3 torque{};
-};
 
 /// One pair's results as the checkpoint stores them (the format predates the
 /// split into PairSide arrays and is kept so older checkpoints still load).
@@ -58,6 +53,8 @@ struct World::Impl {
     // 1 while the pair touches: lets the passes skip the (large) result and
     // history records of listed pairs that are not in contact
     std::vector<std::uint8_t> pair_active;
+    // per thread, the touching pairs of this step (pair_pass): scratch
+    std::vector<std::vector<PairJob>> pair_jobs;
     // per particle, bit q set while wall slot q holds a contact: most particles
     // touch no wall, and their 6 slots are then never read
     std::vector<std::uint8_t> slot_mask;

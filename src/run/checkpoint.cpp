@@ -106,7 +106,7 @@ double checkpoint_wall_s(const std::string& run_dir) {
 
 namespace {
 
-double read_any(const std::string& run_dir, const CheckpointIdentity& expect, dem::World& w,
+double read_any(const std::string& run_dir, const CheckpointIdentity& expect, dem::World& w, bool any_physics,
                 const std::vector<Observer*>* observers) {
     const std::string path = checkpoint_path(run_dir);
     std::ifstream in(path, std::ios::binary);
@@ -137,7 +137,7 @@ double read_any(const std::string& run_dir, const CheckpointIdentity& expect, de
             "started it (the continuation is bit for bit). Finish it with millsense {}, or start it again "
             "with --force",
             path, version, kMillsenseVersion, version));
-    if (h.physics != millsense_physics_digest())
+    if (h.physics != millsense_physics_digest() && !any_physics)
         throw Error(fmt::format(
             "{}: written by a build whose engine computes other bits (physics digest {}, this build {}): "
             "the continuation would not be the run it claims to be. Finish it with that build, or start it "
@@ -193,11 +193,12 @@ double read_any(const std::string& run_dir, const CheckpointIdentity& expect, de
 
 double read_checkpoint(const std::string& run_dir, const CheckpointIdentity& expect, dem::World& w,
                        const std::vector<Observer*>& observers) {
-    return read_any(run_dir, expect, w, &observers);
+    return read_any(run_dir, expect, w, false, &observers);
 }
 
-void read_checkpoint_world(const std::string& run_dir, const CheckpointIdentity& expect, dem::World& w) {
-    read_any(run_dir, expect, w, nullptr);
+void read_checkpoint_world(const std::string& run_dir, const CheckpointIdentity& expect, dem::World& w,
+                           bool any_physics) {
+    read_any(run_dir, expect, w, any_physics, nullptr);
 }
 
 } // namespace ms::run

@@ -45,9 +45,12 @@ void write_checkpoint(const std::string& run_dir, const CheckpointIdentity& id, 
 double read_checkpoint(const std::string& run_dir, const CheckpointIdentity& expect, dem::World& w,
                        const std::vector<Observer*>& observers);
 
-/// Only the World of run_dir/checkpoint.bin (`bench --from`): the header is
-/// checked as by read_checkpoint, the observers' sections are not read.
-void read_checkpoint_world(const std::string& run_dir, const CheckpointIdentity& expect, dem::World& w);
+/// Only the World of run_dir/checkpoint.bin (`bench`): the header is checked
+/// as by read_checkpoint, the observers' sections are not read. any_physics:
+/// a state stepped by another engine is accepted (`bench --from` times two
+/// builds on the very same state; nothing is continued as a run).
+void read_checkpoint_world(const std::string& run_dir, const CheckpointIdentity& expect, dem::World& w,
+                           bool any_physics = false);
 
 /// The wall-clock seconds in run_dir/checkpoint.bin's header (all sittings so
 /// far); 0 when there is no readable checkpoint. For estimates only: nothing

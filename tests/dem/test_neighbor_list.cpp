@@ -2,7 +2,8 @@
 // make the cell grid ask for memory without bound, and the contacts near the
 // origin must come out exactly as without it; a mesh spinning under sliding
 // spheres (rebuilds on a whole skin of motion in its frame) misses no contact,
-// and neither do projectiles shot through resting spheres (half a skin).
+// and neither do projectiles shot through resting spheres nor pairs closing
+// head-on (the two largest moves since the build sum to less than the skin).
 #include <gtest/gtest.h>
 
 #include "dem/triangle_contact.hpp"
@@ -108,7 +109,9 @@ TEST(NeighborList, SpinningMeshMissesNoContactBetweenRebuilds) {
 // (A rule on the sum of the two largest moves also passes, but on the
 // cataracting SetupD100 load it rebuilt 281 times in 1500 steps against 285:
 // many balls fly at once, so it was not kept.)
-TEST(NeighborList, HalfSkinRuleMissesNoPairContact) {
+// Pairs closing head-on are the case the rebuild test must catch: each of the
+// two moves less than a skin while together they close it.
+TEST(NeighborList, TwoLargestMovesRuleMissesNoPairContact) {
     const SingleThread one_thread;
     World w;
     const MaterialId ball = add_material(w, kBall);
@@ -149,6 +152,48 @@ TEST(NeighborList, HalfSkinRuleMissesNoPairContact) {
     }
     EXPECT_GT(contact_steps, 100u); // the projectiles did hit
     EXPECT_LT(w.rebuild_count(), 1500u);
+}
+
+// One fast ball among resting ones: the two largest moves are its own and
+// zero, so the lists are rebuilt when it has moved a whole skin, not half of
+// one (the usual test, which rebuilt a cataracting charge for its single
+// fastest ball). Every contact it makes is still found (pair_contact_count
+// against all pairs at every step).
+TEST(NeighborList, ALoneFastBallRebuildsOncePerSkinItMoves) {
+    const SingleThread one_thread;
+    World w;
+    const MaterialId ball = add_material(w, kBall);
+    // e = 1: no damping, so a contact's force is zero only when it has ended
+    w.materials.set_interaction(ball, ball, interaction(1.0, 0, 0));
+    const double r = 0.004;
+    for (int i = 0; i < 10; ++i) // a row of resting balls 2 mm apart along x
+        w.particles.add({0.01 * i, 0, 0}, {}, {}, r, kBall.rho, ball);
+    const double v = 3.0;
+    w.particles.add({-0.05, 0.0079, 0}, {v, 0, 0}, {}, r, kBall.rho, ball); // grazes the row: 0.1 mm overlap
+    EngineSettings es;
+    es.gravity = {0, 0, 0};
+    es.skin_fraction = 0.4;
+    w.setup(es);
+    const std::uint64_t before = w.rebuild_count();
+    const int steps = 2000;
+    const Particles& p = w.particles;
+    std::size_t contact_steps = 0;
+    for (int s = 0; s < steps; ++s) {
+        w.step();
+        std::size_t touching = 0;
+        for (std::size_t i = 0; i < p.size(); ++i)
+            for (std::size_t j = i + 1; j < p.size(); ++j)
+                touching +=
+                    norm2(p.pos[i] - p.pos[j]) < (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]);
+        ASSERT_EQ(w.pair_contact_count(), touching) << "at step " << w.step_count();
+        contact_steps += touching;
+    }
+    EXPECT_GT(contact_steps, 0u) << "the ball grazes the row";
+    // moved in all: v t; one rebuild per skin it moves (its speed barely
+    // changes in the grazing contacts), where half a skin gave twice as many
+    const double skin = 0.4 * r, moved = v * w.dt() * steps;
+    const auto rebuilds = static_cast<double>(w.rebuild_count() - before);
+    EXPECT_NEAR(rebuilds, moved / skin, 0.1 * moved / skin + 1) << "moved " << moved << " m, skin " << skin;
 }
 
 // The spatial sort only renumbers the particles: with it at every rebuild or
