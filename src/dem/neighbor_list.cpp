@@ -161,13 +161,20 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
             return cell_of[a] != cell_of[b] ? cell_of[a] < cell_of[b] : p.id[a] < p.id[b];
         });
         p.permute(perm);
-        std::vector<WallSlot> s2(slots.size());
+        // a slot outside its particle's mask is all zeros (the particle pass
+        // clears a slot when its contact ends): only the masked ones move,
+        // into a buffer kept between sorts (a fresh one cost a page fault per
+        // 4 kB, 1.1 kB of slots per particle)
+        std::vector<WallSlot>& s2 = im.sorted_slots;
+        s2.assign(slots.size(), WallSlot{});
         std::vector<int> c2(n);
         std::vector<std::uint8_t> m2(n);
         for (std::size_t k = 0; k < n; ++k) {
             m2[k] = im.slot_mask[perm[k]];
-            for (int q = 0; q < kWallSlots; ++q)
+            for (unsigned m = m2[k]; m; m &= m - 1) {
+                const auto q = static_cast<std::size_t>(__builtin_ctz(m));
                 s2[k * kWallSlots + q] = slots[perm[k] * kWallSlots + q];
+            }
             c2[k] = cell_of[perm[k]];
         }
         slots.swap(s2);
@@ -201,12 +208,19 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
             for (int cy = std::max(iy - 1, 0); cy <= std::min(iy + 1, g.ny - 1); ++cy) {
                 const int row = (cz * g.ny + cy) * g.nx;
                 const std::uint32_t k0 = im.cell_start[row + x0], k1 = im.cell_start[row + x1 + 1];
+                // branch-free: every item is written, and kept when it is a
+                // partner (half of the items are j < i, and a branch on it
+                // or on the distance was mispredicted)
+                std::size_t m = out.size();
+                out.resize(m + (k1 - k0));
+                std::uint32_t* o = out.data();
                 for (std::uint32_t k = k0; k < k1; ++k) {
                     const std::uint32_t j = im.cell_items[k];
-                    if (j <= i) continue;
                     const double reach = ri + p.radius[j] + im.skin;
-                    if (norm2(xi - p.pos[j]) < reach * reach) out.push_back(j);
+                    o[m] = j;
+                    m += (j > i) & (norm2(xi - p.pos[j]) < reach * reach);
                 }
+                out.resize(m);
             }
     };
     gather_rows(n, im.row_start, im.partner, im.pair_blocks, team, visit);

@@ -80,6 +80,7 @@ struct World::Impl {
     std::vector<ContactHistory> old_hist;
     std::vector<std::uint8_t> old_active;
     std::vector<int> cell_of;
+    std::vector<WallSlot> sorted_slots; // the spatial sort's target, swapped with the slots
     std::vector<std::vector<std::uint32_t>> pair_blocks;
     std::vector<std::vector<WallCandidate>> wall_blocks;
 
