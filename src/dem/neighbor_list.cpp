@@ -114,7 +114,7 @@ void gather_rows(std::size_t n, std::vector<std::uint32_t>& start, std::vector<T
 // Spatial sort + list rebuild. Called from World::step when the two largest
 // moves since the last build sum to the skin, or a particle moved a whole
 // skin in a turning mesh's frame (World::kick_drift).
-void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlot>& slots) {
+void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot>& slots) {
     Particles& p = w.particles;
     const std::size_t n = p.size();
     const double rmax = p.max_radius();
@@ -141,7 +141,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
             old_partner_id[k] = p.id[im.partner[k]];
     std::swap(im.pair_hist, im.old_hist);
     std::swap(im.pair_active, im.old_active);
-    const std::vector<ContactHistory>& old_hist = im.old_hist;
+    const HugeVector<ContactHistory>& old_hist = im.old_hist;
     const std::vector<std::uint8_t>& old_active = im.old_active;
 
     CellGrid g = make_grid(p, cell, team);
@@ -165,7 +165,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlo
         // clears a slot when its contact ends): only the masked ones move,
         // into a buffer kept between sorts (a fresh one cost a page fault per
         // 4 kB, 1.1 kB of slots per particle)
-        std::vector<WallSlot>& s2 = im.sorted_slots;
+        HugeVector<WallSlot>& s2 = im.sorted_slots;
         s2.assign(slots.size(), WallSlot{});
         std::vector<int> c2(n);
         std::vector<std::uint8_t> m2(n);

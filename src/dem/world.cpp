@@ -13,7 +13,7 @@
 
 namespace ms::dem {
 
-void rebuild_lists(World& w, World::Impl& im, bool sort_now, std::vector<WallSlot>& slots);
+void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot>& slots);
 
 World::World() : impl_(std::make_unique<Impl>()) {}
 World::~World() = default;

@@ -22,6 +22,7 @@
 
 #include "common/vec3.hpp"
 #include "dem/contact_models.hpp"
+#include "dem/huge_pages.hpp"
 #include "dem/materials.hpp"
 #include "dem/particles.hpp"
 #include "dem/thread_governor.hpp"
@@ -201,7 +202,7 @@ class World {
     double dt_ = 0, time_ = 0;
     std::uint64_t step_ = 0, rebuilds_ = 0;
     std::vector<std::string> warnings_;
-    std::vector<WallSlot> wall_slots_;
+    HugeVector<WallSlot> wall_slots_;
     std::vector<GroupLoad> group_loads_;
     std::vector<std::vector<Vec3>> tri_force_sum_;
     std::uint64_t tri_force_steps_ = 0;

@@ -40,14 +40,14 @@ struct World::Impl {
 
     // half pair list (CSR over particle slots, partner slot > own slot)
     std::vector<std::uint32_t> row_start, partner;
-    std::vector<ContactHistory> pair_hist;
+    HugeVector<ContactHistory> pair_hist;
     // Pair results, zero while a pair is not in contact, so the gather sums
     // whole ranges without testing pair_active. side_i is indexed by pair k
     // (row order: particle i reads its own row); side_j by reverse slot q
     // (particle j reads rev_start[j]..rev_start[j+1] contiguously). The pair
     // pass scatters side_j writes instead of the gather scattering reads:
     // those reads were a third of the gather's time.
-    std::vector<PairSide> side_i, side_j;
+    HugeVector<PairSide> side_i, side_j;
     std::vector<double> pair_dissipated_j; // by pair k
     std::vector<std::uint32_t> rev_slot;   // pair k -> its reverse slot q
     // 1 while the pair touches: lets the passes skip the (large) result and
@@ -77,10 +77,10 @@ struct World::Impl {
     // lists (swapped with the current ones), the old list's partner ids, each
     // particle's cell, the row blocks of the two list searches
     std::vector<std::uint32_t> old_start, old_partner_id, old_row_of_id;
-    std::vector<ContactHistory> old_hist;
+    HugeVector<ContactHistory> old_hist;
     std::vector<std::uint8_t> old_active;
     std::vector<int> cell_of;
-    std::vector<WallSlot> sorted_slots; // the spatial sort's target, swapped with the slots
+    HugeVector<WallSlot> sorted_slots; // the spatial sort's target, swapped with the slots
     std::vector<std::vector<std::uint32_t>> pair_blocks;
     std::vector<std::vector<WallCandidate>> wall_blocks;
 

@@ -32,7 +32,7 @@ template <class T> void put(std::ostream& o, const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     o.write(reinterpret_cast<const char*>(&v), sizeof(T));
 }
-template <class T> void put_vec(std::ostream& o, const std::vector<T>& v) {
+template <class T, class A> void put_vec(std::ostream& o, const std::vector<T, A>& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     put<std::uint64_t>(o, v.size());
     if (!v.empty())
@@ -41,7 +41,7 @@ template <class T> void put_vec(std::ostream& o, const std::vector<T>& v) {
 template <class T> void get(std::istream& i, T& v) {
     if (!i.read(reinterpret_cast<char*>(&v), sizeof(T))) throw Error("checkpoint is truncated");
 }
-template <class T> void get_vec(std::istream& i, std::vector<T>& v) {
+template <class T, class A> void get_vec(std::istream& i, std::vector<T, A>& v) {
     std::uint64_t n = 0;
     get(i, n);
     if (n > (1ull << 34) / sizeof(T)) throw Error("checkpoint is corrupt (array size)");
