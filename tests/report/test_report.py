@@ -13,6 +13,7 @@ Exit status 77 (ctest: skipped) when the only selected test was skipped.
 import argparse
 import csv
 import json
+import math
 import os
 import re
 import shutil
@@ -127,6 +128,103 @@ class ReportTest(unittest.TestCase):
         self.assertTrue(600 <= width <= 680, width)
         self.assertIn('href="../signals.csv"', index)
 
+    def figures(self, folder, sweep=False):
+        """The report's figures as matplotlib objects: the figure functions of report_run (or report_sweep)
+        called in this process with save_figure replaced, so a test reads the lines each panel plots."""
+        src = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                           "src", "report")
+        if src not in sys.path:
+            sys.path.insert(0, src)
+        import report_run
+        import report_style
+        import report_sweep
+        drawn = {}
+
+        def keep(fig, out_dir, name):
+            drawn[name] = fig
+            return [name + ".png"]
+        saved = report_style.save_figure
+        report_style.save_figure = keep
+        try:
+            if sweep:
+                ctx = report_sweep.SweepContext(folder)
+                funcs = (report_sweep.fig25ab_power_torque, report_sweep.fig25cd_face_torques)
+            else:
+                ctx = report_run.RunContext(folder)
+                funcs = (report_run.fig11_local_forces, report_run.fig12_pulses, report_run.fig15_torques,
+                         report_run.fig21_average_forces)
+            for f in funcs:
+                f(ctx, self.tmp)
+        finally:
+            report_style.save_figure = saved
+        return drawn
+
+    def test_run_figures_plot_the_fixtures_forces(self):
+        """What the run report draws, read back from the figures: the fixture's closed-form face forces
+        (raised-cosine bumps against each face's angle, run_fixture.PROFILES, built without the
+        analysis' code) come back through `millsense analyze` and the figure functions."""
+        import numpy as np
+        drawn = self.figures(self.run_dir)
+        with open(os.path.join(self.run_dir, "analysis", "analysis.json")) as f:
+            analysis = json.load(f)
+
+        # Fig. 21: each face's average normal and parallel force against its angle. The average pools
+        # the window's whole pulses (2 sensors x 3: the window's 4 revolutions less the partial pulses
+        # at its ends) of noise sigma 0.5 N (normal), 0.2 N (parallel) into 0.5-degree bins of about
+        # one sample each (400 samples per revolution): sigma / sqrt(6) = 0.20 / 0.08 N; 5 sigma, plus
+        # 2 % of the peak for the bins' interpolation of the bump.
+        n_pulses = analysis["n_pulses"]
+        self.assertEqual(n_pulses, 6)
+        fig = drawn["fig21_average_forces"]
+        panels = {ax.get_title().split("(")[-1].rstrip(")"): ax for ax in fig.axes if ax.get_title()}
+        self.assertEqual(sorted(panels), ["AL", "BF", "FF", "TF"])
+        for face, ax in panels.items():
+            normal, parallel = ax.get_lines()[0], ax.get_lines()[1]
+            for line, profile, sigma in ((normal, run_fixture.PROFILES[face][0], 0.5),
+                                         (parallel, run_fixture.PROFILES[face][1], 0.2)):
+                theta = np.asarray(line.get_xdata(), float)
+                expect = run_fixture.bump(np.radians(theta), *profile)
+                err = np.max(np.abs(np.asarray(line.get_ydata(), float) - expect))
+                self.assertLess(err, 5 * sigma / math.sqrt(n_pulses) + 0.02 * abs(profile[2]),
+                                f"{face}: {line.get_label()} is {err:.3f} N off the fixture's profile")
+
+        # Fig. 11: the first sensor's front-face forces in its local frame (eqs. 12-17), against time;
+        # minus the fixture's bump at the face's angle they are the fixture's noise
+        g = run_fixture.GEOMETRY
+        theta0 = math.radians(run_fixture.SENSORS[0]["theta0_deg"])
+        with open(os.path.join(self.run_dir, "summary.json")) as f:
+            omega = json.load(f)["omega_rad_s"]
+        off = run_fixture.face_offsets_rad(g)["FF"]
+        axes = drawn["fig11_local_forces"].axes
+        for ax, profile, sigma in ((axes[0], run_fixture.PROFILES["FF"][0], 0.5),
+                                   (axes[1], run_fixture.PROFILES["FF"][1], 0.2)):
+            line = ax.get_lines()[0]
+            t = np.asarray(line.get_xdata(), float)
+            resid = np.asarray(line.get_ydata(), float) - run_fixture.bump(theta0 + off + omega * t, *profile)
+            # the samples' own noise: mean within 4 standard errors of 0, spread within 10 % of sigma
+            self.assertLess(abs(np.mean(resid)), 4 * sigma / math.sqrt(len(t)))
+            self.assertAlmostEqual(np.std(resid), sigma, delta=0.1 * sigma)
+
+        # Fig. 12: the average pulse drawn over the pulses is their mean, angle by angle
+        for ax in drawn["fig12_pulses"].axes:
+            lines = ax.get_lines()
+            pulses = np.array([ln.get_ydata() for ln in lines[:-1]], float)
+            self.assertEqual(len(pulses), n_pulses)
+            avg = lines[-1]
+            self.assertEqual(avg.get_label(), "average pulse")
+            mean = np.interp(np.asarray(avg.get_xdata(), float), np.asarray(lines[0].get_xdata(), float),
+                             np.nanmean(pulses, axis=0))
+            np.testing.assert_allclose(np.asarray(avg.get_ydata(), float), mean, atol=1e-6)
+
+        # Fig. 15 (b): each face's dashed mean is analysis.json's torque, and the drawn series averages to it
+        ax = drawn["fig15_torques"].axes[1]
+        for face in ("FF", "AL", "BF", "TF"):
+            series = next(ln for ln in ax.get_lines() if ln.get_label().startswith(f"$T_{{{face}}}$"))
+            mean = analysis[f"t_{face.lower()}_nm"]
+            self.assertIn(f"mean {mean:.1f} N m", series.get_label())
+            y = np.asarray(series.get_ydata(), float)
+            self.assertAlmostEqual(float(np.mean(y)), mean, delta=0.02 * max(abs(mean), 0.5))
+
     def test_run_report_lists_the_warnings_first(self):
         """Every warning of the run, the simulation's and the analysis', in one box above the figures."""
         run = os.path.join(self.tmp, "run_warned")
@@ -200,6 +298,30 @@ class ReportTest(unittest.TestCase):
         self.assertIn("Summary table", index)
         self.assertIn("cases/s95_f35/", index)  # link to each case folder
         self.assertNotIn("nearest fill", index)  # 35 % is present
+        # Figs. 25 a-d read back: one curve per fill through the summary's values at its finished speeds
+        # (the fixture's parabola for the ring power, P / omega for the torque, 1.4 P / omega for T_FF),
+        # the failed 65 % / 30 % condition's missing ring power left out
+        import numpy as np
+        drawn = self.figures(sweep, sweep=True)
+        with open(os.path.join(self.run_dir, "summary.json")) as f:
+            omega_c = json.load(f)["critical_speed_rad_s"]
+        power = lambda sp, fl: 300 * fl / 0.3 * (1 - 2.5 * (sp - 0.8) ** 2)  # noqa: E731
+        expect = {"a": lambda sp, fl: power(sp, fl), "b": lambda sp, fl: power(sp, fl) / (sp * omega_c),
+                  "c": lambda sp, fl: 1.4 * power(sp, fl) / (sp * omega_c),
+                  "d": lambda sp, fl: -0.45 * power(sp, fl) / (sp * omega_c)}
+        axes = drawn["fig25ab_power_torque"].axes[:2] + drawn["fig25cd_face_torques"].axes[:2]
+        for ax, letter in zip(axes, "abcd"):
+            curves = {ln.get_label(): ln for ln in ax.get_lines() if ln.get_label() in ("30 %", "35 %")}
+            self.assertEqual(sorted(curves), ["30 %", "35 %"], letter)
+            for label, line in curves.items():
+                fill = float(label.split()[0]) / 100
+                x = np.asarray(line.get_xdata(), float)
+                # the failed condition's row has no ring power (NaN) but its face torques
+                want = [55, 75, 85, 95] if fill == 0.30 and letter in "ab" else [55, 65, 75, 85, 95]
+                np.testing.assert_allclose(x, want, err_msg=f"({letter}) {label}: speeds")
+                np.testing.assert_allclose(np.asarray(line.get_ydata(), float),
+                                           [expect[letter](v / 100, fill) for v in x], rtol=1e-9,
+                                           err_msg=f"({letter}) {label}")
         # findings: the fixture's power is 300 (fill/0.3) (1 - 2.5 (s - 0.8)^2), a parabola peaking at 80 %;
         # its torque P/omega falls over the whole range, so its maximum is the 55 % edge
         self.assertIn("Findings: power and torque vs speed", index)
