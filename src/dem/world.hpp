@@ -59,6 +59,7 @@ struct GroupLoad {
     double torque_axis = 0; // N m, torque component along torque_axis_dir
     double power_w = 0;     // W, power the wall delivers to the particles through this group
     std::uint32_t contacts = 0;
+    std::uint8_t pad_[4]{}; // explicit, so that the raw bytes checkpoints copy are all defined
 };
 
 /// One wall contact of a particle (at most kWallSlots per particle).
@@ -71,10 +72,12 @@ struct WallSlot {
     std::uint16_t wall = 0;
     GroupId group = 0;
     std::uint8_t active = 0;
-    double power_w = 0;      // F . v_wall + M_rolling . Omega_wall: what the wall delivers to the particle
-    double dissipated_j = 0; // this step
-    double overlap = 0;      // m
+    std::uint8_t pad_a_[7]{}; // explicit padding (zero): the state digest and checkpoints copy raw bytes
+    double power_w = 0;       // F . v_wall + M_rolling . Omega_wall: what the wall delivers to the particle
+    double dissipated_j = 0;  // this step
+    double overlap = 0;       // m
     std::uint8_t is_plane = 0;
+    std::uint8_t pad_b_[7]{};
 };
 inline constexpr int kWallSlots = 6;
 
