@@ -60,8 +60,8 @@ inline NormalForceT<S> LinearHysteretic::normal(const PairConstantsT<S>& p, cons
 }
 
 template <class S>
-inline V3<S> tangential_force(const PairConstantsT<S>& p, const ContactStateT<S>& c, const NormalForceT<S>& nf,
-                              HistoryT<S>& h, S& dissipated_j) {
+inline V3<S> tangential_force(const PairConstantsT<S>& p, const ContactStateT<S>& c,
+                              const NormalForceT<S>& nf, HistoryT<S>& h, S& dissipated_j) {
     const S zero = S{} + 0.0;
     // keep the spring in the current tangent plane (contacts rotate)
     V3<S> s = h.tangential_spring;
@@ -114,8 +114,8 @@ inline V3<S> RollingConstantTorque::torque(const PairConstantsT<S>& p, const Con
 }
 
 template <class S>
-inline V3<S> RollingEPSD::torque(const PairConstantsT<S>& p, const ContactStateT<S>& c, const NormalForceT<S>& nf,
-                                 HistoryT<S>& h, S& dissipated_j) {
+inline V3<S> RollingEPSD::torque(const PairConstantsT<S>& p, const ContactStateT<S>& c,
+                                 const NormalForceT<S>& nf, HistoryT<S>& h, S& dissipated_j) {
     const S zero = S{} + 0.0;
     const MaskOf<S> on = p.mu_rolling > 0.0;
     const S kr = 2.25 * nf.kn_tangent * p.mu_rolling * p.mu_rolling * c.r_eff * c.r_eff;
@@ -134,8 +134,8 @@ inline V3<S> RollingEPSD::torque(const PairConstantsT<S>& p, const ContactStateT
     // M_lim^2) / 2 k_r counted the whole increment as stored: 25 % too much
     // at 40 rad/s in the rolling test.)
     const V3<S> lim = ms * (m_lim / lane_sqrt(ms2));
-    const S full_loss = select(
-        kr > 0.0, -dot(lim, c.omega_rel) * c.dt - (m_lim * m_lim - norm2(m_old)) / (2.0 * kr), zero);
+    const S full_loss =
+        select(kr > 0.0, -dot(lim, c.omega_rel) * c.dt - (m_lim * m_lim - norm2(m_old)) / (2.0 * kr), zero);
     // below the limit: spring plus viscous damping
     const S eta_r = 2.0 * p.rolling_damping_ratio * lane_sqrt(c.i_rolling * kr);
     const V3<S> md = c.omega_rel * (-eta_r);

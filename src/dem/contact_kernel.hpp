@@ -14,7 +14,8 @@ template <class S> struct ContactResultT {
 };
 
 template <class Normal, class Rolling, class S>
-inline ContactResultT<S> resolve_contact(const PairConstantsT<S>& p, const ContactStateT<S>& c, HistoryT<S>& h) {
+inline ContactResultT<S> resolve_contact(const PairConstantsT<S>& p, const ContactStateT<S>& c,
+                                         HistoryT<S>& h) {
     ContactResultT<S> r;
     const NormalForceT<S> nf = Normal::normal(p, c, h);
     r.dissipated_j = nf.dissipated_j;

@@ -29,12 +29,12 @@ struct ContactHistory {
 /// Constants of one material pair, precomputed at set-up; S is double for
 /// the stored table, Pack when four contacts are resolved at once.
 template <class S> struct PairConstantsT {
-    S e_star{};        // Pa, effective Young's modulus
-    S g_star{};        // Pa, effective shear modulus
+    S e_star{};                // Pa, effective Young's modulus
+    S g_star{};                // Pa, effective shear modulus
     S restitution = S{} + 1.0; // e
-    S damping_ratio{}; // Hertz: calibrated |beta| so the achieved e is exact
+    S damping_ratio{};         // Hertz: calibrated |beta| so the achieved e is exact
     S mu_static{}, mu_dynamic{}, mu_rolling{};
-    S linear_stiffness_scale{}; // N/m per m of effective diameter (linear model)
+    S linear_stiffness_scale{};     // N/m per m of effective diameter (linear model)
     S tangential_ratio = S{} + 1.0; // k_t / k_n for the linear model
     S rolling_damping_ratio = S{} + 0.3;
 };
@@ -107,8 +107,8 @@ V3<S> tangential_force(const PairConstantsT<S>& p, const ContactStateT<S>& c, co
 struct RollingNone {
     static constexpr const char* name = "none";
     template <class S>
-    static V3<S> torque(const PairConstantsT<S>&, const ContactStateT<S>&, const NormalForceT<S>&, HistoryT<S>&,
-                        S&) {
+    static V3<S> torque(const PairConstantsT<S>&, const ContactStateT<S>&, const NormalForceT<S>&,
+                        HistoryT<S>&, S&) {
         return {S{}, S{}, S{}};
     }
 };

@@ -39,7 +39,9 @@ template <class T> struct HugePageAllocator {
         if (!huge(n)) return std::allocator<T>{}.deallocate(p, n);
         std::free(p);
     }
-    friend bool operator==(const HugePageAllocator&, const HugePageAllocator&) { return true; }
+    friend bool operator==(const HugePageAllocator&, const HugePageAllocator&) {
+        return true;
+    }
 };
 
 template <class T> using HugeVector = std::vector<T, HugePageAllocator<T>>;

@@ -20,12 +20,8 @@ using PackMask = std::int64_t __attribute__((vector_size(32))); // lane: -1 true
 
 /// Mask type of a lane type: bool for one contact, PackMask for a pack.
 template <class S> struct MaskOfT;
-template <> struct MaskOfT<double> {
-    using type = bool;
-};
-template <> struct MaskOfT<Pack> {
-    using type = PackMask;
-};
+template <> struct MaskOfT<double> { using type = bool; };
+template <> struct MaskOfT<Pack> { using type = PackMask; };
 template <class S> using MaskOf = typename MaskOfT<S>::type;
 
 // --- one contact ---
@@ -78,9 +74,7 @@ template <class S> inline S lane_min(S a, S b) {
 }
 
 /// A 3-vector of lanes (Vec3's operations, in Vec3's order of evaluation).
-template <class S> struct V3 {
-    S x, y, z;
-};
+template <class S> struct V3 { S x, y, z; };
 template <class S> inline V3<S> operator+(const V3<S>& a, const V3<S>& b) {
     return {a.x + b.x, a.y + b.y, a.z + b.z};
 }

@@ -35,10 +35,10 @@ struct PairArrays {
     const std::uint32_t* rev_slot; // by pair k: where the partner reads its side
     const PairConstants* constants;
     std::size_t n_materials;
-    ContactHistory* hist;  // by pair k
-    PairSide* side_i;      // by pair k
-    PairSide* side_j;      // by reverse slot
-    double* dissipated_j;  // by pair k
+    ContactHistory* hist; // by pair k
+    PairSide* side_i;     // by pair k
+    PairSide* side_j;     // by reverse slot
+    double* dissipated_j; // by pair k
     double dt;
 };
 
@@ -100,16 +100,11 @@ template <class N, class R> void resolve_pairs(const PairArrays& a, const PairJo
         PairConstantsT<Pack> k;
         if (pc[0] == pc[1] && pc[0] == pc[2] && pc[0] == pc[3]) { // one material pair: the common case
             const PairConstants& c = *pc[0];
-            k = {detail::splat(c.e_star),
-                 detail::splat(c.g_star),
-                 detail::splat(c.restitution),
-                 detail::splat(c.damping_ratio),
-                 detail::splat(c.mu_static),
-                 detail::splat(c.mu_dynamic),
-                 detail::splat(c.mu_rolling),
-                 detail::splat(c.linear_stiffness_scale),
-                 detail::splat(c.tangential_ratio),
-                 detail::splat(c.rolling_damping_ratio)};
+            k = {detail::splat(c.e_star),           detail::splat(c.g_star),
+                 detail::splat(c.restitution),      detail::splat(c.damping_ratio),
+                 detail::splat(c.mu_static),        detail::splat(c.mu_dynamic),
+                 detail::splat(c.mu_rolling),       detail::splat(c.linear_stiffness_scale),
+                 detail::splat(c.tangential_ratio), detail::splat(c.rolling_damping_ratio)};
         } else {
             for (int l = 0; l < kLanes; ++l) {
                 const PairConstants& c = *pc[l];

@@ -187,7 +187,8 @@ struct LargestTwo {
         add(o.second);
     }
 };
-#pragma omp declare reduction(largest_two:LargestTwo : omp_out.merge(omp_in)) initializer(omp_priv = LargestTwo{})
+#pragma omp declare reduction(largest_two:LargestTwo                                                         \
+                              : omp_out.merge(omp_in)) initializer(omp_priv = LargestTwo{})
 /// Seconds since t, and t moved to now: one clock read per phase boundary.
 inline double lap(PhaseClock::time_point& t) {
     const auto now = PhaseClock::now();
@@ -221,9 +222,9 @@ bool World::kick_drift() {
     LargestTwo moved;
 #pragma omp parallel for schedule(static) reduction(max                                                      \
                                                     : bad) reduction(|                                       \
-                                                                     : flag) reduction(largest_two           \
-                                                                                       : moved)              \
-    if (ni >= kParallelMin) num_threads(governor_.team())
+                                                                     : flag)                                 \
+    reduction(largest_two                                                                                    \
+              : moved) if (ni >= kParallelMin) num_threads(governor_.team())
     for (long i = 0; i < ni; ++i) {
         p.vel[i] += p.force[i] * (p.inv_mass[i] * h);
         p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);

@@ -64,7 +64,8 @@ template <class N, class R> void World::force_pass(bool in_step) {
     place_planes();
     const std::size_t n = particles.size();
     long overflow = 0;
-    if (impl_->pair_jobs.size() < static_cast<std::size_t>(team())) impl_->pair_jobs.resize(static_cast<std::size_t>(team()));
+    if (impl_->pair_jobs.size() < static_cast<std::size_t>(team()))
+        impl_->pair_jobs.resize(static_cast<std::size_t>(team()));
 #pragma omp parallel reduction(+ : overflow) if (static_cast <long>(n) >= kParallelMin) num_threads(team())
     {
         pair_pass<N, R>();

@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "dem/contact_kernel.hpp"
-#include "dem/pair_kernel.hpp"
 #include "dem/mesh_grid.hpp"
+#include "dem/pair_kernel.hpp"
 #include "dem/wall_kinds.hpp"
 #include "dem/world.hpp"
 

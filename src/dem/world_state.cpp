@@ -30,8 +30,8 @@ static_assert(sizeof(WallSlot) == 184 && sizeof(WallCandidate) == 8 && sizeof(Gr
 // ... and none has implicit padding (its bytes would be whatever the heap
 // held, and bench's state digest, a hash of these bytes, varied from one
 // invocation to the next): every field's size summed is the record's size
-static_assert(sizeof(WallSlot) == sizeof(ContactHistory) + 3 * sizeof(Vec3) + 4 + 2 + sizeof(GroupId) + 1 + 7 +
-                                      3 * sizeof(double) + 1 + 7);
+static_assert(sizeof(WallSlot) == sizeof(ContactHistory) + 3 * sizeof(Vec3) + 4 + 2 + sizeof(GroupId) + 1 +
+                                      7 + 3 * sizeof(double) + 1 + 7);
 static_assert(sizeof(GroupLoad) == 2 * sizeof(Vec3) + 2 * sizeof(double) + 4 + 4);
 static_assert(sizeof(ContactHistory) == 2 * sizeof(Vec3) + sizeof(double) + 1 + 1 + 6);
 

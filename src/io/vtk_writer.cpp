@@ -69,6 +69,10 @@ void VtpBuilder::cell_array(const std::string& name, const std::vector<std::int3
     cell_data_.push_back({name, "Int32", 1, raw_bytes(v.data(), v.size())});
 }
 
+void VtpBuilder::field_strings(const std::string& name, const std::vector<std::string>& values) {
+    field_strings_.emplace_back(name, values);
+}
+
 std::string VtpBuilder::str() const {
     std::string xml, appended;
     auto array_tag = [&](const Array& a, bool named) {
@@ -83,6 +87,22 @@ std::string VtpBuilder::str() const {
     xml += "<?xml version=\"1.0\"?>\n"
            "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
            "  <PolyData>\n";
+    if (!field_strings_.empty()) {
+        // VTK's XML form of a string array: each string's character codes, then a 0
+        xml += "    <FieldData>\n";
+        for (const auto& [name, values] : field_strings_) {
+            xml += fmt::format("      <DataArray type=\"String\" Name=\"{}\" NumberOfTuples=\"{}\" "
+                               "format=\"ascii\">\n       ",
+                               name, values.size());
+            for (const std::string& v : values) {
+                for (const char ch : v)
+                    xml += fmt::format(" {}", static_cast<unsigned>(static_cast<unsigned char>(ch)));
+                xml += " 0";
+            }
+            xml += "\n      </DataArray>\n";
+        }
+        xml += "    </FieldData>\n";
+    }
     xml += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" "
                        "NumberOfStrips=\"0\" NumberOfPolys=\"{}\">\n",
                        n_points_, n_verts_, n_polys_);
@@ -105,7 +125,8 @@ std::string VtpBuilder::str() const {
     return xml;
 }
 
-void write_particles_vtp(const std::string& path, const dem::Particles& p) {
+void write_particles_vtp(const std::string& path, const dem::Particles& p,
+                         const std::vector<std::string>& material_names) {
     VtpBuilder b;
     b.points(p.pos);
     b.verts_for_all_points();
@@ -120,6 +141,7 @@ void write_particles_vtp(const std::string& path, const dem::Particles& p) {
     b.point_array("velocity", p.vel);
     b.point_array("angular_velocity", p.omega);
     b.point_array("force", p.force);
+    if (!material_names.empty()) b.field_strings("material_names", material_names);
     write_file_atomic(path, b.str());
 }
 
@@ -131,6 +153,8 @@ void write_mesh_vtp(const std::string& path, const MeshFrame& m) {
     b.cell_array("group", m.group);
     b.cell_array("wall", m.wall);
     if (!m.force_time_avg.empty()) b.cell_array("force_time_avg", m.force_time_avg);
+    if (!m.group_names.empty()) b.field_strings("group_names", m.group_names);
+    if (!m.wall_names.empty()) b.field_strings("wall_names", m.wall_names);
     write_file_atomic(path, b.str());
 }
 

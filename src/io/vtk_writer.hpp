@@ -24,6 +24,9 @@ class VtpBuilder {
     void point_array(const std::string& name, const std::vector<std::int32_t>& v);
     void cell_array(const std::string& name, const std::vector<Vec3>& v);
     void cell_array(const std::string& name, const std::vector<std::int32_t>& v);
+    /// A string array of the whole data set (FieldData): names of the ids an
+    /// integer array holds, so that ParaView shows "steel" where the cells say 0.
+    void field_strings(const std::string& name, const std::vector<std::string>& values);
     std::string str() const;
 
   private:
@@ -35,20 +38,24 @@ class VtpBuilder {
     std::size_t n_points_ = 0, n_verts_ = 0, n_polys_ = 0;
     Array points_;
     std::vector<Array> verts_, polys_, point_data_, cell_data_;
+    std::vector<std::pair<std::string, std::vector<std::string>>> field_strings_;
 };
 
 /// Particles: points = centres; arrays id, radius, material, velocity,
-/// angular_velocity, force.
-void write_particles_vtp(const std::string& path, const dem::Particles& p);
+/// angular_velocity, force; material_names (FieldData, by material id) when given.
+void write_particles_vtp(const std::string& path, const dem::Particles& p,
+                         const std::vector<std::string>& material_names = {});
 
 /// A triangle mesh in the world frame with per-triangle data.
 struct MeshFrame {
     std::vector<Vec3> points;
     std::vector<std::array<std::uint32_t, 3>> triangles;
-    std::vector<Vec3> force;          // N, exerted by the particles on each triangle this step
-    std::vector<std::int32_t> group;  // wall group id
-    std::vector<std::int32_t> wall;   // wall index
-    std::vector<Vec3> force_time_avg; // N, mean over the averaging window (empty: not written)
+    std::vector<Vec3> force;              // N, exerted by the particles on each triangle this step
+    std::vector<std::int32_t> group;      // wall group id
+    std::vector<std::int32_t> wall;       // wall index
+    std::vector<Vec3> force_time_avg;     // N, mean over the averaging window (empty: not written)
+    std::vector<std::string> group_names; // by group id (FieldData group_names; empty: not written)
+    std::vector<std::string> wall_names;  // by wall index (FieldData wall_names; empty: not written)
 };
 void write_mesh_vtp(const std::string& path, const MeshFrame& m);
 

@@ -8,6 +8,20 @@ bool has_mesh_walls(const dem::World& w) {
     return false;
 }
 
+std::vector<std::string> material_names(const dem::World& w) {
+    std::vector<std::string> names;
+    for (std::size_t m = 0; m < w.materials.size(); ++m)
+        names.push_back(w.materials[static_cast<dem::MaterialId>(m)].name);
+    return names;
+}
+
+std::vector<std::string> group_names(const dem::World& w) {
+    std::vector<std::string> names;
+    for (const auto& g : w.groups)
+        names.push_back(g.name);
+    return names;
+}
+
 MeshFrame capture_mesh_frame(const dem::World& w) {
     MeshFrame f;
     std::vector<std::size_t> first_triangle(w.walls.size(), 0);
@@ -25,6 +39,9 @@ MeshFrame capture_mesh_frame(const dem::World& w) {
             f.wall.push_back(static_cast<std::int32_t>(wi));
         }
     }
+    f.group_names = group_names(w);
+    for (const auto& wall : w.walls)
+        f.wall_names.push_back(wall.name);
     f.force.assign(f.triangles.size(), Vec3{});
     for (std::size_t i = 0; i < w.particles.size(); ++i) {
         const dem::WallSlot* slots = w.wall_slots(i);

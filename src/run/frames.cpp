@@ -34,7 +34,8 @@ void VtkFrames::write_frame(RunContext& ctx, std::uint64_t index) {
     const fs::path dir = fs::path(ctx.dir) / "vtk";
     const std::string name = fmt::format("{:06d}", index);
     if (pvd_particles_) {
-        io::write_particles_vtp((dir / ("particles_" + name + ".vtp")).string(), w.particles);
+        io::write_particles_vtp((dir / ("particles_" + name + ".vtp")).string(), w.particles,
+                                io::material_names(w));
         pvd_particles_->add(w.time(), "particles_" + name + ".vtp");
     }
     if (pvd_mesh_) {

@@ -62,7 +62,8 @@ void MillVtkFrames::write_frame(RunContext& ctx) {
     const fs::path dir = fs::path(ctx.dir) / "vtk";
     const std::string name = fmt::format("{:06d}", frames_++);
     if (pvd_particles_) {
-        io::write_particles_vtp((dir / ("particles_" + name + ".vtp")).string(), w.particles);
+        io::write_particles_vtp((dir / ("particles_" + name + ".vtp")).string(), w.particles,
+                                io::material_names(w));
         pvd_particles_->add(w.time(), "particles_" + name + ".vtp");
     }
     if (pvd_ring_) {
@@ -88,8 +89,8 @@ void MillVtkFrames::write_frame(RunContext& ctx) {
 }
 
 void MillVtkFrames::finish(RunContext& ctx, nlohmann::json&) {
-    io::write_particles_vtp((fs::path(ctx.dir) / "vtk" / "particles_final.vtp").string(),
-                            ctx.world.particles);
+    io::write_particles_vtp((fs::path(ctx.dir) / "vtk" / "particles_final.vtp").string(), ctx.world.particles,
+                            io::material_names(ctx.world));
 }
 
 void MillVtkFrames::save(std::ostream& o) const {

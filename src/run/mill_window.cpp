@@ -9,6 +9,7 @@
 #include "common/error.hpp"
 #include "io/file_util.hpp"
 #include "io/vtk_writer.hpp"
+#include "io/world_frames.hpp"
 #include "run/binary_io.hpp"
 
 namespace fs = std::filesystem;
@@ -36,6 +37,9 @@ void write_mesh_average(const dem::World& w, const std::string& dir) {
         for (dem::GroupId g : wall.mesh.triangle_group)
             f.group.push_back(g);
         f.wall.assign(wall.mesh.n_triangles(), static_cast<std::int32_t>(wi));
+        f.group_names = io::group_names(w);
+        for (const auto& wl : w.walls)
+            f.wall_names.push_back(wl.name);
         io::write_mesh_vtp((fs::path(dir) / "vtk" / fmt::format("{}_force_avg.vtp", wall.name)).string(), f);
     }
 }

@@ -150,11 +150,25 @@ struct Compare {
             std::vector<PairSide> si_ref(np), sj_ref(np), si_lane(np), sj_lane(np);
             std::vector<double> d_ref(np, 0.0), d_lane(np, 0.0);
             reference<N, R>(s, h_ref, si_ref, sj_ref, d_ref);
-            const PairArrays a{s.p.pos.data(),   s.p.vel.data(),         s.p.force.data(),  s.p.omega.data(),
-                               s.p.torque.data(), s.p.radius.data(),     s.p.mass.data(),   s.p.inv_mass.data(),
-                               s.p.inv_inertia.data(), s.p.material.data(), s.partner.data(), s.rev_slot.data(),
-                               s.constants.data(), s.nm,                  h_lane.data(),      si_lane.data(),
-                               sj_lane.data(),    d_lane.data(),          s.dt};
+            const PairArrays a{s.p.pos.data(),
+                               s.p.vel.data(),
+                               s.p.force.data(),
+                               s.p.omega.data(),
+                               s.p.torque.data(),
+                               s.p.radius.data(),
+                               s.p.mass.data(),
+                               s.p.inv_mass.data(),
+                               s.p.inv_inertia.data(),
+                               s.p.material.data(),
+                               s.partner.data(),
+                               s.rev_slot.data(),
+                               s.constants.data(),
+                               s.nm,
+                               h_lane.data(),
+                               si_lane.data(),
+                               sj_lane.data(),
+                               d_lane.data(),
+                               s.dt};
             resolve_pairs<N, R>(a, s.jobs.data(), s.jobs.size());
             ASSERT_GE(s.jobs.size(), 40u) << "the scene should hold many contacts";
             for (std::size_t k = 0; k < np; ++k) {
@@ -163,12 +177,14 @@ struct Compare {
                 expect_near3(si_lane[k].torque, si_ref[k].torque, ts, "torque on i");
                 expect_near3(sj_lane[k].force, sj_ref[k].force, fs, "force on j");
                 expect_near3(sj_lane[k].torque, sj_ref[k].torque, scale_of(sj_ref[k].torque), "torque on j");
-                EXPECT_NEAR(d_lane[k], d_ref[k], kRel * std::max(std::abs(d_ref[k]), 1e-300)) << "dissipation";
+                EXPECT_NEAR(d_lane[k], d_ref[k], kRel * std::max(std::abs(d_ref[k]), 1e-300))
+                    << "dissipation";
                 expect_near3(h_lane[k].tangential_spring, h_ref[k].tangential_spring,
                              scale_of(h_ref[k].tangential_spring), "spring");
                 expect_near3(h_lane[k].rolling_torque, h_ref[k].rolling_torque,
                              scale_of(h_ref[k].rolling_torque), "rolling spring");
-                EXPECT_NEAR(h_lane[k].max_overlap, h_ref[k].max_overlap, kRel * h_ref[k].max_overlap + 1e-300);
+                EXPECT_NEAR(h_lane[k].max_overlap, h_ref[k].max_overlap,
+                            kRel * h_ref[k].max_overlap + 1e-300);
                 EXPECT_EQ(h_lane[k].sliding, h_ref[k].sliding) << "pair " << k;
                 EXPECT_EQ(h_lane[k].unloading, h_ref[k].unloading) << "pair " << k;
                 sliding += h_ref[k].sliding;

@@ -42,8 +42,11 @@ TEST(VtkWriter, ParticlesParseBack) {
     p.force = p.vel;
     const fs::path d = temp_dir("vtp");
     const std::string path = (d / "p.vtp").string();
-    write_particles_vtp(path, p);
+    write_particles_vtp(path, p, {"steel_11mm", "rock"});
     const ParsedVtp v = parse_vtp(read_file(path));
+    // materials by name: ParaView reads the FieldData string array
+    EXPECT_EQ(field_strings(read_file(path), "material_names"),
+              (std::vector<std::string>{"steel_11mm", "rock"}));
     EXPECT_EQ(v.points, 7u);
     EXPECT_EQ(v.verts, 7u);
     EXPECT_EQ(v.polys, 0u);
@@ -68,6 +71,8 @@ TEST(VtkWriter, MeshParseBack) {
     m.group = {0, 1};
     m.wall = {0, 0};
     m.force_time_avg = {{0.5, 0, 0}, {0, 0.5, 0}};
+    m.group_names = {"FF", "BF"};
+    m.wall_names = {"ring"};
     const fs::path d = temp_dir("mesh");
     write_mesh_vtp((d / "m.vtp").string(), m);
     const ParsedVtp v = parse_vtp(read_file((d / "m.vtp").string()));
@@ -78,6 +83,14 @@ TEST(VtkWriter, MeshParseBack) {
     EXPECT_EQ(values<double>(v.get("force"))[5], 6.0);
     EXPECT_EQ(values<std::int32_t>(v.get("group"))[1], 1);
     EXPECT_EQ(values<double>(v.get("force_time_avg")).size(), 6u);
+    const std::string text = read_file((d / "m.vtp").string());
+    EXPECT_EQ(field_strings(text, "group_names"), (std::vector<std::string>{"FF", "BF"}));
+    EXPECT_EQ(field_strings(text, "wall_names"), (std::vector<std::string>{"ring"}));
+    // without names, no FieldData
+    m.group_names.clear();
+    m.wall_names.clear();
+    write_mesh_vtp((d / "m2.vtp").string(), m);
+    EXPECT_EQ(read_file((d / "m2.vtp").string()).find("FieldData"), std::string::npos);
 }
 
 TEST(VtkWriter, PvdSeriesIsRewrittenAndReloaded) {

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstring>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,6 +30,26 @@ struct ParsedVtp {
         throw std::runtime_error("no array " + name);
     }
 };
+
+/// The strings of FieldData array `name` (VTK's ascii form: each string's
+/// character codes, then a 0); throws when the file has no such array.
+inline std::vector<std::string> field_strings(const std::string& text, const std::string& name) {
+    std::smatch m;
+    const std::regex arr("<DataArray type=\"String\" Name=\"" + name +
+                         "\" NumberOfTuples=\"(\\d+)\" format=\"ascii\">([^<]*)</DataArray>");
+    const std::string xml = text.substr(0, text.find("<AppendedData"));
+    if (!std::regex_search(xml, m, arr)) throw std::runtime_error("no FieldData string array " + name);
+    std::vector<std::string> out(1);
+    std::istringstream codes(m[2].str());
+    for (unsigned c; codes >> c;)
+        if (c == 0)
+            out.emplace_back();
+        else
+            out.back() += static_cast<char>(c);
+    out.pop_back(); // after the last 0
+    EXPECT_EQ(out.size(), std::stoul(m[1])) << name;
+    return out;
+}
 
 inline ParsedVtp parse_vtp(const std::string& text) {
     ParsedVtp p;

@@ -1,6 +1,7 @@
 // The VTK series of a mill run: the ring turned to the mill angle of each
 // frame, frames evenly over the window's first revolution, and per-frame
 // mean forces that add up to the window's mean force per triangle.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <regex>
@@ -81,6 +82,19 @@ TEST(MillVtkFrames, TheRingTurnsAndOneRevolutionOfTheWindowIsEvenlyFramed) {
         worst = std::max(worst, norm(r - p3[i]));
     }
     EXPECT_LT(worst, 1e-9); // metres: the same closed-form rotation, rounding only
+
+    // names by id, as ParaView shows them: the ring's groups (each lifter's FF, BF, TF, AL; the covers')
+    // and the balls' material
+    const std::string ring1 = io::read_file((d / "run" / "vtk" / "ring_000001.vtp").string());
+    const auto groups = io::test::field_strings(ring1, "group_names");
+    const auto gid = io::test::values<std::int32_t>(f1.get("group"));
+    ASSERT_FALSE(gid.empty());
+    for (const char* g : {"lifter0_FF", "lifter0_BF", "lifter0_TF", "lifter0_AL", "cover1", "cover2"})
+        EXPECT_NE(std::find(groups.begin(), groups.end(), g), groups.end()) << g;
+    EXPECT_LT(static_cast<std::size_t>(*std::max_element(gid.begin(), gid.end())), groups.size());
+    const auto mats = io::test::field_strings(
+        io::read_file((d / "run" / "vtk" / "particles_000001.vtp").string()), "material_names");
+    EXPECT_FALSE(mats.empty());
 
     // the per-frame means over the window's six intervals, weighted by their
     // steps, are the window's mean force per triangle (vtk/ring_force_avg.vtp)
