@@ -55,10 +55,11 @@ def _number(text):
     return float(t)
 
 
-def read_csv(path):
+def read_csv(path, columns=None):
     """A CSV millsense wrote: '#' comment lines, a header, then rows. Numeric columns become float
     arrays (empty fields NaN), others arrays of str. A last line without its newline (a run killed
-    while writing) is not a row."""
+    while writing) is not a row. columns: read only these, all numeric (the fast path for a wide
+    signals.csv: hundreds of columns, of which a figure needs a few); KeyError names a missing one."""
     if not os.path.isfile(path):
         raise FileNotFoundError(f"{path}: no such file")
     with open(path, newline="", encoding="utf-8") as f:
@@ -74,6 +75,17 @@ def read_csv(path):
         first += 1
     if first >= len(lines):
         raise ValueError(f"{path}: no header line")
+    if columns is not None:
+        header = next(csv.reader([lines[first]]))
+        missing = [c for c in columns if c not in header]
+        if missing:
+            raise KeyError(f"{path}: no column(s) {', '.join(missing)} (columns: {', '.join(header)})")
+        idx = [header.index(c) for c in columns]
+        try:
+            data = np.loadtxt(lines[first + 1:], delimiter=",", usecols=idx, ndmin=2, dtype=float)
+        except ValueError as e:
+            raise ValueError(f"{path}: not a numeric table in columns {', '.join(columns)} ({e})") from None
+        return Table(path, list(columns), {c: data[:, k] for k, c in enumerate(columns)}, comments)
     rows = list(csv.reader(lines[first:]))
     header, body = rows[0], rows[1:]
     cols = {c: [] for c in header}
@@ -89,6 +101,15 @@ def read_csv(path):
         except ValueError:
             data[c] = np.array(values, dtype=str)
     return Table(path, header, data, comments)
+
+
+def read_csv_header(path):
+    """The column names of a CSV millsense wrote (the first line after the '#' comments)."""
+    with open(path, newline="", encoding="utf-8") as f:
+        for line in f:
+            if not line.startswith("#"):
+                return next(csv.reader([line.rstrip("\r\n")]))
+    raise ValueError(f"{path}: no header line")
 
 
 def _json(path, required=True):

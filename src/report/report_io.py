@@ -13,7 +13,18 @@ import os
 import re
 import xml.etree.ElementTree as ET
 
+import sys
+
 import numpy as np
+
+# The tables are read by the millsense Python package (python/millsense, copied beside these scripts
+# into build/report/ and share/millsense/report/): one reader of millsense's CSV for notebooks and
+# for the report. From the source tree, the package is found at ../../python.
+try:
+    from millsense import readers as _readers
+except ImportError:  # running from src/report
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir, "python"))
+    from millsense import readers as _readers
 
 
 class MissingInput(Exception):
@@ -79,35 +90,29 @@ def write_json(path, obj):
     os.replace(tmp, path)
 
 
-def _header_line(path):
-    """(line index, column names) of the first non-comment line of a CSV file."""
-    with open(path, encoding="utf-8") as f:
-        for i, line in enumerate(f):
-            if line.strip() and not line.startswith("#"):
-                return i, [c.strip() for c in line.strip().split(",")]
-    raise MissingInput(f"{path}: no header row")
-
-
 class Table:
-    """Numeric CSV with a header row after optional '#' comment lines."""
+    """Numeric CSV with a header row after optional '#' comment lines (millsense.read_csv), with the
+    report's errors: MissingInput naming the file."""
 
     def __init__(self, path, columns=None):
         need_file(path)
         self.path = path
-        skip, names = _header_line(path)
-        self.names = names
-        wanted = names if columns is None else list(columns)
-        missing = [c for c in wanted if c not in names]
-        if missing:
-            raise MissingInput(f"{path}: missing column(s) {', '.join(missing)}")
-        idx = [names.index(c) for c in wanted]
         try:
-            data = np.loadtxt(path, delimiter=",", skiprows=skip + 1, usecols=idx, ndmin=2, comments="#")
+            if columns is None:
+                t = _readers.read_csv(path)
+                text = [c for c in t.columns if t[c].dtype.kind not in "fiu"]
+                if text:
+                    raise MissingInput(f"{path}: not a numeric table (column {text[0]} holds text)")
+            else:
+                t = _readers.read_csv(path, list(columns))
+        except KeyError as e:
+            raise MissingInput(str(e).strip("'\"")) from None
         except ValueError as e:
-            raise MissingInput(f"{path}: not a numeric table ({e})") from e
-        if data.shape[0] == 0:
+            raise MissingInput(str(e)) from None
+        self.names = list(t.columns) if columns is None else _readers.read_csv_header(path)
+        if len(t) == 0:
             raise MissingInput(f"{path}: no data rows")
-        self.cols = {c: data[:, k] for k, c in enumerate(wanted)}
+        self.cols = {c: np.asarray(t[c], dtype=float) for c in t.columns}
 
     @classmethod
     def from_columns(cls, path, cols):
