@@ -194,7 +194,16 @@ target_compile_definitions(millsense PRIVATE
   MILLSENSE_REPORT_SCRIPT_SOURCE="${CMAKE_SOURCE_DIR}/src/report/millsense_report.py"
   MILLSENSE_PYTHON_DEFAULT="${report_python}")
 if(MILLSENSE_TESTS)
-  foreach(t run_report run_report_lists_the_warnings_first sweep_report collected_study half_step_fills_keep_their_digit missing_inputs errors_surface compare compare_sweeps experiment_report batch_means real_run)
+  # one ctest per test method of test_report.py, read from the file (a new test cannot be left out)
+  set(report_tests_py ${CMAKE_SOURCE_DIR}/tests/report/test_report.py)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${report_tests_py})
+  file(STRINGS ${report_tests_py} report_test_lines REGEX "^    def test_[a-z0-9_]+\\(self\\)")
+  set(report_tests "")
+  foreach(line ${report_test_lines})
+    string(REGEX REPLACE "^    def test_([a-z0-9_]+)\\(self\\).*" "\\1" t "${line}")
+    list(APPEND report_tests ${t})
+  endforeach()
+  foreach(t ${report_tests})
     add_test(NAME report.${t}
              COMMAND ${report_python} ${CMAKE_SOURCE_DIR}/tests/report/test_report.py
                      --millsense $<TARGET_FILE:millsense> ReportTest.test_${t})
