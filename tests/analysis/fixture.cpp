@@ -91,6 +91,30 @@ double arm_by_hand(Face f, const LifterGeometry& g) {
     return 0;
 }
 
+// Face-centre angles from the back face, from the corners of the lifter's
+// section in its own frame (radial coordinate from the axis, tangential from
+// the back face): BF (R - h/2, 0), TF (R - h, w_t / 2), FF (R - h/2,
+// (w_b + w_t) / 2); the adjacent liner's centre is the paper's (eq. 11: half
+// the lifter pitch past the lifter, plus half of beta = 2 (eps - gamma)).
+// Written here rather than taken from face_angles(), which the analysis
+// uses to place its frames.
+double angle_by_hand(Face f, const LifterGeometry& g) {
+    const double R = 0.5 * g.diameter_m, h = g.lifter_height_m, wb = g.base_width_m;
+    const double wt = wb - h * std::tan(g.front_face_angle_rad);
+    const double tf = std::atan2(0.5 * wt, R - h), ff = std::atan2(0.5 * (wb + wt), R - 0.5 * h);
+    switch (f) {
+    case Face::BF:
+        return 0;
+    case Face::TF:
+        return tf;
+    case Face::FF:
+        return ff;
+    case Face::AL:
+        return kPiT / g.n_lifters + (ff - tf);
+    }
+    return 0;
+}
+
 // The z-torque about the drum axis of force g applied at the face centre
 // r e_r(th): r (e_r x g)_z. (The analysis' resisting-positive torque is minus this.)
 double tz_by_hand(double r, double th, std::array<double, 2> g) {
@@ -111,7 +135,6 @@ RunInput make_run(const FixtureSpec& spec, const FaceProfiles& prof) {
         in.sensors.push_back({"vs" + std::to_string(k + 1),
                               spec.lifter.empty() ? static_cast<int>(k) : spec.lifter[k],
                               spec.theta0_deg[k] * kPiT / 180});
-    const FaceAngles fa = face_angles(spec.geometry);
     LeverArms arms; // by hand, as the signals are made (not lever_arms())
     arms.ff_m = arm_by_hand(Face::FF, spec.geometry);
     arms.al_m = arm_by_hand(Face::AL, spec.geometry);
@@ -142,7 +165,7 @@ RunInput make_run(const FixtureSpec& spec, const FaceProfiles& prof) {
         for (const auto& s : in.sensors)
             for (Face f : kFaces) {
                 const int fi = face_index(f);
-                const double th = s.theta0_rad + fa.offset_rad(f) + mill;
+                const double th = s.theta0_rad + angle_by_hand(f, spec.geometry) + mill;
                 auto g = force_by_hand(f, th, alpha, prof.normal[fi].at(th), prof.parallel[fi].at(th));
                 g[0] += spec.noise_n > 0 ? noise(rng) : 0.0;
                 g[1] += spec.noise_n > 0 ? noise(rng) : 0.0;
@@ -157,7 +180,7 @@ RunInput make_run(const FixtureSpec& spec, const FaceProfiles& prof) {
         for (int l = 0; l < spec.geometry.n_lifters; ++l)
             for (Face f : kFaces) {
                 const int fi = face_index(f);
-                const double th = in.sensors[0].theta0_rad + fa.offset_rad(f) + mill -
+                const double th = in.sensors[0].theta0_rad + angle_by_hand(f, spec.geometry) + mill -
                                   l * 2 * kPiT / spec.geometry.n_lifters;
                 ring +=
                     tz_by_hand(arm_by_hand(f, spec.geometry), th,
