@@ -13,6 +13,11 @@ option(MILLSENSE_TESTS "Build the test suite" ON)
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3")
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# The pair kernel's 4-double vectors (src/dem/lanes.hpp) are passed by value
+# between inline functions; without -march=native (the sanitizer build) GCC
+# notes that such a signature's ABI differs with AVX. Every such function is
+# inline in one binary built with one set of flags, so no call crosses the ABI.
+add_compile_options(-Wno-psabi)
 # Floating-point contraction stays as GCC sets it for gnu++20 (fused
 # multiply-adds on this x86-64): -ffp-contract=off cost 10-15 % of the step
 # in interleaved runs (docs/performance.md), and there is no separately

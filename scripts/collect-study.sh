@@ -70,7 +70,14 @@ if [ -n "$REP" ]; then
     mkdir -p "$DEST/cases/$REP/report"
     cp "$SWEEP/cases/$REP"/report/*.png "$SWEEP/cases/$REP"/report/*.svg "$SWEEP/cases/$REP/report/index.html" \
       "$DEST/cases/$REP/report/"
+    for f in summary_errors.csv anim_window_revolution.gif; do
+      [ -f "$SWEEP/cases/$REP/report/$f" ] && cp "$SWEEP/cases/$REP/report/$f" "$DEST/cases/$REP/report/"
+    done
+    # the run's small files; signals.csv and vtk/ stay in the sweep folder (docs/results stays lean)
     cp "$SWEEP/cases/$REP/summary.json" "$DEST/cases/$REP/"
+    for f in case.resolved.toml log.txt; do
+      [ -f "$SWEEP/cases/$REP/$f" ] && cp "$SWEEP/cases/$REP/$f" "$DEST/cases/$REP/"
+    done
     if [ -f "$SWEEP/cases/$REP/analysis/analysis.json" ]; then
       cp "$SWEEP/cases/$REP/analysis/analysis.json" "$DEST/cases/$REP/"
     fi
@@ -79,9 +86,18 @@ fi
 
 # The sweep index links every case folder; in the repository only the copied
 # case exists, so the other names stay as plain text instead of dead links.
+# The copied case's page links the run's files: those left in the sweep
+# folder (signals.csv, vtk/) become plain text too.
 /usr/bin/env python3 - "$DEST" <<'EOF'
-import os, re, sys
+import glob, os, re, sys
 dest = sys.argv[1]
+for page in glob.glob(os.path.join(dest, "cases", "*", "report", "index.html")):
+    here = os.path.dirname(page)
+    text = open(page).read()
+    def keep(m):
+        return m.group(0) if os.path.isfile(os.path.join(here, m.group(1))) else m.group(2)
+    text = re.sub(r'<a href="([^"#:]+)"[^>]*>(.*?)</a>', keep, text)
+    open(page, "w").write(text)
 page = os.path.join(dest, "report", "index.html")
 if os.path.isfile(page):
     text = open(page).read()
