@@ -7,10 +7,12 @@
 // offsets of FF and AL swapped or a frame's sign flipped.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "analysis/face_geometry.hpp"
+#include "dem/triangle_contact.hpp"
 #include "mill/mill_measure.hpp"
 #include "mill/mill_mesh.hpp"
 
@@ -117,3 +119,64 @@ TEST(FaceConventions, AnalysisFacesAreTheMeshSheets) {
 }
 
 } // namespace
+
+namespace {
+
+// The corner two sheets of lifter 0 share at mid-length, and the unit
+// normals of a triangle of each (towards the particles).
+struct Corner {
+    Vec3 point, n_a, n_b;
+};
+Corner shared_corner(const mi::MillMesh& mm, ms::dem::GroupId a, ms::dem::GroupId b) {
+    const auto& m = mm.ring;
+    auto normal = [&](std::size_t t) {
+        const auto& tri = m.triangles[t];
+        return ms::normalized(
+            ms::cross(m.vertices[tri[1]] - m.vertices[tri[0]], m.vertices[tri[2]] - m.vertices[tri[0]]));
+    };
+    Corner c{};
+    std::size_t ta = 0, tb = 0;
+    for (std::size_t t = 0; t < m.n_triangles(); ++t) {
+        if (m.triangle_group[t] == a) ta = t;
+        if (m.triangle_group[t] == b) tb = t;
+    }
+    for (std::uint32_t va : m.triangles[ta])
+        for (std::uint32_t vb : m.triangles[tb])
+            if (ms::norm(m.vertices[va] - m.vertices[vb]) < 1e-12) c.point = m.vertices[va];
+    c.point.z = 0.5 * mm.length_m;
+    c.n_a = normal(ta);
+    c.n_b = normal(tb);
+    return c;
+}
+
+} // namespace
+
+// docs/walls.md, "Which group a contact on a shared edge goes to": a ball
+// over a convex lifter edge gets one edge contact, on the sheet that comes
+// first in the profile (back face, then top face, then front face).
+TEST(FaceConventions, AConvexEdgeContactGoesToTheSheetFirstInTheProfile) {
+    const mi::MillGeometrySpec spec; // SetupD100
+    const mi::MillMesh mm = mi::build_mill_mesh(spec, 0);
+    std::vector<std::uint32_t> lifter0;
+    for (std::uint32_t t = 0; t < mm.ring.n_triangles(); ++t)
+        for (mi::LifterFace f : {mi::LifterFace::FF, mi::LifterFace::BF, mi::LifterFace::TF})
+            if (mm.ring.triangle_group[t] == mm.lifter_group(0, f)) lifter0.push_back(t);
+    ASSERT_LE(lifter0.size(), 64u);
+    const double r = 0.0055;
+    const struct {
+        mi::LifterFace a, b, expect;
+    } edges[] = {{mi::LifterFace::BF, mi::LifterFace::TF, mi::LifterFace::BF},
+                 {mi::LifterFace::TF, mi::LifterFace::FF, mi::LifterFace::TF}};
+    for (const auto& e : edges) {
+        const Corner c = shared_corner(mm, mm.lifter_group(0, e.a), mm.lifter_group(0, e.b));
+        ASSERT_LT(ms::dot(c.n_a, c.n_b), 0.9848) << "an edge sharper than the merge angle (10 deg)";
+        const Vec3 centre = c.point + ms::normalized(c.n_a + c.n_b) * (r - 1e-4); // 0.1 mm into the edge
+        ms::dem::WallContact out[8];
+        const int n = ms::dem::sphere_mesh_contacts(mm.ring, lifter0.data(), static_cast<int>(lifter0.size()),
+                                                    centre, r, out, 8);
+        ASSERT_EQ(n, 1) << "one contact: the force is counted once";
+        EXPECT_EQ(out[0].feature, ms::dem::Feature::Edge);
+        EXPECT_NEAR(out[0].overlap, 1e-4, 1e-9);
+        EXPECT_EQ(out[0].group, mm.lifter_group(0, e.expect));
+    }
+}
