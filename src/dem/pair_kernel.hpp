@@ -42,6 +42,15 @@ struct PairArrays {
     double dt;
 };
 
+/// A velocity (or spin) at the force time t + dt, to second order: the
+/// contact passes run after the drift, when v holds v(t + dt/2); adding the
+/// last force's half kick gives v(t + dt) + O(dt^2). Damping and the energy
+/// booked as dissipation then use the velocity that belongs to the positions,
+/// so energy balances close to O(dt^2) instead of O(dt). h = dt / 2.
+inline Vec3 at_force_time(const Vec3& v, const Vec3& f, double inv_m, double h) {
+    return v + f * (inv_m * h);
+}
+
 namespace detail {
 
 template <class T> inline void put(V3<Pack>& v, int l, const T& x) {
@@ -76,11 +85,10 @@ template <class N, class R> void resolve_pairs(const PairArrays& a, const PairJo
             kk[l] = job.k;
             put(xi, l, a.pos[i]);
             put(xj, l, a.pos[j]);
-            // velocities at the force time (World::pair_pass)
-            put(vi, l, a.vel[i] + a.force[i] * (a.inv_mass[i] * h));
-            put(vj, l, a.vel[j] + a.force[j] * (a.inv_mass[j] * h));
-            put(wi, l, a.omega[i] + a.torque[i] * (a.inv_inertia[i] * h));
-            put(wj, l, a.omega[j] + a.torque[j] * (a.inv_inertia[j] * h));
+            put(vi, l, at_force_time(a.vel[i], a.force[i], a.inv_mass[i], h));
+            put(vj, l, at_force_time(a.vel[j], a.force[j], a.inv_mass[j], h));
+            put(wi, l, at_force_time(a.omega[i], a.torque[i], a.inv_inertia[i], h));
+            put(wj, l, at_force_time(a.omega[j], a.torque[j], a.inv_inertia[j], h));
             put(oi, l, a.omega[i]);
             put(oj, l, a.omega[j]);
             ri[l] = a.radius[i];

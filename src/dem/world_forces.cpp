@@ -26,16 +26,12 @@ void World::compute_forces(bool in_step) {
 
 namespace {
 
-// Velocities at the force time t + dt, to second order: the loop runs after
-// the drift, when vel holds v(t + dt/2); adding the last force's half kick
-// gives v(t + dt) + O(dt^2). Damping and the energy booked as dissipation then
-// use the velocity that belongs to the positions, so energy balances close to
-// O(dt^2) instead of O(dt).
+// the wall contacts' velocities at the force time (at_force_time, pair_kernel.hpp)
 inline Vec3 predicted_velocity(const Particles& p, std::size_t i, double h) {
-    return p.vel[i] + p.force[i] * (p.inv_mass[i] * h);
+    return at_force_time(p.vel[i], p.force[i], p.inv_mass[i], h);
 }
 inline Vec3 predicted_omega(const Particles& p, std::size_t i, double h) {
-    return p.omega[i] + p.torque[i] * (p.inv_inertia[i] * h);
+    return at_force_time(p.omega[i], p.torque[i], p.inv_inertia[i], h);
 }
 
 } // namespace

@@ -22,6 +22,13 @@ std::vector<std::string> group_names(const dem::World& w) {
     return names;
 }
 
+std::vector<std::string> wall_names(const dem::World& w) {
+    std::vector<std::string> names;
+    for (const auto& wall : w.walls)
+        names.push_back(wall.name);
+    return names;
+}
+
 MeshFrame capture_mesh_frame(const dem::World& w) {
     MeshFrame f;
     std::vector<std::size_t> first_triangle(w.walls.size(), 0);
@@ -40,8 +47,7 @@ MeshFrame capture_mesh_frame(const dem::World& w) {
         }
     }
     f.group_names = group_names(w);
-    for (const auto& wall : w.walls)
-        f.wall_names.push_back(wall.name);
+    f.wall_names = wall_names(w);
     f.force.assign(f.triangles.size(), Vec3{});
     for (std::size_t i = 0; i < w.particles.size(); ++i) {
         const dem::WallSlot* slots = w.wall_slots(i);

@@ -14,6 +14,7 @@ MeshFrame capture_mesh_frame(const dem::World& w);
 /// Names by id, as the VTK files' FieldData carries them.
 std::vector<std::string> material_names(const dem::World& w);
 std::vector<std::string> group_names(const dem::World& w);
+std::vector<std::string> wall_names(const dem::World& w);
 
 /// True when the world has at least one triangle mesh wall.
 bool has_mesh_walls(const dem::World& w);

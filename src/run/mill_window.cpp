@@ -38,8 +38,7 @@ void write_mesh_average(const dem::World& w, const std::string& dir) {
             f.group.push_back(g);
         f.wall.assign(wall.mesh.n_triangles(), static_cast<std::int32_t>(wi));
         f.group_names = io::group_names(w);
-        for (const auto& wl : w.walls)
-            f.wall_names.push_back(wl.name);
+        f.wall_names = io::wall_names(w);
         io::write_mesh_vtp((fs::path(dir) / "vtk" / fmt::format("{}_force_avg.vtp", wall.name)).string(), f);
     }
 }

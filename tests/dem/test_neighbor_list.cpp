@@ -12,6 +12,17 @@
 namespace ms::dem::verify {
 namespace {
 
+/// Pairs that overlap now, by brute force over all pairs (what the lists
+/// must never miss).
+std::size_t touching_pairs(const Particles& p) {
+    std::size_t touching = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i + 1; j < p.size(); ++j)
+            touching +=
+                norm2(p.pos[i] - p.pos[j]) < (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]);
+    return touching;
+}
+
 /// Two spheres pressed together (overlap 0.1 mm) and, optionally, a third one
 /// far away in all three directions. No gravity, no walls.
 void pair_scene(World& w, bool with_stray) {
@@ -142,11 +153,7 @@ TEST(NeighborList, TwoLargestMovesRuleMissesNoPairContact) {
     const Particles& p = w.particles;
     for (int step = 0; step < 1500; ++step) {
         w.step();
-        std::size_t touching = 0;
-        for (std::size_t i = 0; i < p.size(); ++i)
-            for (std::size_t j = i + 1; j < p.size(); ++j)
-                touching +=
-                    norm2(p.pos[i] - p.pos[j]) < (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]);
+        const std::size_t touching = touching_pairs(p);
         ASSERT_EQ(w.pair_contact_count(), touching) << "at step " << w.step_count();
         contact_steps += touching;
     }
@@ -180,11 +187,7 @@ TEST(NeighborList, ALoneFastBallRebuildsOncePerSkinItMoves) {
     std::size_t contact_steps = 0;
     for (int s = 0; s < steps; ++s) {
         w.step();
-        std::size_t touching = 0;
-        for (std::size_t i = 0; i < p.size(); ++i)
-            for (std::size_t j = i + 1; j < p.size(); ++j)
-                touching +=
-                    norm2(p.pos[i] - p.pos[j]) < (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]);
+        const std::size_t touching = touching_pairs(p);
         ASSERT_EQ(w.pair_contact_count(), touching) << "at step " << w.step_count();
         contact_steps += touching;
     }
