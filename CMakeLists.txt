@@ -221,6 +221,17 @@ if(MILLSENSE_TESTS)
   if(TEST e2e_quick_run)
     set_tests_properties(python.package PROPERTIES FIXTURES_REQUIRED quick_run)
   endif()
+  # scripts/paraview-mill.py under Debian's pvpython (packages paraview, xvfb: .ci/run installs them)
+  find_program(PVPYTHON pvpython)
+  find_program(XVFB_RUN xvfb-run)
+  if(PVPYTHON AND XVFB_RUN AND TEST e2e_quick_run)
+    add_test(NAME paraview.script
+             COMMAND ${report_python} ${CMAKE_SOURCE_DIR}/tests/paraview/test_paraview_script.py
+                     ${CMAKE_BINARY_DIR}/e2e-quick)
+    set_tests_properties(paraview.script PROPERTIES LABELS paraview TIMEOUT 300 FIXTURES_REQUIRED quick_run)
+  else()
+    message(STATUS "paraview.script test not registered: needs pvpython and xvfb-run (apt-get install paraview xvfb)")
+  endif()
   if(TEST e2e_quick_run) # a copy of the end-to-end run of the reduced case, when it is built
     set_tests_properties(report.real_run PROPERTIES FIXTURES_REQUIRED quick_run
                          ENVIRONMENT MILLSENSE_REPORT_REAL_RUN=${CMAKE_BINARY_DIR}/e2e-quick)

@@ -81,8 +81,15 @@ struct Wall {
     Kinematics kinematics;
     std::vector<Plane> planes;
     TriangleMesh mesh;
+    /// For output only, on a wall of one plane: triangles in that plane (a
+    /// cover's disc). Contacts stay exact on the plane; each one's force is
+    /// also summed on the map triangle under its contact point, so the
+    /// per-triangle force sums and the VTK drum show where the plane is loaded.
+    TriangleMesh plane_map;
 
     WallPose pose_at(double t) const;
+    /// Triangles of the wall's output surface: the mesh's, then the plane map's.
+    std::size_t output_triangles() const { return mesh.n_triangles() + plane_map.n_triangles(); }
 };
 
 /// A named surface. Every plane and triangle belongs to exactly one group; the

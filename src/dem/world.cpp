@@ -146,10 +146,18 @@ void World::setup(const EngineSettings& s) {
     wall_slots_.assign(n * kWallSlots, WallSlot{});
     im.slot_mask.assign(n, 0);
     group_loads_.assign(groups.size(), GroupLoad{});
+    im.plane_maps.assign(walls.size(), PlaneMap{});
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        if (walls[w].plane_map.triangles.empty()) continue;
+        const std::string what = "wall '" + walls[w].name + "'";
+        if (walls[w].planes.size() != 1)
+            throw Error(what + ": a force map needs a wall of exactly one plane");
+        im.plane_maps[w].build(walls[w].plane_map, walls[w].planes[0], what.c_str());
+    }
     tri_force_sum_.assign(walls.size(), {});
     if (s.accumulate_triangle_forces)
         for (std::size_t w = 0; w < walls.size(); ++w)
-            tri_force_sum_[w].assign(walls[w].mesh.n_triangles(), {});
+            tri_force_sum_[w].assign(walls[w].output_triangles(), {});
     im.poses.resize(walls.size());
     for (std::size_t w = 0; w < walls.size(); ++w)
         im.poses[w] = walls[w].pose_at(time_);
@@ -285,6 +293,12 @@ void World::reset_triangle_force_sums() {
     for (auto& v : tri_force_sum_)
         std::fill(v.begin(), v.end(), Vec3{});
     tri_force_steps_ = 0;
+}
+
+std::int64_t World::plane_map_triangle(std::size_t wall, const Vec3& x_world) const {
+    const Impl& im = *impl_;
+    if (wall >= im.plane_maps.size() || im.plane_maps[wall].empty()) return -1;
+    return im.plane_maps[wall].locate(im.poses[wall].to_body(x_world));
 }
 
 std::size_t World::pair_contact_count() const {

@@ -146,7 +146,12 @@ class World {
 
     const std::vector<GroupLoad>& group_loads() const { return group_loads_; }
     /// Sum of per-triangle force (on the wall) over steps since the last reset, per wall.
+    /// Per wall, per output triangle (Wall::output_triangles: the mesh's, then the plane map's), the
+    /// sum over steps of the force the particles exert on it.
     const std::vector<std::vector<Vec3>>& triangle_force_sums() const { return tri_force_sum_; }
+    /// The plane-map triangle (index within Wall::plane_map) under a particle at x (world frame, this
+    /// step's pose), or -1.
+    std::int64_t plane_map_triangle(std::size_t wall, const Vec3& x_world) const;
     std::uint64_t triangle_force_steps() const { return tri_force_steps_; }
     void reset_triangle_force_sums();
 

@@ -384,7 +384,16 @@ void World::finish_accounting() {
             const WallSlot* s = &wall_slots_[i * kWallSlots];
             for (unsigned m = im.slot_mask[i]; m; m &= m - 1) {
                 const int q = __builtin_ctz(m);
-                if (!s[q].is_plane) tri_force_sum_[s[q].wall][s[q].primitive] -= s[q].force;
+                if (!s[q].is_plane) {
+                    tri_force_sum_[s[q].wall][s[q].primitive] -= s[q].force;
+                } else if (!im.plane_maps[s[q].wall].empty()) {
+                    // this step's pose and the position the force was computed at
+                    const std::uint16_t w = s[q].wall;
+                    const std::int64_t t = im.plane_maps[w].locate(im.poses[w].to_body(particles.pos[i]));
+                    if (t >= 0)
+                        tri_force_sum_[w][walls[w].mesh.n_triangles() + static_cast<std::size_t>(t)] -=
+                            s[q].force;
+                }
             }
         }
         ++tri_force_steps_;

@@ -5,6 +5,7 @@
 
 #include "dem/contact_kernel.hpp"
 #include "dem/mesh_grid.hpp"
+#include "dem/plane_map.hpp"
 #include "dem/pair_kernel.hpp"
 #include "dem/wall_kinds.hpp"
 #include "dem/world.hpp"
@@ -89,6 +90,7 @@ struct World::Impl {
     double last_dissipation_w = 0, last_drive_w = 0;
 
     std::vector<WallPose> poses;
+    std::vector<PlaneMap> plane_maps; // per wall; empty unless the wall has a plane_map
     // every wall's planes in the world frame at this step, wall w's at
     // [planes_world_start[w], planes_world_start[w + 1]): scratch, not state
     std::vector<PlaneInWorld> planes_world;

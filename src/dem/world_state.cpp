@@ -220,7 +220,7 @@ void World::check_loaded_sizes() const {
         need(rb.empty() || rb.size() == n, "body-frame reference positions");
     need(tri_force_sum_.size() == walls.size(), "triangle force sums");
     for (std::size_t w = 0; w < walls.size(); ++w)
-        need(tri_force_sum_[w].empty() || tri_force_sum_[w].size() == walls[w].mesh.n_triangles(),
+        need(tri_force_sum_[w].empty() || tri_force_sum_[w].size() == walls[w].output_triangles(),
              "triangle force sums");
     need(group_loads_.size() == groups.size(), "wall group loads");
 }

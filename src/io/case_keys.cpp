@@ -500,7 +500,7 @@ std::vector<CaseKey> declare() {
          .type = K::Integer,
          .unit = "",
          .doc =
-             "mill runs: VTK frames (balls and the turned ring) per revolution over the first revolution of "
+             "mill runs: VTK frames (balls and the turned drum) per revolution over the first revolution of "
              "the analysis window, so that one revolution plays smoothly; 0: none (frames elsewhere every "
              "`vtk_interval_s`)",
          .ref = MS_AT(OutputSpec, vtk_window_frames_per_revolution),
@@ -515,8 +515,9 @@ std::vector<CaseKey> declare() {
          .name = "vtk_meshes",
          .type = K::Boolean,
          .unit = "",
-         .doc = "mesh .vtp files (a mill run: the ring turned to the mill angle of each frame, "
-                "`vtk/ring_NNNNNN.vtp`)",
+         .doc = "mesh .vtp files (a mill run: the drum, ring and covers' discs, turned to the mill angle of "
+                "each frame, `vtk/drum_NNNNNN.vtp` + `vtk/drum.pvd`, and the window's mean force per "
+                "triangle, `vtk/<wall>_force_avg.vtp`)",
          .ref = MS_AT(OutputSpec, vtk_meshes)},
 
         // ---- [mill]

@@ -1,10 +1,12 @@
 #include "io/world_frames.hpp"
 
+#include <algorithm>
+
 namespace ms::io {
 
 bool has_mesh_walls(const dem::World& w) {
     for (const auto& wall : w.walls)
-        if (wall.mesh.n_triangles() > 0) return true;
+        if (wall.output_triangles() > 0) return true;
     return false;
 }
 
@@ -29,22 +31,31 @@ std::vector<std::string> wall_names(const dem::World& w) {
     return names;
 }
 
+namespace {
+
+/// Appends wall wi's output surface (its mesh, then its plane map) turned to the pose.
+void append_surface(MeshFrame& f, const dem::Wall& wall, const dem::WallPose& pose, std::size_t wi) {
+    for (const dem::TriangleMesh* m : {&wall.mesh, &wall.plane_map}) {
+        const auto base = static_cast<std::uint32_t>(f.points.size());
+        for (const Vec3& v : m->vertices)
+            f.points.push_back(pose.to_world(v));
+        for (std::size_t t = 0; t < m->n_triangles(); ++t) {
+            const auto& tri = m->triangles[t];
+            f.triangles.push_back({tri[0] + base, tri[1] + base, tri[2] + base});
+            f.group.push_back(m->triangle_group[t]);
+            f.wall.push_back(static_cast<std::int32_t>(wi));
+        }
+    }
+}
+
+} // namespace
+
 MeshFrame capture_mesh_frame(const dem::World& w) {
     MeshFrame f;
     std::vector<std::size_t> first_triangle(w.walls.size(), 0);
     for (std::size_t wi = 0; wi < w.walls.size(); ++wi) {
-        const dem::Wall& wall = w.walls[wi];
-        const dem::WallPose pose = wall.pose_at(w.time());
-        const auto base = static_cast<std::uint32_t>(f.points.size());
         first_triangle[wi] = f.triangles.size();
-        for (const Vec3& v : wall.mesh.vertices)
-            f.points.push_back(pose.to_world(v));
-        for (std::size_t t = 0; t < wall.mesh.n_triangles(); ++t) {
-            const auto& tri = wall.mesh.triangles[t];
-            f.triangles.push_back({tri[0] + base, tri[1] + base, tri[2] + base});
-            f.group.push_back(wall.mesh.triangle_group[t]);
-            f.wall.push_back(static_cast<std::int32_t>(wi));
-        }
+        append_surface(f, w.walls[wi], w.walls[wi].pose_at(w.time()), wi);
     }
     f.group_names = group_names(w);
     f.wall_names = wall_names(w);
@@ -53,9 +64,16 @@ MeshFrame capture_mesh_frame(const dem::World& w) {
         const dem::WallSlot* slots = w.wall_slots(i);
         for (int s = 0; s < dem::kWallSlots; ++s) {
             const dem::WallSlot& sl = slots[s];
-            if (!sl.active || sl.is_plane || sl.wall >= w.walls.size()) continue;
-            if (sl.primitive >= w.walls[sl.wall].mesh.n_triangles()) continue;
-            f.force[first_triangle[sl.wall] + sl.primitive] -= sl.force; // slot force acts on the particle
+            if (!sl.active || sl.wall >= w.walls.size()) continue;
+            const dem::Wall& wall = w.walls[sl.wall];
+            std::int64_t t = sl.primitive; // a triangle of the mesh, or (a plane) the map's under the contact
+            if (sl.is_plane) {
+                const std::int64_t m = w.plane_map_triangle(sl.wall, w.particles.pos[i]);
+                t = m < 0 ? -1 : m + static_cast<std::int64_t>(wall.mesh.n_triangles());
+            }
+            if (t < 0 || static_cast<std::size_t>(t) >= wall.output_triangles()) continue;
+            f.force[first_triangle[sl.wall] + static_cast<std::size_t>(t)] -=
+                sl.force; // slot force: on the particle
         }
     }
     const auto& sums = w.triangle_force_sums();
@@ -63,9 +81,25 @@ MeshFrame capture_mesh_frame(const dem::World& w) {
         f.force_time_avg.assign(f.triangles.size(), Vec3{});
         const double inv = 1.0 / static_cast<double>(w.triangle_force_steps());
         for (std::size_t wi = 0; wi < w.walls.size(); ++wi)
-            for (std::size_t t = 0; t < sums[wi].size() && t < w.walls[wi].mesh.n_triangles(); ++t)
+            for (std::size_t t = 0; t < sums[wi].size() && t < w.walls[wi].output_triangles(); ++t)
                 f.force_time_avg[first_triangle[wi] + t] = sums[wi][t] * inv;
     }
+    return f;
+}
+
+MeshFrame wall_average_frame(const dem::World& w, std::size_t wi) {
+    MeshFrame f;
+    const dem::Wall& wall = w.walls[wi];
+    append_surface(f, wall, wall.pose_at(w.time()), wi);
+    f.group_names = group_names(w);
+    f.wall_names = wall_names(w);
+    f.force.assign(f.triangles.size(), Vec3{});
+    f.force_time_avg.assign(f.triangles.size(), Vec3{});
+    const auto& sums = w.triangle_force_sums();
+    const double inv = 1.0 / static_cast<double>(std::max<std::uint64_t>(w.triangle_force_steps(), 1));
+    if (wi < sums.size())
+        for (std::size_t t = 0; t < sums[wi].size() && t < f.triangles.size(); ++t)
+            f.force_time_avg[t] = sums[wi][t] * inv;
     return f;
 }
 

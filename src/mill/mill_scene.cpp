@@ -39,10 +39,13 @@ MillScene build_mill_scene(const MillCaseSpec& m, dem::World& w) {
     if (!w.groups.empty()) throw Error("a mill case cannot be combined with other walls");
     auto walls = make_mill_walls(sc.mesh, ring, cover, sc.motion);
     // The covers are flat discs: simulate them as planes of the same group (one
-    // exact contact instead of a triangle search; the disc meshes stay for
-    // output). The drum's ring keeps every particle within the disc radius.
+    // exact contact instead of a triangle search). The disc meshes become the
+    // planes' force maps, for output: the VTK drum shows where each cover is
+    // loaded. The drum's ring keeps every particle within the disc radius.
+    walls[1].plane_map = std::move(walls[1].mesh);
     walls[1].mesh = dem::TriangleMesh{};
     walls[1].planes = {dem::Plane{{0, 0, 0}, {0, 0, 1}, sc.mesh.cover1_group()}};
+    walls[2].plane_map = std::move(walls[2].mesh);
     walls[2].mesh = dem::TriangleMesh{};
     walls[2].planes = {dem::Plane{{0, 0, m.geometry.length_m}, {0, 0, -1}, sc.mesh.cover2_group()}};
     for (auto& wall : walls)

@@ -129,7 +129,8 @@ def report_run(run_dir, out_dir):
                  ("signals.csv: the virtual sensors' signals", "signals.csv"),
                  ("analysis/analysis.json: the methodology's results", os.path.join("analysis", "analysis.json")),
                  ("vtk/particles.pvd: the balls in ParaView", os.path.join("vtk", "particles.pvd")),
-                 ("vtk/ring.pvd: the turning ring with its face forces in ParaView", os.path.join("vtk", "ring.pvd"))]
+                 ("vtk/drum.pvd: the turning drum (ring and covers) with its face forces in ParaView",
+                  os.path.join("vtk", "drum.pvd"))]
     present = [(text, os.path.relpath(os.path.join(run_dir, rel), out_dir)) for text, rel in run_files
                if os.path.isfile(os.path.join(run_dir, rel))]
     if present:
@@ -138,8 +139,9 @@ def report_run(run_dir, out_dir):
     draw(page, outcome, "anim_window_revolution", "The charge over one revolution",
          "The first revolution of the analysis window: the balls of each VTK frame seen along the drum axis "
          "from the front cover, coloured by speed, with the lifters at the drum angle of the frame. In "
-         "ParaView: open vtk/particles.pvd and vtk/ring.pvd (the ring coloured by its face forces, "
-         "force_time_avg).", lambda: fv.window_animation(ctx, out_dir))
+         "ParaView: `pvpython scripts/paraview-mill.py RUN_DIR` opens vtk/particles.pvd and vtk/drum.pvd "
+         "(balls coloured by speed, the ring and covers by the mean force on each triangle, force_time_avg; "
+         "docs/paraview.md).", lambda: fv.window_animation(ctx, out_dir))
     for name, title, caption, fn in rr.RUN_FIGURES:
         draw(page, outcome, name, title, caption, lambda fn=fn: fn(ctx, out_dir))
     return page, outcome

@@ -28,12 +28,12 @@ void MillVtkFrames::begin(RunContext& ctx) {
     fs::create_directories(dir);
     if (!on()) return;
     if (opt_.particles) pvd_particles_ = std::make_unique<io::PvdSeries>((dir / "particles.pvd").string());
-    if (opt_.ring) pvd_ring_ = std::make_unique<io::PvdSeries>((dir / "ring.pvd").string());
+    if (opt_.drum) pvd_drum_ = std::make_unique<io::PvdSeries>((dir / "drum.pvd").string());
     if (ctx.resumed) {
         // frames after the checkpoint are written again: drop them from the index
         const double t_max = ctx.world.time() + 0.5 * ctx.world.dt();
         if (pvd_particles_) pvd_particles_->load_existing(t_max);
-        if (pvd_ring_) pvd_ring_->load_existing(t_max);
+        if (pvd_drum_) pvd_drum_->load_existing(t_max);
     } else {
         write_frame(ctx); // the charge as filled
     }
@@ -66,7 +66,7 @@ void MillVtkFrames::write_frame(RunContext& ctx) {
                                 io::material_names(w));
         pvd_particles_->add(w.time(), "particles_" + name + ".vtp");
     }
-    if (pvd_ring_) {
+    if (pvd_drum_) {
         io::MeshFrame f = io::capture_mesh_frame(w); // turned to the mill angle, this step's forces
         const std::vector<Vec3> sums = flat_sums(w);
         const std::uint64_t steps = w.triangle_force_steps();
@@ -83,8 +83,8 @@ void MillVtkFrames::write_frame(RunContext& ctx) {
         }
         sums_at_frame_ = sums;
         steps_at_frame_ = steps;
-        io::write_mesh_vtp((dir / ("ring_" + name + ".vtp")).string(), f);
-        pvd_ring_->add(w.time(), "ring_" + name + ".vtp");
+        io::write_mesh_vtp((dir / ("drum_" + name + ".vtp")).string(), f);
+        pvd_drum_->add(w.time(), "drum_" + name + ".vtp");
     }
 }
 

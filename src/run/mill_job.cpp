@@ -203,7 +203,7 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
         MillVtkFrames::Options{.interval_s = o.vtk_interval_s,
                                .window_frames_per_rev = o.vtk_window_frames_per_revolution,
                                .particles = o.vtk_particles,
-                               .ring = o.vtk_meshes},
+                               .drum = o.vtk_meshes},
         *phases_ptr, sc.revolution_s, w.dt()));
     RunDriver driver(spec, opt, dir, scene, std::move(obs));
     return driver.run();

@@ -19,27 +19,14 @@ namespace {
 
 constexpr double kEnergyBalanceWarn = 0.03; // |energy_balance_rel_err| above this is a warning
 
-/// Time-averaged force per triangle over the window (Fig. 4b "nodal forces").
+/// Time-averaged force per triangle over the window (Fig. 4b "nodal forces"),
+/// one file per wall: the ring, and the covers' discs (their plane maps).
 void write_mesh_average(const dem::World& w, const std::string& dir) {
-    const double n = static_cast<double>(std::max<std::uint64_t>(w.triangle_force_steps(), 1));
     for (std::size_t wi = 0; wi < w.walls.size(); ++wi) {
-        const dem::Wall& wall = w.walls[wi];
-        if (wall.mesh.triangles.empty()) continue; // plane walls (covers) have no triangles
-        const dem::WallPose pose = wall.pose_at(w.time());
-        io::MeshFrame f;
-        for (const Vec3& v : wall.mesh.vertices)
-            f.points.push_back(pose.to_world(v));
-        f.triangles = wall.mesh.triangles;
-        f.force.assign(wall.mesh.n_triangles(), Vec3{});
-        f.force_time_avg = w.triangle_force_sums()[wi];
-        for (auto& x : f.force_time_avg)
-            x = x / n;
-        for (dem::GroupId g : wall.mesh.triangle_group)
-            f.group.push_back(g);
-        f.wall.assign(wall.mesh.n_triangles(), static_cast<std::int32_t>(wi));
-        f.group_names = io::group_names(w);
-        f.wall_names = io::wall_names(w);
-        io::write_mesh_vtp((fs::path(dir) / "vtk" / fmt::format("{}_force_avg.vtp", wall.name)).string(), f);
+        if (w.walls[wi].output_triangles() == 0) continue;
+        io::write_mesh_vtp(
+            (fs::path(dir) / "vtk" / fmt::format("{}_force_avg.vtp", w.walls[wi].name)).string(),
+            io::wall_average_frame(w, wi));
     }
 }
 

@@ -84,7 +84,8 @@ TEST(E2E, QuickRunFolderHoldsEveryOutput) {
     const std::string d = quick_run_dir();
     for (const char* f :
          {"case.resolved.toml", "signals.csv", "summary.json", "log.txt", "front_view.csv",
-          "geometry/ring.stl", "vtk/ring_force_avg.vtp", "vtk/particles_final.vtp", "vtk/particles.pvd",
+          "geometry/ring.stl", "vtk/ring_force_avg.vtp", "vtk/cover1_force_avg.vtp",
+          "vtk/cover2_force_avg.vtp", "vtk/particles_final.vtp", "vtk/particles.pvd", "vtk/drum.pvd",
           "analysis/analysis.json", "analysis/average_forces.csv", "analysis/torques.csv"})
         EXPECT_TRUE(fs::exists(fs::path(d) / f)) << f;
     const auto s = read_json(d + "/summary.json");

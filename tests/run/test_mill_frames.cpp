@@ -1,6 +1,7 @@
-// The VTK series of a mill run: the ring turned to the mill angle of each
-// frame, frames evenly over the window's first revolution, and per-frame
-// mean forces that add up to the window's mean force per triangle.
+// The VTK series of a mill run: the drum (ring and covers' discs) turned to
+// the mill angle of each frame, frames evenly over the window's first
+// revolution, and per-frame mean forces that add up to the window's mean
+// force per triangle.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -40,7 +41,7 @@ std::vector<Vec3> vec3s(const io::test::ParsedVtp& p, const std::string& name) {
 
 } // namespace
 
-TEST(MillVtkFrames, TheRingTurnsAndOneRevolutionOfTheWindowIsEvenlyFramed) {
+TEST(MillVtkFrames, TheDrumTurnsAndOneRevolutionOfTheWindowIsEvenlyFramed) {
     const fs::path d = io::test::temp_dir("mill_frames");
     const std::string src = MILLSENSE_SOURCE_DIR;
     const io::CaseSpec spec =
@@ -61,7 +62,7 @@ TEST(MillVtkFrames, TheRingTurnsAndOneRevolutionOfTheWindowIsEvenlyFramed) {
     const double rev = 2 * kPi / omega;
 
     // the charge as filled, then k = 0..6 of the window's revolution, at the steps nearest t0 + k rev / 6
-    const auto times = pvd_times((d / "run" / "vtk" / "ring.pvd").string());
+    const auto times = pvd_times((d / "run" / "vtk" / "drum.pvd").string());
     ASSERT_EQ(times.size(), 8u);
     EXPECT_EQ(times[0], 0.0);
     for (int k = 0; k <= 6; ++k)
@@ -69,9 +70,9 @@ TEST(MillVtkFrames, TheRingTurnsAndOneRevolutionOfTheWindowIsEvenlyFramed) {
     EXPECT_NEAR(times.back(), t1, 0.51 * dt);
     EXPECT_EQ(pvd_times((d / "run" / "vtk" / "particles.pvd").string()), times); // the same frames
 
-    // the ring of frame 3 is frame 1's turned by the mill angle between them (about z, counter-clockwise)
-    const auto f1 = io::test::parse_vtp(io::read_file((d / "run" / "vtk" / "ring_000001.vtp").string()));
-    const auto f3 = io::test::parse_vtp(io::read_file((d / "run" / "vtk" / "ring_000003.vtp").string()));
+    // the drum of frame 3 is frame 1's turned by the mill angle between them (about z, counter-clockwise)
+    const auto f1 = io::test::parse_vtp(io::read_file((d / "run" / "vtk" / "drum_000001.vtp").string()));
+    const auto f3 = io::test::parse_vtp(io::read_file((d / "run" / "vtk" / "drum_000003.vtp").string()));
     const auto p1 = vec3s(f1, "Points"), p3 = vec3s(f3, "Points");
     ASSERT_EQ(p1.size(), p3.size());
     const double a = omega * (times[3] - times[1]);
@@ -83,28 +84,39 @@ TEST(MillVtkFrames, TheRingTurnsAndOneRevolutionOfTheWindowIsEvenlyFramed) {
     }
     EXPECT_LT(worst, 1e-9); // metres: the same closed-form rotation, rounding only
 
-    // names by id, as ParaView shows them: the ring's groups (each lifter's FF, BF, TF, AL; the covers')
-    // and the balls' material
-    const std::string ring1 = io::read_file((d / "run" / "vtk" / "ring_000001.vtp").string());
+    // names by id, as ParaView shows them: the drum's groups (each lifter's FF, BF, TF, AL; the covers'),
+    // every group of the drum on some triangle, its walls, and the balls' material
+    const std::string ring1 = io::read_file((d / "run" / "vtk" / "drum_000001.vtp").string());
     const auto groups = io::test::field_strings(ring1, "group_names");
     const auto gid = io::test::values<std::int32_t>(f1.get("group"));
     ASSERT_FALSE(gid.empty());
     for (const char* g : {"lifter0_FF", "lifter0_BF", "lifter0_TF", "lifter0_AL", "cover1", "cover2"})
         EXPECT_NE(std::find(groups.begin(), groups.end(), g), groups.end()) << g;
     EXPECT_LT(static_cast<std::size_t>(*std::max_element(gid.begin(), gid.end())), groups.size());
+    for (std::size_t g = 0; g < groups.size(); ++g)
+        EXPECT_NE(std::find(gid.begin(), gid.end(), static_cast<std::int32_t>(g)), gid.end()) << groups[g];
+    const auto walls = io::test::field_strings(ring1, "wall_names");
+    EXPECT_EQ(walls, (std::vector<std::string>{"ring", "cover1", "cover2"}));
     const auto mats = io::test::field_strings(
         io::read_file((d / "run" / "vtk" / "particles_000001.vtp").string()), "material_names");
     EXPECT_FALSE(mats.empty());
 
     // the per-frame means over the window's six intervals, weighted by their
-    // steps, are the window's mean force per triangle (vtk/ring_force_avg.vtp)
-    const auto avg = io::test::parse_vtp(io::read_file((d / "run" / "vtk" / "ring_force_avg.vtp").string()));
-    const auto window_mean = vec3s(avg, "force_time_avg");
+    // steps, are the window's mean force per triangle (vtk/<wall>_force_avg.vtp,
+    // the drum's walls in order)
+    std::vector<Vec3> window_mean;
+    for (const char* wall : {"ring", "cover1", "cover2"}) {
+        const auto avg = io::test::parse_vtp(
+            io::read_file((d / "run" / "vtk" / fmt::format("{}_force_avg.vtp", wall)).string()));
+        const auto m = vec3s(avg, "force_time_avg");
+        ASSERT_FALSE(m.empty()) << wall;
+        window_mean.insert(window_mean.end(), m.begin(), m.end());
+    }
     std::vector<Vec3> sum(window_mean.size(), Vec3{});
     double weight = 0;
     for (int k = 1; k <= 6; ++k) {
         const auto f = io::test::parse_vtp(
-            io::read_file((d / "run" / "vtk" / fmt::format("ring_{:06d}.vtp", k + 1)).string()));
+            io::read_file((d / "run" / "vtk" / fmt::format("drum_{:06d}.vtp", k + 1)).string()));
         const auto mean = vec3s(f, "force_time_avg");
         ASSERT_EQ(mean.size(), sum.size());
         const double steps =
@@ -120,4 +132,23 @@ TEST(MillVtkFrames, TheRingTurnsAndOneRevolutionOfTheWindowIsEvenlyFramed) {
     }
     ASSERT_GT(scale, 0);
     EXPECT_LT(diff, 1e-9 * scale + 1e-12);
+
+    // the covers' discs carry the covers' load: over the window, each disc's
+    // triangles add up to its group's mean axial force from groups.csv
+    // (every cover contact lies on its disc: the ring keeps the balls inside it)
+    const auto cover_mean_fz = [&](std::size_t first, std::size_t count) {
+        double fz = 0;
+        for (std::size_t t = first; t < first + count; ++t)
+            fz += window_mean[t].z;
+        return fz;
+    };
+    const std::size_t n_ring =
+        vec3s(io::test::parse_vtp(io::read_file((d / "run" / "vtk" / "ring_force_avg.vtp").string())),
+              "force_time_avg")
+            .size();
+    const std::size_t n_cover = (window_mean.size() - n_ring) / 2;
+    const double fz1 = cover_mean_fz(n_ring, n_cover), fz2 = cover_mean_fz(n_ring + n_cover, n_cover);
+    EXPECT_LT(fz1, 0); // the balls press cover1 (z = 0) towards -z and cover2 towards +z
+    EXPECT_GT(fz2, 0);
+    EXPECT_NEAR(fz1, -fz2, 0.5 * std::abs(fz1)); // the charge pushes both ends, not equally at every instant
 }
