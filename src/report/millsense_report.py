@@ -130,7 +130,9 @@ def report_run(run_dir, out_dir):
                  ("analysis/analysis.json: the methodology's results", os.path.join("analysis", "analysis.json")),
                  ("vtk/particles.pvd: the balls in ParaView", os.path.join("vtk", "particles.pvd")),
                  ("vtk/drum.pvd: the turning drum (ring and covers) with its face forces in ParaView",
-                  os.path.join("vtk", "drum.pvd"))]
+                  os.path.join("vtk", "drum.pvd")),
+                 ("vtk/mill.pvsm: the ParaView state of both (paraview --state=...; written by "
+                  "pvpython scripts/paraview-mill.py RUN_DIR)", os.path.join("vtk", "mill.pvsm"))]
     present = [(text, os.path.relpath(os.path.join(run_dir, rel), out_dir)) for text, rel in run_files
                if os.path.isfile(os.path.join(run_dir, rel))]
     if present:
@@ -139,9 +141,9 @@ def report_run(run_dir, out_dir):
     draw(page, outcome, "anim_window_revolution", "The charge over one revolution",
          "The first revolution of the analysis window: the balls of each VTK frame seen along the drum axis "
          "from the front cover, coloured by speed, with the lifters at the drum angle of the frame. In "
-         "ParaView: `pvpython scripts/paraview-mill.py RUN_DIR` opens vtk/particles.pvd and vtk/drum.pvd "
-         "(balls coloured by speed, the ring and covers by the mean force on each triangle, force_time_avg; "
-         "docs/paraview.md).", lambda: fv.window_animation(ctx, out_dir))
+         "In ParaView: pvpython scripts/paraview-mill.py RUN_DIR writes RUN_DIR/vtk/mill.pvsm, which "
+         "paraview --state opens: vtk/particles.pvd and vtk/drum.pvd, the balls coloured by speed, the ring "
+         "and the back cover by the mean force on each triangle (docs/paraview.md).", lambda: fv.window_animation(ctx, out_dir))
     for name, title, caption, fn in rr.RUN_FIGURES:
         draw(page, outcome, name, title, caption, lambda fn=fn: fn(ctx, out_dir))
     return page, outcome
