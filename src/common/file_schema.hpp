@@ -31,7 +31,8 @@ namespace schema {
 // signals.csv: t_s, mill_angle_rad, omega_rad_s, then per sensor and sheet
 // <sensor>_<face>_<component>, then the axial torques of the ring and covers.
 inline constexpr std::array<const char*, 3> kSignalsLead{"t_s", "mill_angle_rad", "omega_rad_s"};
-inline constexpr std::array<const char*, 4> kSheetComponents{"fx_n", "fy_n", "fz_n", "tz_nm"};
+// mc_nm: z-moment about the sheet's centroid (its centre of pressure); runs before it lack the column
+inline constexpr std::array<const char*, 5> kSheetComponents{"fx_n", "fy_n", "fz_n", "tz_nm", "mc_nm"};
 inline constexpr std::array<const char*, 3> kSignalsTrail{"ring_tz_nm", "cover1_tz_nm", "cover2_tz_nm"};
 std::string sheet_column(const std::string& sensor, LifterFace f, const std::string& component);
 std::vector<std::string> signals_columns(const std::vector<std::string>& sensor_names);

@@ -54,6 +54,22 @@ double polar_angle(const Vec3& p) {
 
 } // namespace
 
+std::array<SheetGeometry, 4> measure_sheets(const MillMesh& mesh, int lifter) {
+    std::array<SheetGeometry, 4> out;
+    for (int f = 0; f < kFacesPerLifter; ++f) {
+        const auto face = static_cast<LifterFace>(f);
+        const FaceStats fs = face_stats(mesh.ring, mesh.lifter_group(lifter, face),
+                                        fmt::format("lifter{}_{}", lifter, face_name(face)));
+        SheetGeometry& g = out[static_cast<std::size_t>(f)];
+        g.centroid = fs.centroid;
+        g.centroid_radius_m = std::hypot(fs.centroid.x, fs.centroid.y);
+        g.centroid_angle_deg = polar_angle(fs.centroid) * 180 / kPi;
+        g.normal_angle_deg = std::atan2(-fs.normal.y, -fs.normal.x) * 180 / kPi;
+        g.area_m2 = fs.area;
+    }
+    return out;
+}
+
 MeasuredAngles measure_face_angles(const MillMesh& mesh, int lifter) {
     if (mesh.n_lifters < 2) throw Error("mill mesh: measuring face angles needs at least two lifters");
     const auto stats = [&](int i, LifterFace f) {

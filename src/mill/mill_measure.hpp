@@ -2,6 +2,7 @@
 // Geometry measured back from a built mesh: the face angles of eqs. 8-11 and
 // the internal volume. Nothing here reads the spec's lifter dimensions; the
 // tests use it to check that the mesh is the lifter the paper describes.
+#include <array>
 #include <vector>
 
 #include "dem/walls.hpp"
@@ -38,6 +39,22 @@ struct MeasuredAngles {
 /// Measure lifter `lifter` of a mesh built by build_mill_mesh (or a user mesh
 /// with the same group names). Throws ms::Error if a face group is empty.
 MeasuredAngles measure_face_angles(const MillMesh& mesh, int lifter = 0);
+
+/// One sheet of a lifter as a force acts around it: its area centroid (body
+/// frame, t = 0) and its area-weighted mean normal. The compressive normal
+/// points into the sheet (opposite to the mesh normal, which points to the
+/// particles): a force of balls pressing on the sheet has F . n > 0.
+struct SheetGeometry {
+    Vec3 centroid{};                 // m, body frame
+    double centroid_radius_m = 0;    // distance of the centroid from the drum axis
+    double centroid_angle_deg = 0;   // polar angle of the centroid at t = 0
+    double normal_angle_deg = 0;     // polar angle of the compressive normal (x-y part)
+    double area_m2 = 0;
+};
+
+/// The four sheets of lifter `lifter`, in mill::LifterFace order (FF, BF, TF,
+/// AL). Throws ms::Error if a group is empty.
+std::array<SheetGeometry, 4> measure_sheets(const MillMesh& mesh, int lifter);
 
 /// Angle of each lifter's back-face centroid at t = 0, degrees in [0, 360):
 /// where the virtual sensors of a user mesh (mill.user_stl) start. NaN for a

@@ -51,8 +51,21 @@ nlohmann::json condition_json(const io::CaseSpec& spec, const mill::MillScene& s
                      {"front_face_angle_deg", m.geometry.lifter.front_face_angle_deg},
                      {"first_lifter_back_face_deg", m.geometry.first_lifter_back_face_deg}};
     nlohmann::json sensors = nlohmann::json::array();
-    for (const auto& s : layout.sensors)
-        sensors.push_back({{"name", s.name}, {"lifter", s.lifter}, {"theta0_deg", s.theta0_deg}});
+    for (const auto& s : layout.sensors) {
+        // each sheet's centroid and compressive normal, as angles from the sensor's back face
+        // (theta0_deg) and the centroid's distance from the axis: the analysis's mesh frames
+        nlohmann::json sheets;
+        for (int f = 0; f < mill::kFacesPerLifter; ++f) {
+            const mill::SheetGeometry& g = s.geometry[static_cast<std::size_t>(f)];
+            sheets[std::string(mill::face_name(static_cast<mill::LifterFace>(f)))] = {
+                {"centroid_radius_m", g.centroid_radius_m},
+                {"centroid_offset_deg", std::remainder(g.centroid_angle_deg - s.theta0_deg, 360.0)},
+                {"normal_offset_deg", std::remainder(g.normal_angle_deg - s.theta0_deg, 360.0)},
+                {"area_m2", g.area_m2}};
+        }
+        sensors.push_back(
+            {{"name", s.name}, {"lifter", s.lifter}, {"theta0_deg", s.theta0_deg}, {"sheets", sheets}});
+    }
     j["sensors"] = sensors;
     return j;
 }

@@ -33,6 +33,8 @@ const std::vector<std::string> kComments{
     "millsense virtual-sensor signals. Forces: exerted BY the particles ON the sheet, N, global frame "
     "(z = drum axis, y up, gravity -y).",
     "*_tz_nm: z-torque about the drum axis of those contact forces (sum of r x F), N m.",
+    "*_mc_nm: z-moment of those forces about the sheet's centroid (summary.json sensors[].sheets), N m: "
+    "tz - (c x F)_z, c turned to the mill angle; its centre of pressure lies mc / F_N from the centroid.",
     "Each row is the mean over one sample interval; t_s is its midpoint, mill_angle_rad the drum angle there "
     "(angles from +x, counter-clockwise, growing with omega t)."};
 

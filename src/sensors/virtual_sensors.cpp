@@ -23,6 +23,7 @@ SensorLayout make_layout(const mill::MillMesh& mesh, const mill::MillGeometrySpe
         s.theta0_deg = theta0;
         for (int f = 0; f < mill::kFacesPerLifter; ++f)
             s.sheets[f] = mesh.lifter_group(lifter, static_cast<mill::LifterFace>(f));
+        s.geometry = mill::measure_sheets(mesh, lifter);
         L.sensors.push_back(s);
     };
     // Back-face angles at t = 0: the parametric drum's by construction, a user
@@ -62,7 +63,7 @@ SensorLayout make_layout(const mill::MillMesh& mesh, const mill::MillGeometrySpe
 
 SignalRecorder::SignalRecorder(SensorLayout layout, double interval_s, const dem::Kinematics& mill_motion)
     : layout_(std::move(layout)), interval_s_(interval_s), motion_(mill_motion) {
-    acc_.assign(layout_.sensors.size() * 16 + 3, 0.0);
+    acc_.assign(layout_.sensors.size() * 4 * kPerSheet + 3, 0.0);
 }
 
 std::vector<std::string> SignalRecorder::columns() const {
@@ -75,14 +76,19 @@ std::vector<std::string> SignalRecorder::columns() const {
 bool SignalRecorder::accumulate(const dem::World& w) {
     const double dt = w.dt();
     const auto& loads = w.group_loads();
+    // the sheets turn with the mill about the z axis through the origin (mill frame)
+    const double angle = motion_.angle_at(w.time()), ca = std::cos(angle), sa = std::sin(angle);
     std::size_t q = 0;
     for (const auto& s : layout_.sensors)
-        for (dem::GroupId g : s.sheets) {
-            const dem::GroupLoad& L = loads[g];
+        for (std::size_t k = 0; k < s.sheets.size(); ++k) {
+            const dem::GroupLoad& L = loads[s.sheets[k]];
+            const Vec3& cb = s.geometry[k].centroid;
+            const double cx = ca * cb.x - sa * cb.y, cy = sa * cb.x + ca * cb.y;
             acc_[q++] += L.force.x * dt;
             acc_[q++] += L.force.y * dt;
             acc_[q++] += L.force.z * dt;
             acc_[q++] += L.torque_axis * dt;
+            acc_[q++] += (L.torque_axis - (cx * L.force.y - cy * L.force.x)) * dt;
         }
     acc_[q++] += ring_torque_nm(layout_, loads) * dt;
     acc_[q++] += loads[layout_.cover1].torque_axis * dt;
@@ -94,7 +100,7 @@ bool SignalRecorder::accumulate(const dem::World& w) {
     pending_.t_mid_s = t_start_ + 0.5 * t_acc_;
     pending_.mill_angle_rad = motion_.angle_at(pending_.t_mid_s);
     pending_.omega_rad_s = motion_.omega_at(pending_.t_mid_s);
-    const std::size_t nsheet = layout_.sensors.size() * 16;
+    const std::size_t nsheet = layout_.sensors.size() * 4 * kPerSheet;
     pending_.sheet.resize(nsheet);
     for (std::size_t k = 0; k < nsheet; ++k)
         pending_.sheet[k] = acc_[k] / t_acc_;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dem/world.hpp"
+#include "mill/mill_measure.hpp"
 #include "mill/mill_mesh.hpp"
 #include "mill/mill_spec.hpp"
 
@@ -22,6 +23,10 @@ struct SensorLayout {
         int lifter = 0;        // lifter index in the mesh
         double theta0_deg = 0; // back-face angle at t = 0
         std::array<dem::GroupId, 4> sheets{};
+        /// Each sheet's centroid and mean normal, measured from the mesh (body
+        /// frame, t = 0): the point the sheet's moment is recorded about, and
+        /// the analysis's face frames and lever arms (`--frames mesh`).
+        std::array<mill::SheetGeometry, 4> geometry{};
     };
     std::vector<Sensor> sensors;
     std::vector<dem::GroupId> ring_groups; // every group of the ring wall
@@ -42,10 +47,16 @@ inline double ring_torque_nm(const SensorLayout& layout, const std::vector<dem::
 SensorLayout make_layout(const mill::MillMesh& mesh, const mill::MillGeometrySpec& geom,
                          const mill::SensorSpec& spec);
 
+/// Recorded quantities per sheet, in signals.csv order (schema::kSheetComponents):
+/// the force (x, y, z), its z-torque about the drum axis, and its z-moment
+/// about the sheet's centroid (tz - (c x F)_z with the centroid c turned to
+/// the mill angle of the step): a sheet's centre of pressure.
+inline constexpr std::size_t kPerSheet = 5;
+
 /// One sample: means over [t_start, t_end).
 struct SensorSample {
     double t_mid_s = 0, mill_angle_rad = 0, omega_rad_s = 0;
-    std::vector<double> sheet; // per sensor, per sheet: fx, fy, fz, tz (N, N m)
+    std::vector<double> sheet; // per sensor, per sheet: fx, fy, fz, tz, mc (N, N m)
     double ring_tz_nm = 0, cover1_tz_nm = 0, cover2_tz_nm = 0;
 };
 

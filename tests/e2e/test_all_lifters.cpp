@@ -44,7 +44,7 @@ TEST(E2E, AllLiftersSheetForcesSumToTheRing) {
         if (!rec.accumulate(w)) continue;
         const sensors::SensorSample smp = rec.take();
         double fx = 0, fy = 0, tz = 0;
-        for (std::size_t k = 0; k < smp.sheet.size(); k += 4) {
+        for (std::size_t k = 0; k < smp.sheet.size(); k += sensors::kPerSheet) {
             fx += smp.sheet[k];
             fy += smp.sheet[k + 1];
             tz += smp.sheet[k + 3];

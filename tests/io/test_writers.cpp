@@ -318,12 +318,14 @@ TEST(WriteErrors, ForceStopsWhenTheOldRunCannotBeRemoved) {
 // the report reads them from.
 TEST(FileSchema, SignalsColumnsFollowTheSheetOrderAndTheJsonSaysSo) {
     const auto c = ms::schema::signals_columns({"vs1", "vs2"});
-    ASSERT_EQ(c.size(), 3u + 2 * 16 + 3);
+    ASSERT_EQ(c.size(), 3u + 2 * 20 + 3); // five quantities per sheet
     EXPECT_EQ(c[3], "vs1_FF_fx_n");
-    EXPECT_EQ(c[7], "vs1_BF_fx_n");
-    EXPECT_EQ(c[11], "vs1_TF_fx_n");
-    EXPECT_EQ(c[15], "vs1_AL_fx_n");
-    EXPECT_EQ(c[19], "vs2_FF_fx_n");
+    EXPECT_EQ(c[6], "vs1_FF_tz_nm");
+    EXPECT_EQ(c[7], "vs1_FF_mc_nm");
+    EXPECT_EQ(c[8], "vs1_BF_fx_n");
+    EXPECT_EQ(c[13], "vs1_TF_fx_n");
+    EXPECT_EQ(c[18], "vs1_AL_fx_n");
+    EXPECT_EQ(c[23], "vs2_FF_fx_n");
     EXPECT_EQ(c.back(), "cover2_tz_nm");
     EXPECT_EQ(
         ms::schema::groups_columns({"floor"}),

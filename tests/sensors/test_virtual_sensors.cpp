@@ -104,7 +104,10 @@ TEST(SensorLayout, UserMeshSensorsStartAtItsOwnBackFaces) {
 // downwards and a z-torque x F_y = -0.02 m g. With dt = 30 us and 100 us
 // samples an interval closes after 3 steps (90 us: the rule closes it within
 // half a step); every sample is the mean over its own steps, timed at their
-// midpoint, with the drum angle of that time.
+// midpoint, with the drum angle of that time. The sheet's moment about its
+// centroid c (5 mm from the axis, turning with the drum at 2 rad/s) is the
+// closed form -m g (0.02 - c_x(t)): the ball's weight acting 0.02 - c_x from
+// the centroid, i.e. the centre of pressure at the ball's contact point.
 TEST(SignalRecorder, SamplesAreIntervalMeansAtTheirMidpoints) {
     using namespace ms::dem;
     using namespace ms::dem::verify;
@@ -123,14 +126,17 @@ TEST(SignalRecorder, SamplesAreIntervalMeansAtTheirMidpoints) {
     const GroupId g = w.group_id("floor");
     SensorLayout L;
     L.sensors.push_back({"vs1", 0, 90, {g, g, g, g}});
+    L.sensors[0].geometry[0].centroid = {0.005, 0, 0}; // FF: turns with the drum
+    L.sensors[0].geometry[1].centroid = {0.02, 0, 0};  // BF: under the ball at t = 0
     L.ring_groups = {g, g};
     L.cover1 = L.cover2 = g;
     Kinematics turn;
     turn.omega_rad_s = 2;
     SignalRecorder rec(L, 1e-4, turn);
-    ASSERT_EQ(rec.columns().size(), 3u + 16u + 3u);
+    ASSERT_EQ(rec.columns().size(), 3u + 4 * kPerSheet + 3u);
     EXPECT_EQ(rec.columns()[3], "vs1_FF_fx_n");
-    EXPECT_EQ(rec.columns()[7], "vs1_BF_fx_n");
+    EXPECT_EQ(rec.columns()[7], "vs1_FF_mc_nm");
+    EXPECT_EQ(rec.columns()[8], "vs1_BF_fx_n");
     const double mg = w.particles.mass[0] * 9.81;
     int samples = 0;
     for (int step = 1; step <= 30000; ++step) {
@@ -150,6 +156,12 @@ TEST(SignalRecorder, SamplesAreIntervalMeansAtTheirMidpoints) {
             EXPECT_NEAR(s.sheet[3], -0.02 * mg, 1e-6 * mg);
             EXPECT_NEAR(s.ring_tz_nm, 2 * s.sheet[3], 1e-12); // two ring groups, both the floor
             EXPECT_EQ(s.cover1_tz_nm, s.sheet[3]);
+            // the interval mean of cos(2 t) is cos(2 t_mid) to (2 dt_sample)^2 / 24 = 2e-9
+            const double cx = 0.005 * std::cos(2 * s.t_mid_s);
+            EXPECT_NEAR(s.sheet[4], -mg * (0.02 - cx), 1e-6 * mg);
+            // BF's centroid is turned too: 0.02 m from the axis at the drum angle
+            const double cx_bf = 0.02 * std::cos(2 * s.t_mid_s);
+            EXPECT_NEAR(s.sheet[kPerSheet + 4], -mg * (0.02 - cx_bf), 1e-6 * mg);
         }
         ++samples;
     }
