@@ -111,4 +111,19 @@ double paper_face_torque_nm(Face f, LocalForce lf, double alpha, const LeverArms
     return 0.0;
 }
 
+FaceModel paper_face_model(Face f, const FaceAngles& fa, double alpha, const LeverArms& arms) {
+    const double off = fa.offset_rad(f);
+    switch (f) {
+    case Face::FF:
+        return {off, off + alpha - 0.5 * kPi, arms.ff_m}; // eq. 16: sin(a + th) e_x - cos(a + th) e_y
+    case Face::BF:
+        return {0.0, 0.5 * kPi, arms.bf_m}; // eq. 20: e_t
+    case Face::TF:
+        return {off, off, arms.tf_m}; // eq. 22: e_r
+    case Face::AL:
+        return {off, off, arms.al_m}; // eq. 18: e_r
+    }
+    return {};
+}
+
 } // namespace ms::analysis

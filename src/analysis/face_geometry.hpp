@@ -3,6 +3,7 @@
 // orthonormal local frames (eqs. 16-23, parallels corrected, see
 // docs/analysis.md) and the lever-arm torques of eqs. 27-30.
 #include <array>
+#include <cmath>
 #include <string>
 
 #include "common/file_schema.hpp"
@@ -70,5 +71,41 @@ inline std::array<double, 2> to_global(const FaceFrame& fr, LocalForce lf) {
 /// Resisting torque of one face of one lifter (eqs. 27-30), N m; positive
 /// when it opposes the counter-clockwise rotation (drive must supply it).
 double paper_face_torque_nm(Face f, LocalForce lf, double alpha_rad, const LeverArms& arms);
+
+/// A face as the methodology sees it, in the lifter's own frame: where its
+/// centre is (angle from the back face, distance from the axis) and which
+/// way its compressive normal points (angle from the back face). The frame
+/// is (n, p) with p = n turned by -90 deg, which is the paper's p for every
+/// face; the torque is that of the whole force acting at the centre,
+/// T = -(c x F)_z = -r (F_N sin(phi_n - theta_c) - F_P cos(phi_n - theta_c)),
+/// which for the paper's faces is eqs. 27-30 (docs/analysis.md, "Face models").
+struct FaceModel {
+    double centre_offset_rad = 0; // theta_c - theta_BF
+    double normal_offset_rad = 0; // phi_n - theta_BF
+    double lever_arm_m = 0;       // |c|
+};
+
+/// The paper's model of face f: centres at eqs. 8-11's angles, eqs. 16-23's
+/// normals, the given arms.
+FaceModel paper_face_model(Face f, const FaceAngles& fa, double alpha_rad, const LeverArms& arms);
+
+/// The frame of a face model when the back face is at theta_bf.
+inline FaceFrame model_frame(const FaceModel& m, double theta_bf_rad) {
+    const double phi = theta_bf_rad + m.normal_offset_rad;
+    const double c = std::cos(phi), s = std::sin(phi);
+    return {c, s, s, -c};
+}
+
+/// T = -(c x F)_z of the face's force at its model centre, from its local components.
+inline double model_torque_nm(const FaceModel& m, LocalForce lf) {
+    const double d = m.normal_offset_rad - m.centre_offset_rad;
+    return -m.lever_arm_m * (lf.normal_n * std::sin(d) - lf.parallel_n * std::cos(d));
+}
+
+/// The same from the global force when the back face is at theta_bf.
+inline double model_torque_nm(const FaceModel& m, double theta_bf_rad, double fx_n, double fy_n) {
+    const double th = theta_bf_rad + m.centre_offset_rad;
+    return m.lever_arm_m * (fx_n * std::sin(th) - fy_n * std::cos(th));
+}
 
 } // namespace ms::analysis

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "analysis/stats.hpp"
 #include "analysis/time_delay.hpp"
@@ -25,28 +26,54 @@ double interp(const std::vector<double>& x, const std::vector<double>& y, double
     return y[i - 1] * (1 - w) + y[i] * w;
 }
 
+/// Per face, per sample: the local forces in the chosen frames and the
+/// face's resisting torque by each path (docs/analysis.md, "Where the gap to
+/// P_DEM,Ring comes from"): exact (-tz), the force at the sheet's real
+/// centroid (mesh), the paper's frames with the printed and the corrected
+/// arms; and, for the centre of pressure, the moment about the centroid and
+/// the normal force on the mesh's normal.
 struct SensorSeries {
-    std::array<std::vector<double>, 4> normal, parallel, exact; // per face, per sample
+    std::array<std::vector<double>, 4> normal, parallel, exact, centroid, paper_arms, centroid_arms;
+    std::array<std::vector<double>, 4> moment, mesh_normal;
+};
+
+/// The faces of one sensor by each model, indexed by face_index().
+struct SensorModels {
+    std::array<FaceModel, 4> chosen, paper_arms, centroid_arms;
+    std::optional<std::array<FaceModel, 4>> mesh;
 };
 
 SensorSeries local_series(const CsvTable& sig, const SensorInfo& s, const std::vector<double>& mill,
-                          const FaceAngles& fa, double alpha) {
+                          const SensorModels& m) {
     SensorSeries out;
     const std::size_t n = sig.rows();
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     for (Face f : kFaces) {
-        const int k = face_index(f);
+        const auto k = static_cast<std::size_t>(face_index(f));
         const auto& fx = sig.col(sheet_column(s.name, f, "fx_n"));
         const auto& fy = sig.col(sheet_column(s.name, f, "fy_n"));
         const auto& tz = sig.col(sheet_column(s.name, f, "tz_nm"));
-        out.normal[k].resize(n);
-        out.parallel[k].resize(n);
-        out.exact[k].resize(n);
-        const double off = s.theta0_rad + fa.offset_rad(f); // eqs. 12-15
+        const std::string mc_col = sheet_column(s.name, f, "mc_nm");
+        const std::vector<double>* mc = sig.has(mc_col) ? &sig.col(mc_col) : nullptr;
+        for (auto* v : {&out.normal[k], &out.parallel[k], &out.exact[k], &out.centroid[k], &out.paper_arms[k],
+                        &out.centroid_arms[k], &out.moment[k], &out.mesh_normal[k]})
+            v->assign(n, nan);
         for (std::size_t i = 0; i < n; ++i) {
-            const LocalForce lf = to_local(face_frame(f, mill[i] + off, alpha), fx[i], fy[i]);
+            const double th_bf = mill[i] + s.theta0_rad; // eq. 12; eqs. 13-15 are the models' offsets
+            const LocalForce lf = to_local(model_frame(m.chosen[k], th_bf), fx[i], fy[i]);
             out.normal[k][i] = lf.normal_n; // NaN in fx or fy propagates: the sample is missing
             out.parallel[k][i] = lf.parallel_n;
             out.exact[k][i] = -tz[i]; // resisting sign, like eqs. 27-30
+            out.paper_arms[k][i] = model_torque_nm(m.paper_arms[k], th_bf, fx[i], fy[i]);
+            out.centroid_arms[k][i] = model_torque_nm(m.centroid_arms[k], th_bf, fx[i], fy[i]);
+            if (m.mesh) {
+                const FaceModel& mm = (*m.mesh)[k];
+                out.centroid[k][i] = model_torque_nm(mm, th_bf, fx[i], fy[i]);
+                out.mesh_normal[k][i] = to_local(model_frame(mm, th_bf), fx[i], fy[i]).normal_n;
+                // recorded each step about the turning centroid; runs before the column: from the
+                // sample means (exact to the centroid's turn within one sample)
+                out.moment[k][i] = mc ? (*mc)[i] : out.centroid[k][i] - out.exact[k][i];
+            }
         }
     }
     return out;
@@ -55,7 +82,7 @@ SensorSeries local_series(const CsvTable& sig, const SensorInfo& s, const std::v
 // P_Forces of each pooled pulse on its own: eq. 32 with that pulse in place
 // of the average. Over whole revolutions the time-delay sum of eq. 31 has the
 // mean N_lft x (grid mean of the profile), so no time series is needed.
-void per_pulse_power(RunAnalysis& res, double alpha, int n_lifters) {
+void per_pulse_power(RunAnalysis& res, int n_lifters) {
     const PulseAverage& ff = res.faces[face_index(Face::FF)].normal;
     for (std::size_t k = 0; k < ff.labels.size(); ++k) {
         double torque = 0;
@@ -74,7 +101,8 @@ void per_pulse_power(RunAnalysis& res, double alpha, int n_lifters) {
             }
             double sum = 0;
             for (std::size_t j = 0; j < res.grid.n; ++j)
-                sum += paper_face_torque_nm(f, {(*fn)[j], (*fp)[j]}, alpha, res.arms);
+                sum += model_torque_nm(res.models[static_cast<std::size_t>(face_index(f))],
+                                       {(*fn)[j], (*fp)[j]});
             torque += sum / static_cast<double>(res.grid.n);
         }
         if (!complete) continue;
@@ -210,12 +238,14 @@ using PulseStarts = std::vector<std::pair<double, int>>;
 
 // Pulse separation: a pulse starts each time the front face passes theta_ref
 // (eq. 14 angle); complete pulses in the window, the first opt.discard dropped.
-std::vector<PulseStarts> pulse_starts(const std::vector<SensorInfo>& sensors, const WindowAngles& win,
+std::vector<PulseStarts> pulse_starts(const std::vector<SensorInfo>& sensors,
+                                      const std::vector<SensorModels>& models, const WindowAngles& win,
                                       const AnalyzeOptions& opt, RunAnalysis& res) {
     const double theta_ref = opt.theta_ref_deg / kDeg;
+    const auto ff = static_cast<std::size_t>(face_index(Face::FF));
     std::vector<PulseStarts> starts(sensors.size());
     for (std::size_t k = 0; k < sensors.size(); ++k) {
-        const double off_ff = sensors[k].theta0_rad + res.angles.epsilon_rad;
+        const double off_ff = sensors[k].theta0_rad + models[k].chosen[ff].centre_offset_rad;
         const double f0 = win.start_rad + off_ff, f1 = win.end_rad + off_ff;
         auto m = static_cast<long>(std::ceil((f0 - theta_ref) / kTwoPi - 1e-12));
         int number = 0;
@@ -236,28 +266,34 @@ std::vector<PulseStarts> pulse_starts(const std::vector<SensorInfo>& sensors, co
 // Average pulses of every face, pooled over sensors (§4.2), and the
 // single-lifter torque profile of eqs. 27-30 from the average forces.
 void average_faces(const RunInput& in, const std::vector<SensorInfo>& sensors,
-                   const std::vector<SensorSeries>& series, const std::vector<PulseStarts>& starts,
-                   const std::vector<double>& mill, RunAnalysis& res) {
-    const double alpha = in.geometry.front_face_angle_rad;
+                   const std::vector<SensorModels>& models, const std::vector<SensorSeries>& series,
+                   const std::vector<PulseStarts>& starts, const std::vector<double>& mill,
+                   RunAnalysis& res) {
     const std::span<const double> mill_span(mill);
     const double max_gap = default_max_gap_rad(mill_span, res.grid);
+    const auto ff = static_cast<std::size_t>(face_index(Face::FF));
     for (Face f : kFaces) {
         const int fi = face_index(f);
+        const auto fu = static_cast<std::size_t>(fi);
         auto pool = [&](auto member) {
             std::vector<PulseSource> src;
             for (std::size_t k = 0; k < sensors.size(); ++k) {
-                const double off = sensors[k].theta0_rad + res.angles.offset_rad(f);
-                const double shift = res.angles.offset_rad(f) - res.angles.epsilon_rad;
+                const double off = sensors[k].theta0_rad + models[k].chosen[fu].centre_offset_rad;
+                const double shift =
+                    models[k].chosen[fu].centre_offset_rad - models[k].chosen[ff].centre_offset_rad;
                 for (auto [s0, num] : starts[k])
-                    src.push_back({Channel{mill_span, std::span<const double>((series[k].*member)[fi]), off},
+                    src.push_back({Channel{mill_span, std::span<const double>((series[k].*member)[fu]), off},
                                    s0 + shift, fmt::format("{}_p{}", sensors[k].name, num)});
             }
             return average_pulses(src, res.grid, max_gap);
         };
-        FaceResult& fr = res.faces[fi];
+        FaceResult& fr = res.faces[fu];
         fr.normal = pool(&SensorSeries::normal);
         fr.parallel = pool(&SensorSeries::parallel);
         fr.exact_torque = pool(&SensorSeries::exact);
+        fr.paper_arms_torque = pool(&SensorSeries::paper_arms);
+        fr.centroid_arms_torque = pool(&SensorSeries::centroid_arms);
+        if (res.mesh_available) fr.centroid_torque = pool(&SensorSeries::centroid);
         for (const auto* pa : {&fr.normal, &fr.parallel, &fr.exact_torque})
             for (const auto& r : pa->rejected)
                 res.warnings.push_back(fmt::format("face {}: pulse {}", face_name(f), r));
@@ -268,23 +304,23 @@ void average_faces(const RunInput& in, const std::vector<SensorInfo>& sensors,
         fr.torque_profile_nm.resize(res.grid.n);
         for (std::size_t j = 0; j < res.grid.n; ++j)
             fr.torque_profile_nm[j] =
-                paper_face_torque_nm(f, {fr.normal.mean[j], fr.parallel.mean[j]}, alpha, res.arms);
+                model_torque_nm(res.models[fu], {fr.normal.mean[j], fr.parallel.mean[j]});
     }
-    res.n_pulses = static_cast<int>(res.faces[face_index(Face::FF)].normal.pulses.size());
+    res.n_pulses = static_cast<int>(res.faces[ff].normal.pulses.size());
 }
 
 /// Window means summed over the faces, N m (eq. 31 paths and the direct sums).
 struct TorqueSums {
-    double time_delay = 0, exact = 0, paper = 0, centroid = 0, direct = 0, direct_exact = 0;
+    double time_delay = 0, exact = 0, paper_arms = 0, centroid_arms = 0, centroid = 0;
+    double direct = 0, direct_exact = 0, direct_centroid = 0;
 };
 
 // Time delay of the average pulses to all lifters (eqs. 24-25, 31) and the
 // window means; with every lifter recorded also the direct sums over them.
 // idx: the window's sample rows.
 TorqueSums lifter_sums(const RunInput& in, const std::vector<SensorInfo>& sensors,
-                       const std::vector<SensorSeries>& series, const std::vector<std::size_t>& idx,
-                       RunAnalysis& res) {
-    const double alpha = in.geometry.front_face_angle_rad;
+                       const std::vector<SensorModels>& models, const std::vector<SensorSeries>& series,
+                       const std::vector<std::size_t>& idx, RunAnalysis& res) {
     std::vector<int> lifters;
     for (const auto& s : sensors)
         lifters.push_back(s.lifter);
@@ -295,34 +331,55 @@ TorqueSums lifter_sums(const RunInput& in, const std::vector<SensorInfo>& sensor
     const int nl = in.geometry.n_lifters;
     TorqueSums sum;
     for (Face f : kFaces) {
-        FaceResult& fr = res.faces[face_index(f)];
+        const auto fi = static_cast<std::size_t>(face_index(f));
+        FaceResult& fr = res.faces[fi];
         std::vector<double> ref(idx.size());
         for (std::size_t k = 0; k < idx.size(); ++k)
-            ref[k] = res.mill_angle_rad[k] + sensors[0].theta0_rad + res.angles.offset_rad(f);
+            ref[k] = res.mill_angle_rad[k] + sensors[0].theta0_rad + models[0].chosen[fi].centre_offset_rad;
+        const auto mean_delayed = [&](const std::vector<double>& profile) {
+            return time_weighted_mean(res.t_s, delayed_sum_series(profile, res.grid, nl, ref));
+        };
         fr.torque_nm = delayed_sum_series(fr.torque_profile_nm, res.grid, nl, ref);
         fr.exact_torque_nm = delayed_sum_series(fr.exact_torque.mean, res.grid, nl, ref);
         fr.mean_torque_nm = time_weighted_mean(res.t_s, fr.torque_nm);
         fr.mean_exact_torque_nm = time_weighted_mean(res.t_s, fr.exact_torque_nm);
+        fr.mean_paper_arms_torque_nm = mean_delayed(fr.paper_arms_torque.mean);
+        fr.mean_centroid_arms_torque_nm = mean_delayed(fr.centroid_arms_torque.mean);
+        fr.mean_centroid_torque_nm = res.mesh_available ? mean_delayed(fr.centroid_torque.mean) : kNaN;
         sum.time_delay += fr.mean_torque_nm;
         sum.exact += fr.mean_exact_torque_nm;
-        // Eqs. 27-30 are linear in the arm, so the other arm choice is a rescale.
-        sum.paper += fr.mean_torque_nm * res.arms_paper.of(f) / res.arms.of(f);
-        sum.centroid += fr.mean_torque_nm * res.arms_centroid.of(f) / res.arms.of(f);
+        sum.paper_arms += fr.mean_paper_arms_torque_nm;
+        sum.centroid_arms += fr.mean_centroid_arms_torque_nm;
+        sum.centroid += fr.mean_centroid_torque_nm;
+        // the centre of pressure: the force-weighted mean offset from the centroid along the sheet, mc / F_N
+        if (res.mesh_available) {
+            double m = 0, n = 0;
+            for (std::size_t s = 0; s < series.size(); ++s)
+                for (std::size_t i : idx)
+                    if (std::isfinite(series[s].moment[fi][i]) && std::isfinite(series[s].mesh_normal[fi][i]))
+                        m += series[s].moment[fi][i], n += series[s].mesh_normal[fi][i];
+            fr.centre_of_pressure_offset_m = n != 0 ? m / n : kNaN;
+            fr.mean_normal_force_mesh_n = n / static_cast<double>(idx.size());
+        }
         if (res.all_lifters) {
             fr.direct_torque_nm.assign(idx.size(), 0.0);
             fr.direct_exact_torque_nm.assign(idx.size(), 0.0);
+            std::vector<double> direct_centroid(idx.size(), 0.0);
             for (std::size_t s = 0; s < series.size(); ++s)
                 for (std::size_t k = 0; k < idx.size(); ++k) {
                     const std::size_t i = idx[k];
-                    const int fi = face_index(f);
-                    fr.direct_torque_nm[k] += paper_face_torque_nm(
-                        f, {series[s].normal[fi][i], series[s].parallel[fi][i]}, alpha, res.arms);
+                    fr.direct_torque_nm[k] += model_torque_nm(
+                        models[s].chosen[fi], {series[s].normal[fi][i], series[s].parallel[fi][i]});
                     fr.direct_exact_torque_nm[k] += series[s].exact[fi][i];
+                    direct_centroid[k] += series[s].centroid[fi][i];
                 }
             fr.mean_direct_torque_nm = time_weighted_mean(res.t_s, fr.direct_torque_nm);
             fr.mean_direct_exact_torque_nm = time_weighted_mean(res.t_s, fr.direct_exact_torque_nm);
+            fr.mean_direct_centroid_torque_nm =
+                res.mesh_available ? time_weighted_mean(res.t_s, direct_centroid) : kNaN;
             sum.direct += fr.mean_direct_torque_nm;
             sum.direct_exact += fr.mean_direct_exact_torque_nm;
+            sum.direct_centroid += fr.mean_direct_centroid_torque_nm;
         }
     }
     return sum;
@@ -378,6 +435,64 @@ void ring_power(const RunInput& in, const std::vector<std::size_t>& idx, RunAnal
     res.diff_forces_exact_dem_pct = diff(res.p_forces_exact_w);
 }
 
+// The face models of each sensor: the chosen ones (--frames), the paper's
+// with either arm, and the mesh's when summary.json has them.
+std::vector<SensorModels> sensor_models(const RunInput& in, const std::vector<SensorInfo>& sensors,
+                                        const AnalyzeOptions& opt, RunAnalysis& res) {
+    const double alpha = in.geometry.front_face_angle_rad;
+    res.mesh_available = std::all_of(sensors.begin(), sensors.end(),
+                                     [](const SensorInfo& s) { return s.mesh_models.has_value(); });
+    bool mesh = false;
+    switch (opt.frames) {
+    case FrameChoice::Mesh:
+        if (!res.mesh_available)
+            throw Error(
+                fmt::format("{}: --frames mesh: summary.json has no sheet geometry (sensors[].sheets) "
+                            "for every sensor; a run written before it needs --frames paper",
+                            in.source));
+        mesh = true;
+        break;
+    case FrameChoice::Paper:
+        break;
+    case FrameChoice::Auto:
+        mesh = res.mesh_available;
+        if (!mesh)
+            res.warnings.push_back("summary.json has no sheet geometry (sensors[].sheets, runs before "
+                                   "2026-12-20): the paper's face frames and centres are used, and the gap "
+                                   "to P_DEM,Ring is not split into its parts");
+        break;
+    }
+    res.frames = mesh ? "mesh" : "paper";
+    std::vector<SensorModels> out;
+    for (const auto& s : sensors) {
+        SensorModels m;
+        for (Face f : kFaces) {
+            const auto k = static_cast<std::size_t>(face_index(f));
+            m.paper_arms[k] = paper_face_model(f, res.angles, alpha, res.arms_paper);
+            m.centroid_arms[k] = paper_face_model(f, res.angles, alpha, res.arms_centroid);
+        }
+        m.mesh = s.mesh_models;
+        m.chosen = mesh ? *s.mesh_models
+                        : (opt.lever_arms == LeverArmChoice::Paper ? m.paper_arms : m.centroid_arms);
+        out.push_back(m);
+    }
+    res.models = out.front().chosen;
+    return out;
+}
+
+// The gap between P_Forces and P_DEM,Ring in three parts that add up to it:
+// the frames and centres the method assumes against the sheets' real
+// centroids, the centre of pressure against the centroid, and the window and
+// pulse averaging (the pooled exact torques against the ring's power).
+void power_gap(RunAnalysis& res) {
+    PowerGap& g = res.gap;
+    g.total_w = res.p_forces_w - res.p_dem_ring_w;
+    g.window_pulse_w = res.p_forces_exact_w - res.p_dem_ring_w;
+    g.frame_w = res.p_forces_w - res.p_forces_mesh_centroid_w;
+    g.centre_of_pressure_w = res.p_forces_mesh_centroid_w - res.p_forces_exact_w;
+    g.paper_frame_w = res.p_forces_centroid_w - res.p_forces_mesh_centroid_w;
+}
+
 } // namespace
 
 // The methodology of §4 in its order: local forces, pulses, averages, time
@@ -393,7 +508,6 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
     res.arms_centroid = lever_arms(in.geometry, LeverArmChoice::Centroid);
     res.arms = opt.lever_arms == LeverArmChoice::Paper ? res.arms_paper : res.arms_centroid;
     if (opt.discard < 0) throw Error("--discard must be >= 0");
-    const double alpha = in.geometry.front_face_angle_rad;
     const CsvTable& sig = in.signals;
     const auto& t = sig.col("t_s");
     const auto& mill = sig.col("mill_angle_rad");
@@ -402,13 +516,14 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
     const WindowAngles win = steady_window(in, t, mill, res);
 
     const std::vector<SensorInfo> sensors = selected_sensors(in, opt);
+    const std::vector<SensorModels> models = sensor_models(in, sensors, opt, res);
     std::vector<SensorSeries> series; // local forces of every sensor (eqs. 12-23)
-    for (const auto& s : sensors) {
-        series.push_back(local_series(sig, s, mill, res.angles, alpha));
-        res.sensor_names.push_back(s.name);
+    for (std::size_t k = 0; k < sensors.size(); ++k) {
+        series.push_back(local_series(sig, sensors[k], mill, models[k]));
+        res.sensor_names.push_back(sensors[k].name);
     }
-    const std::vector<PulseStarts> starts = pulse_starts(sensors, win, opt, res);
-    average_faces(in, sensors, series, starts, mill, res);
+    const std::vector<PulseStarts> starts = pulse_starts(sensors, models, win, opt, res);
+    average_faces(in, sensors, models, series, starts, mill, res);
 
     std::vector<std::size_t> idx; // the window's samples
     for (std::size_t i = 0; i < t.size(); ++i)
@@ -417,16 +532,20 @@ RunAnalysis analyze_run(const RunInput& in, const AnalyzeOptions& opt) {
         throw Error(fmt::format("{}: fewer than 4 samples in the steady-state window", in.source));
     for (auto i : idx)
         res.t_s.push_back(t[i]), res.mill_angle_rad.push_back(mill[i]);
-    const TorqueSums sum = lifter_sums(in, sensors, series, idx, res);
+    const TorqueSums sum = lifter_sums(in, sensors, models, series, idx, res);
     res.p_forces_w = sum.time_delay * res.omega_rad_s; // eq. 32
-    per_pulse_power(res, alpha, in.geometry.n_lifters);
+    per_pulse_power(res, in.geometry.n_lifters);
     warn_few_pulses(res);
     res.p_forces_exact_w = sum.exact * res.omega_rad_s;
-    res.p_forces_paper_w = sum.paper * res.omega_rad_s;
-    res.p_forces_centroid_w = sum.centroid * res.omega_rad_s;
+    res.p_forces_paper_w = sum.paper_arms * res.omega_rad_s;
+    res.p_forces_centroid_w = sum.centroid_arms * res.omega_rad_s;
+    res.p_forces_mesh_centroid_w = res.mesh_available ? sum.centroid * res.omega_rad_s : kNaN;
     res.p_direct_w = res.all_lifters ? sum.direct * res.omega_rad_s : kNaN;
     res.p_direct_exact_w = res.all_lifters ? sum.direct_exact * res.omega_rad_s : kNaN;
+    res.p_direct_centroid_w =
+        res.all_lifters && res.mesh_available ? sum.direct_centroid * res.omega_rad_s : kNaN;
     ring_power(in, idx, res);
+    power_gap(res);
 
     if (in.front_view) {
         res.load_shape = load_shape_from_front_view(*in.front_view, 0.5 * in.geometry.diameter_m,

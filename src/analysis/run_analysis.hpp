@@ -15,6 +15,13 @@
 
 namespace ms::analysis {
 
+/// Which face frames, centres and lever arms the method uses (docs/analysis.md, "Face models").
+enum class FrameChoice {
+    Auto,  // the mesh's when summary.json has them, else the paper's
+    Mesh,  // each sheet's real centroid and mean normal, measured on the built mesh
+    Paper, // eqs. 8-23 (with --lever-arms)
+};
+
 struct AnalyzeOptions {
     double theta_ref_deg = 135.0; // front-face reference position for pulse separation
     double bin_deg = 0.5;         // angular grid
@@ -24,7 +31,8 @@ struct AnalyzeOptions {
     // study's 3-revolution window a sensor has 2 complete pulses, and dropping
     // one doubled the variance of P_Forces.
     int discard = 0;
-    LeverArmChoice lever_arms = LeverArmChoice::Centroid; // eq. 27 corrected (docs/analysis.md)
+    LeverArmChoice lever_arms = LeverArmChoice::Centroid; // eq. 27 corrected (docs/analysis.md); paper frames
+    FrameChoice frames = FrameChoice::Auto;               // mesh when summary.json has the sheets
     bool write_pulses = true;                             // pulses_<face>.csv
     /// Only these sensors (names as in signals.csv, e.g. "vs1"); empty: all.
     /// Lets one all-lifter run show how P_Forces converges with the number
@@ -40,7 +48,23 @@ struct FaceResult {
     double mean_torque_nm = 0, mean_exact_torque_nm = 0;
     // Only when every lifter carries a sensor: the direct sum over lifters.
     std::vector<double> direct_torque_nm, direct_exact_torque_nm;
-    double mean_direct_torque_nm = 0, mean_direct_exact_torque_nm = 0;
+    double mean_direct_torque_nm = 0, mean_direct_exact_torque_nm = 0, mean_direct_centroid_torque_nm = 0;
+    // the same torque by the other face models (pooled, time-delayed): the paper's frames with the
+    // printed and the corrected arm, and the whole force at the sheet's real centroid (mesh)
+    PulseAverage paper_arms_torque, centroid_arms_torque, centroid_torque;
+    double mean_paper_arms_torque_nm = 0, mean_centroid_arms_torque_nm = 0, mean_centroid_torque_nm = 0;
+    // where the force acts: the window's force-weighted mean offset of the centre of pressure from
+    // the sheet's centroid along the sheet (the frame's p direction), and the mean normal force
+    double centre_of_pressure_offset_m = 0, mean_normal_force_mesh_n = 0;
+};
+
+/// P_Forces - P_DEM,Ring = frame_w + centre_of_pressure_w + window_pulse_w (docs/analysis.md).
+struct PowerGap {
+    double total_w = 0;
+    double frame_w = 0;              // the method's face centres and frames against the sheets' centroids
+    double centre_of_pressure_w = 0; // the force at the centroid against where it acts (exact torques)
+    double window_pulse_w = 0;       // the pooled, time-delayed exact torques against the ring's power
+    double paper_frame_w = 0;        // what the paper's frames (corrected arm) would add against the mesh's
 };
 
 struct RunAnalysis {
@@ -62,7 +86,12 @@ struct RunAnalysis {
     double p_forces_w = 0, p_forces_exact_w = 0, p_forces_paper_w = 0, p_forces_centroid_w = 0;
     double p_dem_ring_w = 0, p_ring_from_signals_w = 0;
     double diff_forces_dem_pct = 0, diff_forces_exact_dem_pct = 0;
-    double p_direct_w = 0, p_direct_exact_w = 0;
+    double p_direct_w = 0, p_direct_exact_w = 0, p_direct_centroid_w = 0;
+    double p_forces_mesh_centroid_w = 0; // the force of each sheet at its real centroid (pooled)
+    std::string frames;                  // "mesh" or "paper": the models used
+    bool mesh_available = false;         // summary.json gave every sensor's sheets
+    std::array<FaceModel, 4> models{};   // the first sensor's, indexed by face_index()
+    PowerGap gap;
     // P_Forces from each pooled pulse alone (eq. 32 with that pulse as the
     // average), labels as in pulses_<face>.csv; their scatter gives the
     // standard error of P_Forces, treating pulses as independent samples.

@@ -69,7 +69,24 @@ RunInput load_run(const std::filesystem::path& run_dir) {
             throw input_error(sfile, 0, "sensors[].name", "each sensor needs a string name");
         si.name = js["name"].get<std::string>();
         si.lifter = static_cast<int>(std::lround(optional_number(js, "lifter", sfile).value_or(-1)));
-        si.theta0_rad = deg2rad(number(js, "theta0_deg", sfile + " (sensor " + si.name + ")"));
+        const std::string where = sfile + " (sensor " + si.name + ")";
+        si.theta0_rad = deg2rad(number(js, "theta0_deg", where));
+        if (js.contains("sheets") && js["sheets"].is_object()) {
+            std::array<FaceModel, 4> models{};
+            for (Face f : kFaces) {
+                const std::string face(face_name(f));
+                if (!js["sheets"].contains(face) || !js["sheets"][face].is_object())
+                    throw input_error(sfile, 0, "sensors[].sheets." + face, "missing for sensor " + si.name);
+                const json& sh = js["sheets"][face];
+                const std::string sw = where + " sheets." + face;
+                FaceModel& m = models[static_cast<std::size_t>(face_index(f))];
+                m.centre_offset_rad = deg2rad(number(sh, "centroid_offset_deg", sw));
+                m.normal_offset_rad = deg2rad(number(sh, "normal_offset_deg", sw));
+                m.lever_arm_m = number(sh, "centroid_radius_m", sw);
+                if (!(m.lever_arm_m > 0)) throw input_error(sw, 0, "centroid_radius_m", "must be positive");
+            }
+            si.mesh_models = models;
+        }
         in.sensors.push_back(si);
     }
     in.signals = read_csv(run_dir / "signals.csv");

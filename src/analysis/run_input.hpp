@@ -1,6 +1,7 @@
 #pragma once
 // A simulation run folder as the analysis sees it: signals.csv, summary.json
 // and optionally front_view.csv (contract in docs/analysis.md, "Input").
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -15,6 +16,9 @@ struct SensorInfo {
     std::string name;      // column prefix, e.g. "vs1"
     int lifter = 0;        // lifter index in the ring
     double theta0_rad = 0; // back-face angle at mill angle 0
+    /// The sheets as measured on the built mesh (summary.json sensors[].sheets), indexed by
+    /// face_index(): centroids and compressive normals. Absent in runs written before them.
+    std::optional<std::array<FaceModel, 4>> mesh_models;
 };
 
 struct RunInput {

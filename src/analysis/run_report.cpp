@@ -71,6 +71,44 @@ json RunAnalysis::to_json() const {
         j["p_direct_w"] = num(p_direct_w);
         j["p_direct_exact_w"] = num(p_direct_exact_w);
     }
+    // the face models used (the first sensor's): frames, centres and arms of the torques
+    j["frames"] = frames;
+    const double rad2deg = 180.0 / kPi;
+    json fm = json::object();
+    for (Face f : kFaces) {
+        const FaceModel& m = models[static_cast<std::size_t>(face_index(f))];
+        fm[std::string(face_name(f))] = {{"centre_offset_deg", m.centre_offset_rad * rad2deg},
+                                         {"normal_offset_deg", m.normal_offset_rad * rad2deg},
+                                         {"lever_arm_m", m.lever_arm_m}};
+    }
+    j["face_models"] = fm;
+    j["p_forces_mesh_centroid_w"] = num(p_forces_mesh_centroid_w);
+    if (all_lifters) j["p_direct_centroid_w"] = num(p_direct_centroid_w);
+    // P_Forces - P_DEM,Ring in its three parts (docs/analysis.md, "Where the gap comes from")
+    const auto pct_of_ring = [&](double w) {
+        return num(std::isfinite(p_dem_ring_w) && p_dem_ring_w != 0 ? 100.0 * w / std::abs(p_dem_ring_w)
+                                                                    : NAN);
+    };
+    json gapj = {{"total_w", num(gap.total_w)},
+                 {"frame_w", num(gap.frame_w)},
+                 {"centre_of_pressure_w", num(gap.centre_of_pressure_w)},
+                 {"window_pulse_w", num(gap.window_pulse_w)},
+                 {"paper_frame_w", num(gap.paper_frame_w)},
+                 {"total_pct", pct_of_ring(gap.total_w)},
+                 {"frame_pct", pct_of_ring(gap.frame_w)},
+                 {"centre_of_pressure_pct", pct_of_ring(gap.centre_of_pressure_w)},
+                 {"window_pulse_pct", pct_of_ring(gap.window_pulse_w)},
+                 {"paper_frame_pct", pct_of_ring(gap.paper_frame_w)}};
+    j["p_forces_gap"] = gapj;
+    json cop = json::object();
+    for (Face f : kFaces) {
+        const FaceResult& fr = faces[face_index(f)];
+        cop[std::string(face_name(f))] = {
+            {"offset_mm", num(mesh_available ? 1e3 * fr.centre_of_pressure_offset_m : NAN)},
+            {"mean_normal_force_n", num(mesh_available ? fr.mean_normal_force_mesh_n : NAN)},
+            {"t_centroid_nm", num(fr.mean_centroid_torque_nm)}};
+    }
+    j["centre_of_pressure"] = cop;
     j["lever_arms"] = options.lever_arms == LeverArmChoice::Paper ? "paper" : "centroid";
     auto arms_json = [](const LeverArms& a) {
         return json{{"ff_m", a.ff_m}, {"al_m", a.al_m}, {"bf_m", a.bf_m}, {"tf_m", a.tf_m}};

@@ -44,13 +44,22 @@ ms::cli::RegisterCommand reg_analyze("analyze", [](CLI::App& app) {
                     "lever arms of eqs. 27-30: centroid (eq. 27 corrected, default) or paper (as printed)")
         ->check(CLI::IsMember({"paper", "centroid"}))
         ->capture_default_str();
+    auto frames = std::make_shared<std::string>("auto");
+    sub->add_option("--frames", *frames,
+                    "face frames, centres and lever arms: mesh (each sheet's real centroid and normal, "
+                    "from summary.json), paper (eqs. 8-23 with --lever-arms), auto (mesh when the run "
+                    "has it)")
+        ->check(CLI::IsMember({"auto", "mesh", "paper"}))
+        ->capture_default_str();
     sub->add_flag("--no-pulses", *no_pulses, "do not write pulses_<face>.csv");
     sub->add_option("--sensors", opt->sensors, "analyse only these sensors, e.g. --sensors vs1,vs11,vs21")
         ->delimiter(',');
     auto out = std::make_shared<std::string>();
     sub->add_option("--out", *out, "output folder (default RUN_DIR/analysis)");
-    return std::function<int()>([run_dir, opt, arms, no_pulses, out] {
+    return std::function<int()>([run_dir, opt, arms, frames, no_pulses, out] {
         opt->lever_arms = *arms == "paper" ? LeverArmChoice::Paper : LeverArmChoice::Centroid;
+        opt->frames = *frames == "mesh" ? FrameChoice::Mesh
+                                        : (*frames == "paper" ? FrameChoice::Paper : FrameChoice::Auto);
         opt->write_pulses = !*no_pulses;
         const RunAnalysis r = analyze_run_dir(*run_dir, *opt);
         const std::filesystem::path out_dir =
@@ -70,6 +79,11 @@ ms::cli::RegisterCommand reg_analyze("analyze", [](CLI::App& app) {
         if (std::isfinite(r.p_forces_stderr_w))
             fmt::print("pulse-to-pulse scatter: P_Forces standard error {:.3g} W ({} pulses, sd {:.3g} W)\n",
                        r.p_forces_stderr_w, r.pulse_power_w.size(), r.p_forces_pulse_sd_w);
+        if (std::isfinite(r.gap.centre_of_pressure_w))
+            fmt::print(
+                "gap P_Forces - P_DEM,Ring {:+.4g} W = frames {:+.4g} W + centre of pressure {:+.4g} W "
+                "+ window and pulses {:+.4g} W ({} frames)\n",
+                r.gap.total_w, r.gap.frame_w, r.gap.centre_of_pressure_w, r.gap.window_pulse_w, r.frames);
         if (r.load_shape.computed)
             fmt::print("toe {:.1f} deg, shoulder {:.1f} deg, impact {:.1f} deg\n", r.load_shape.toe_deg,
                        r.load_shape.shoulder_deg, r.load_shape.impact_deg);

@@ -45,10 +45,10 @@ MeasuredAngles measure_face_angles(const MillMesh& mesh, int lifter = 0);
 /// points into the sheet (opposite to the mesh normal, which points to the
 /// particles): a force of balls pressing on the sheet has F . n > 0.
 struct SheetGeometry {
-    Vec3 centroid{};                 // m, body frame
-    double centroid_radius_m = 0;    // distance of the centroid from the drum axis
-    double centroid_angle_deg = 0;   // polar angle of the centroid at t = 0
-    double normal_angle_deg = 0;     // polar angle of the compressive normal (x-y part)
+    Vec3 centroid{};               // m, body frame
+    double centroid_radius_m = 0;  // distance of the centroid from the drum axis
+    double centroid_angle_deg = 0; // polar angle of the centroid at t = 0
+    double normal_angle_deg = 0;   // polar angle of the compressive normal (x-y part)
     double area_m2 = 0;
 };
 

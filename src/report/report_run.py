@@ -44,10 +44,14 @@ class RunContext:
         v = (self.analysis or {}).get("theta_ref_deg")
         return float(v) if isinstance(v, (int, float)) else 135.0
 
-    def local_ff_forces(self):
-        """t, theta_FF (rad, unwrapped), F_N,FF, F_P,FF of the first sensor (eqs. 12-16, corrected 17)."""
-        name, theta0_deg = self.first_sensor()
-        ff_fx, ff_fy = rschema.sheet_column(name, "FF", "fx_n"), rschema.sheet_column(name, "FF", "fy_n")
+    def ff_model(self):
+        """The FF's centre and normal offsets from the back face (rad), as the analysis used them
+        (analysis.json face_models: the mesh's sheet or the paper's eqs. 9, 16), else eqs. 9 and 16."""
+        fm = ((self.analysis or {}).get("face_models") or {}).get("FF") or {}
+        try:
+            return math.radians(float(fm["centre_offset_deg"])), math.radians(float(fm["normal_offset_deg"]))
+        except (KeyError, TypeError, ValueError):
+            pass
         g = self.need_summary().get("geometry") or {}
         try:
             d, h, wb0 = float(g["diameter_m"]), float(g["lifter_height_m"]), float(g["lifter_base_width_m"])
@@ -56,15 +60,24 @@ class RunContext:
             raise rio.MissingInput("summary.json: geometry needs diameter_m, lifter_height_m, "
                                    "lifter_base_width_m, front_face_angle_deg")
         eps = math.atan((2 * wb0 - h * math.tan(alpha)) / (d - h))  # eq. 9
+        return eps, eps + alpha - math.pi / 2  # eq. 16: n = (sin(alpha + theta), -cos(alpha + theta))
+
+    def local_ff_forces(self):
+        """t, theta_FF (rad, unwrapped), F_N,FF, F_P,FF of the first sensor, in the analysis's frame
+        (docs/analysis.md, "Face models": n at the normal offset, p = n turned by -90 deg)."""
+        name, theta0_deg = self.first_sensor()
+        ff_fx, ff_fy = rschema.sheet_column(name, "FF", "fx_n"), rschema.sheet_column(name, "FF", "fy_n")
+        centre, normal = self.ff_model()
         if self._signals is None:
             self._signals = rio.Table(self.path("signals.csv"),
                                       ["t_s", "mill_angle_rad", ff_fx, ff_fy])
         s = self._signals
-        theta = math.radians(theta0_deg) + s["mill_angle_rad"] + eps
+        theta_bf = math.radians(theta0_deg) + s["mill_angle_rad"]
+        phi = theta_bf + normal
         fx, fy = s[ff_fx], s[ff_fy]
-        fn = fx * np.sin(alpha + theta) - fy * np.cos(alpha + theta)
-        fp = -fx * np.cos(alpha + theta) - fy * np.sin(alpha + theta)
-        return name, s["t_s"], theta, fn, fp
+        fn = fx * np.cos(phi) + fy * np.sin(phi)
+        fp = fx * np.sin(phi) - fy * np.cos(phi)
+        return name, s["t_s"], theta_bf + centre, fn, fp
 
     def window(self):
         s = self.need_summary()

@@ -123,3 +123,42 @@ TEST(FaceGeometry, CentroidArmsAreTheDistancesOfTheFaceMidpoints) {
     EXPECT_NEAR(c.ff_m, 0.4570761, 1e-7);
     EXPECT_NEAR(c.tf_m, 0.4387252, 1e-7);
 }
+
+// The face models: the paper's faces as models give eqs. 16-23's frames and
+// eqs. 27-30's torques (the same identities, so 1e-12), and a model's torque
+// from its local components is the one from the global force, -(c x F)_z at
+// the model's centre, whatever its normal (a tilted mesh normal included).
+TEST(FaceGeometry, PaperFaceModelsAreEqs16To30AndModelTorqueIsMinusCrossProduct) {
+    const LifterGeometry g;
+    const double alpha = g.front_face_angle_rad;
+    const FaceAngles fa = face_angles(g);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-500, 500), ang(0, 6.283185307179586), tilt(-0.2, 0.2);
+    for (LeverArmChoice choice : {LeverArmChoice::Paper, LeverArmChoice::Centroid}) {
+        const LeverArms arms = lever_arms(g, choice);
+        for (Face f : kFaces) {
+            const FaceModel m = paper_face_model(f, fa, alpha, arms);
+            for (int k = 0; k < 100; ++k) {
+                const double th_bf = ang(rng), fx = u(rng), fy = u(rng);
+                const FaceFrame a = face_frame(f, th_bf + fa.offset_rad(f), alpha), b = model_frame(m, th_bf);
+                EXPECT_NEAR(a.nx, b.nx, 1e-12);
+                EXPECT_NEAR(a.ny, b.ny, 1e-12);
+                EXPECT_NEAR(a.px, b.px, 1e-12);
+                EXPECT_NEAR(a.py, b.py, 1e-12);
+                const LocalForce lf = to_local(a, fx, fy);
+                const double paper = paper_face_torque_nm(f, lf, alpha, arms);
+                EXPECT_NEAR(model_torque_nm(m, lf), paper, 1e-12 * (1 + std::abs(paper)));
+                EXPECT_NEAR(model_torque_nm(m, th_bf, fx, fy), paper, 1e-12 * (1 + std::abs(paper)));
+            }
+        }
+    }
+    for (int k = 0; k < 200; ++k) {
+        const FaceModel m{tilt(rng), ang(rng), 0.3 + 0.1 * tilt(rng)};
+        const double th_bf = ang(rng), fx = u(rng), fy = u(rng);
+        const double th = th_bf + m.centre_offset_rad;
+        const double tz = m.lever_arm_m * (std::cos(th) * fy - std::sin(th) * fx);
+        const LocalForce lf = to_local(model_frame(m, th_bf), fx, fy);
+        EXPECT_NEAR(model_torque_nm(m, lf), -tz, 1e-12 * (1 + std::abs(tz)));
+        EXPECT_NEAR(model_torque_nm(m, th_bf, fx, fy), -tz, 1e-12 * (1 + std::abs(tz)));
+    }
+}

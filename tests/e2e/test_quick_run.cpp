@@ -80,6 +80,36 @@ TEST(E2E, QuickRunPowerFromForces) {
     EXPECT_LE(a["diff_forces_exact_dem_pct"].get<double>(), 3.0);
 }
 
+// Issue 18: the gap P_Forces - P_DEM,Ring splits into the method's frames
+// against the sheets' real centroids, the centre of pressure against the
+// centroid, and the window and pulses; the parts add up to the gap (the
+// same sums regrouped: 1e-9 of the ring power). With the mesh's frames (the
+// default for a run that records its sheets) the frame part is zero to
+// round-off, and the direct sums over lifters tell the same story: the force
+// at each sheet's centroid minus the exact torques is the recorded moment.
+// Each centre of pressure lies on its sheet: within half the sheet's extent
+// of its centroid (17 mm on the 34 mm faces, 7 mm on the top face of
+// 14.1 mm; the AL is 5.9 deg = 49 mm of liner wide).
+TEST(E2E, QuickRunGapSplitsIntoFramesCentreOfPressureAndWindow) {
+    const auto a = read_json(quick_run_dir() + "/analysis/analysis.json");
+    ASSERT_EQ(a["frames"], "mesh");
+    const auto& g = a["p_forces_gap"];
+    const double total = g["total_w"], frame = g["frame_w"], cop = g["centre_of_pressure_w"],
+                 window = g["window_pulse_w"], ring = a["p_dem_ring_w"];
+    EXPECT_NEAR(frame + cop + window, total, 1e-9 * ring);
+    EXPECT_NEAR(total, a["p_forces_w"].get<double>() - ring, 1e-9 * ring);
+    EXPECT_LT(std::abs(frame), 1e-9 * ring);
+    RecordProperty("centre_of_pressure_pct", std::to_string(g["centre_of_pressure_pct"].get<double>()));
+    RecordProperty("paper_frame_pct", std::to_string(g["paper_frame_pct"].get<double>()));
+    const double direct = a["p_direct_w"], direct_centroid = a["p_direct_centroid_w"];
+    EXPECT_NEAR(direct, direct_centroid, 1e-9 * ring);
+    for (const auto& [face, half_mm] : {std::pair{"FF", 17.0}, {"BF", 17.0}, {"TF", 7.1}, {"AL", 24.5}}) {
+        const double off = a["centre_of_pressure"][face]["offset_mm"];
+        EXPECT_LT(std::abs(off), half_mm) << face;
+        EXPECT_GT(a["centre_of_pressure"][face]["mean_normal_force_n"].get<double>(), 0) << face;
+    }
+}
+
 TEST(E2E, QuickRunFolderHoldsEveryOutput) {
     const std::string d = quick_run_dir();
     for (const char* f :

@@ -180,3 +180,46 @@ TEST(FaceConventions, AConvexEdgeContactGoesToTheSheetFirstInTheProfile) {
         EXPECT_EQ(out[0].group, mm.lifter_group(0, e.expect));
     }
 }
+
+// The sheets the virtual sensors record about and the analysis's mesh frames
+// use (mill::measure_sheets): SetupD100's closed forms. The BF is the radial
+// strip from R - h to R: centroid at (D - h)/2 on the BF radial, compressive
+// normal +e_t (90 deg ahead). The TF is the flat top, perpendicular to the BF
+// radial at R - h, w_t wide: centroid at angle gamma (eq. 8) and radius
+// (R - h)/cos(gamma), normal e_r(theta_BF). The FF is tilted by alpha from
+// the BF radial: normal at alpha - 90 deg. The AL is the liner's arc of equal
+// facets from the FF foot to the next lifter's BF: centroid and mean normal
+// at the arc's middle angle. Rounding only (1e-9).
+TEST(FaceConventions, MeasuredSheetsAreTheLiftersClosedForms) {
+    const mi::MillGeometrySpec spec; // SetupD100
+    const mi::MillMesh mesh = mi::build_mill_mesh(spec, 0);
+    const double R = 0.5 * spec.diameter_m, h = spec.lifter.height_m,
+                 alpha = spec.lifter.front_face_angle_deg;
+    const double wt = spec.lifter.base_width_m - h * std::tan(alpha * kDeg);
+    const mi::MeasuredAngles ma = mi::measure_face_angles(mesh, 0);
+    for (int lifter : {0, 13}) {
+        const auto sh = mi::measure_sheets(mesh, lifter);
+        const double bf = spec.first_lifter_back_face_deg + 12.0 * lifter;
+        const auto rel = [&](double a) { return std::remainder(a - bf, 360.0); };
+        const mi::SheetGeometry &ff = sh[0], &b = sh[1], &tf = sh[2], &al = sh[3];
+        EXPECT_NEAR(rel(b.centroid_angle_deg), 0, 1e-9);
+        EXPECT_NEAR(b.centroid_radius_m, R - 0.5 * h, 1e-9);
+        EXPECT_NEAR(rel(b.normal_angle_deg), 90, 1e-9);
+        EXPECT_NEAR(rel(tf.centroid_angle_deg), std::atan(0.5 * wt / (R - h)) / kDeg, 1e-9);
+        EXPECT_NEAR(tf.centroid_radius_m, std::hypot(R - h, 0.5 * wt), 1e-9);
+        EXPECT_NEAR(rel(tf.normal_angle_deg), 0, 1e-9);
+        EXPECT_NEAR(rel(ff.normal_angle_deg), alpha - 90, 1e-9);
+        const double mid = 0.5 * (ma.base_angle_deg + ma.pitch_deg);
+        EXPECT_NEAR(rel(al.centroid_angle_deg), mid, 1e-9);
+        EXPECT_NEAR(rel(al.normal_angle_deg), mid, 1e-9);
+        // N equal chords of dth each: their midpoints at R cos(dth/2), spread over N dth, average to
+        // R cos(dth/2) sin(N dth/2) / (N sin(dth/2))
+        const int n = spec.liner_segments;
+        const double dth = (ma.pitch_deg - ma.base_angle_deg) / n * kDeg;
+        EXPECT_NEAR(al.centroid_radius_m,
+                    R * std::cos(0.5 * dth) * std::sin(0.5 * n * dth) / (n * std::sin(0.5 * dth)), 1e-9);
+        // 8.819 deg against the paper's xi = 8.927 deg: the 0.11 deg that leaks the liner's normal
+        // force into F_P,AL under the paper's frame (docs/analysis.md, "Where the gap comes from")
+        EXPECT_NEAR(rel(al.centroid_angle_deg), 8.819, 0.001);
+    }
+}
