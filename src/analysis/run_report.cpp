@@ -100,6 +100,9 @@ json RunAnalysis::to_json() const {
                  {"window_pulse_pct", pct_of_ring(gap.window_pulse_w)},
                  {"paper_frame_pct", pct_of_ring(gap.paper_frame_w)}};
     j["p_forces_gap"] = gapj;
+    // flat, for the sweep's summary.csv
+    for (const char* part : {"frame", "centre_of_pressure", "window_pulse", "paper_frame"})
+        j[fmt::format("gap_{}_pct", part)] = gapj[fmt::format("{}_pct", part)];
     json cop = json::object();
     for (Face f : kFaces) {
         const FaceResult& fr = faces[face_index(f)];

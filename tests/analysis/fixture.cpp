@@ -134,7 +134,7 @@ RunInput make_run(const FixtureSpec& spec, const FaceProfiles& prof) {
     for (std::size_t k = 0; k < spec.theta0_deg.size(); ++k)
         in.sensors.push_back({"vs" + std::to_string(k + 1),
                               spec.lifter.empty() ? static_cast<int>(k) : spec.lifter[k],
-                              spec.theta0_deg[k] * kPiT / 180});
+                              spec.theta0_deg[k] * kPiT / 180, std::nullopt});
     LeverArms arms; // by hand, as the signals are made (not lever_arms())
     arms.ff_m = arm_by_hand(Face::FF, spec.geometry);
     arms.al_m = arm_by_hand(Face::AL, spec.geometry);
