@@ -127,7 +127,16 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
     }
     {
         read_plain_keys(table("sensors"), "sensors", &m);
-        read_plain_keys(table("schedule"), "schedule", &m);
+        const TomlReader sr = table("schedule");
+        read_plain_keys(sr, "schedule", &m);
+        const mill::ScheduleSpec& sc = m.schedule;
+        if (sc.window_rel_stderr > 0 && sc.min_revolutions > sc.max_revolutions)
+            sr.fail(sr.has("max_revolutions") ? "max_revolutions" : "min_revolutions",
+                    fmt::format("min_revolutions = {} exceeds max_revolutions = {}: the sized window "
+                                "(window_rel_stderr = {}) needs min <= max",
+                                sc.min_revolutions, sc.max_revolutions, sc.window_rel_stderr));
+        if (sc.window_rel_stderr > 0 && sc.min_revolutions < 2)
+            sr.fail("min_revolutions", "a batch-means standard error needs at least 2 revolutions");
     }
     return m;
 }

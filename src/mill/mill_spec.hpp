@@ -45,7 +45,13 @@ struct ScheduleSpec {
     double settle_s = 0.5;     // settling under gravity before the drive starts
     double ramp_s = 0.5;       // linear ramp to full speed
     double steady_start_s = 0; // 0: detect; else start of the analysis window (time after ramp end)
-    int revolutions = 5;       // whole revolutions in the analysis window
+    int revolutions = 5;       // whole revolutions in the analysis window (window_rel_stderr = 0)
+    // > 0: the window grows revolution by revolution until the batch-means
+    // standard errors of P_DEM,Ring and P_DEM,Mill are at most this fraction
+    // of their means, within [min_revolutions, max_revolutions]
+    double window_rel_stderr = 0;
+    int min_revolutions = 6;
+    int max_revolutions = 20;
     int seed = 12345;          // filling RNG
 };
 

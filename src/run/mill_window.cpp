@@ -34,7 +34,9 @@ void write_mesh_average(const dem::World& w, const std::string& dir) {
 
 MillPhases::MillPhases(const mill::MillScene& scene, const mill::MillCaseSpec& mill,
                        sensors::SensorLayout layout)
-    : sc_(scene), m_(mill), layout_(std::move(layout)), revs_(std::max(mill.schedule.revolutions, 1)),
+    : sc_(scene), m_(mill), layout_(std::move(layout)),
+      revs_(mill.schedule.window_rel_stderr > 0 ? std::max(mill.schedule.min_revolutions, 1)
+                                                : std::max(mill.schedule.revolutions, 1)),
       next_boundary_s_(scene.ramp_end_s + scene.revolution_s) {}
 
 void MillPhases::after_step(RunContext& ctx) {
@@ -50,7 +52,27 @@ void MillPhases::after_step(RunContext& ctx) {
     rev_torque_nms_ = rev_time_s_ = 0;
     next_boundary_s_ += sc_.revolution_s;
     if (in_window_) {
-        if (t >= window_end_s_ - 0.5 * dt) window_end_s_ = t, done_ = true;
+        win_.close_batch(sc_.op.omega_rad_s); // one batch per revolution
+        if (t < window_end_s_ - 0.5 * dt) return;
+        const auto& sch = m_.schedule;
+        if (sized()) {
+            verdict_ =
+                sensors::sized_window_verdict(win_.batch_ring_w(), win_.batch_mill_w(), sch.window_rel_stderr,
+                                              sch.min_revolutions, sch.max_revolutions);
+            if (verdict_ == sensors::WindowVerdict::Continue) {
+                ++revs_;
+                window_end_s_ += sc_.revolution_s;
+                return;
+            }
+            const sensors::BatchError e = sensors::batch_error(win_.batch_ring_w(), win_.batch_mill_w());
+            ctx.log.info(
+                fmt::format("window of {} revolutions: standard errors P_DEM,Ring {:.2f} %, P_DEM,Mill "
+                            "{:.2f} % ({} {:.2g} %)",
+                            e.n, 100 * e.ring_rel(), 100 * e.mill_rel(),
+                            verdict_ == sensors::WindowVerdict::TargetMet ? "target" : "not met: target",
+                            100 * sch.window_rel_stderr));
+        }
+        window_end_s_ = t, done_ = true;
         return;
     }
     const bool start = m_.schedule.steady_start_s > 0 ? t >= sc_.ramp_end_s + m_.schedule.steady_start_s
@@ -86,6 +108,16 @@ std::string MillPhases::phase(double t) const {
                    ? "before the window"
                    : fmt::format("waiting for steady state, revolution {}", detector_.means().size() + 1);
     const int k = std::min(revs_, 1 + static_cast<int>((t - window_start_s_) / sc_.revolution_s));
+    if (sized()) {
+        const sensors::BatchError e = sensors::batch_error(win_.batch_ring_w(), win_.batch_mill_w());
+        return fmt::format("window revolution {} ({}..{} until {:.2g} %{}), P_DEM,Mill {:.1f} W", k,
+                           m_.schedule.min_revolutions, m_.schedule.max_revolutions,
+                           100 * m_.schedule.window_rel_stderr,
+                           e.n >= 2 ? fmt::format(": now ring {:.2f} %, mill {:.2f} %", 100 * e.ring_rel(),
+                                                  100 * e.mill_rel())
+                                    : std::string(),
+                           win_.mill_power_w(sc_.op.omega_rad_s));
+    }
     return fmt::format("window revolution {}/{}, P_DEM,Mill {:.1f} W", k, revs_,
                        win_.mill_power_w(sc_.op.omega_rad_s));
 }
@@ -111,6 +143,26 @@ void MillPhases::finish(RunContext& ctx, nlohmann::json& s) {
     s["window_start_s"] = window_start_s_;
     s["window_end_s"] = window_end_s_;
     s["window_revolutions"] = revs_;
+    // the batch means (one per revolution) and their standard errors; a sized window's target
+    const sensors::BatchError be = sensors::batch_error(win_.batch_ring_w(), win_.batch_mill_w());
+    s["p_dem_ring_stderr_w"] =
+        std::isfinite(be.ring_stderr_w) ? nlohmann::json(be.ring_stderr_w) : nlohmann::json();
+    s["p_dem_mill_stderr_w"] =
+        std::isfinite(be.mill_stderr_w) ? nlohmann::json(be.mill_stderr_w) : nlohmann::json();
+    s["revolution_p_dem_ring_w"] = win_.batch_ring_w();
+    s["revolution_p_dem_mill_w"] = win_.batch_mill_w();
+    s["window_rule"] = sized() ? "sized" : "fixed";
+    if (sized()) {
+        s["window_target_rel_stderr"] = m_.schedule.window_rel_stderr;
+        s["window_target_met"] = verdict_ == sensors::WindowVerdict::TargetMet;
+        if (verdict_ != sensors::WindowVerdict::TargetMet)
+            s["warnings"].push_back(fmt::format(
+                "the window reached max_revolutions = {} with standard errors P_DEM,Ring {:.2f} %, "
+                "P_DEM,Mill "
+                "{:.2f} %, above the target {:.2g} %: the powers' error bars are wider than asked",
+                m_.schedule.max_revolutions, 100 * be.ring_rel(), 100 * be.mill_rel(),
+                100 * m_.schedule.window_rel_stderr));
+    }
     s["steady_state_detected"] = m_.schedule.steady_start_s > 0 ? false : !detector_.forced();
     // how the window start was chosen: "detected" (consecutive revolution means
     // agreed), "set" (schedule.steady_start_s) or "forced" (the transient limit
@@ -126,6 +178,8 @@ void MillPhases::finish(RunContext& ctx, nlohmann::json& s) {
 }
 
 void MillPhases::save(std::ostream& o) const {
+    put<std::int32_t>(o, revs_);
+    put<std::int32_t>(o, static_cast<std::int32_t>(verdict_));
     put(o, next_boundary_s_);
     put(o, rev_torque_nms_);
     put(o, rev_time_s_);
@@ -137,6 +191,8 @@ void MillPhases::save(std::ostream& o) const {
 }
 
 void MillPhases::restore(std::istream& i) {
+    revs_ = get<std::int32_t>(i);
+    verdict_ = static_cast<sensors::WindowVerdict>(get<std::int32_t>(i));
     next_boundary_s_ = get<double>(i);
     rev_torque_nms_ = get<double>(i);
     rev_time_s_ = get<double>(i);

@@ -1,7 +1,9 @@
 #pragma once
 // The phases of a mill run after the build: settle under gravity, ramp the
 // drive, wait for a steady state on whole revolutions, then the analysis
-// window of schedule.revolutions revolutions, over which the power meter
+// window of schedule.revolutions revolutions (or, sized by its error, as many
+// as the batch-means standard errors of P_DEM,Ring and P_DEM,Mill need:
+// schedule.window_rel_stderr), over which the power meter
 // (sensors/power_meter.hpp) and the front view are summed. MillPhases says
 // when the run is done; FrontViewSampler samples the load only in the window.
 #include <string>
@@ -45,7 +47,9 @@ class MillPhases final : public Observer {
     sensors::SensorLayout layout_;
     sensors::SteadyStateDetector detector_;
     sensors::WindowSums win_;
-    int revs_;                  // revolutions in the window
+    bool sized() const { return m_.schedule.window_rel_stderr > 0; }
+    int revs_; // revolutions in the window (a sized window: planned so far)
+    sensors::WindowVerdict verdict_ = sensors::WindowVerdict::Continue;
     double next_boundary_s_;    // next whole-revolution boundary after the ramp
     double rev_torque_nms_ = 0; // integral of the ring torque over the current revolution, N m s
     double rev_time_s_ = 0;     // time integrated into rev_torque_nms_

@@ -49,7 +49,7 @@ bool from_analysis(std::string_view col) {
     for (const char* k :
          {"p_forces_w", "diff_forces_dem_pct", "t_ff_nm", "t_al_nm", "t_bf_nm", "t_tf_nm", "toe_deg",
           "shoulder_deg", "diff_forces_exact_dem_pct", "p_forces_stderr_w", "impact_deg", "gap_frame_pct",
-          "gap_centre_of_pressure_pct", "gap_window_pulse_pct", "gap_paper_frame_pct"})
+          "gap_centre_of_pressure_pct", "gap_window_pulse_pct", "gap_paper_frame_pct", "revolutions"})
         if (col == k) return true;
     return false;
 }

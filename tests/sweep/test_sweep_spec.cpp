@@ -268,6 +268,8 @@ TEST(SweepSummary, ColumnsAndSources) {
                            {"p_dem_mill_w", 330.75},
                            {"energy_balance_rel_err", -0.002},
                            {"wall_s", 61.5},
+                           {"p_dem_ring_stderr_w", 1.25},
+                           {"p_dem_mill_stderr_w", nullptr},
                            {"p_forces_w", -1.0}}; // p_forces_w must come from analysis
         nlohmann::json ana{{"p_forces_w", 180.0},
                            {"diff_forces_dem_pct", 5.5},
@@ -282,7 +284,8 @@ TEST(SweepSummary, ColumnsAndSources) {
                            {"gap_frame_pct", 0.0},
                            {"gap_centre_of_pressure_pct", 1.5},
                            {"gap_window_pulse_pct", -0.5},
-                           {"gap_paper_frame_pct", nullptr}};
+                           {"gap_paper_frame_pct", nullptr},
+                           {"revolutions", 3.0}};
         // null: what the analysis writes when it could not place the toe
         ana["toe_deg"] = with_toe ? nlohmann::json(238.5) : nlohmann::json(nullptr);
         ms::io::write_file_atomic(case_dir(dir, c.name) + "/summary.json", run.dump());
@@ -314,13 +317,12 @@ TEST(SweepSummary, ColumnsAndSources) {
         "speed_frac,omega_rad_s,fill_frac,load_mass_kg,ball_count,p_dem_ring_w,p_dem_covers_w,"
         "p_dem_mill_w,p_forces_w,diff_forces_dem_pct,t_ff_nm,t_al_nm,t_bf_nm,t_tf_nm,toe_deg,"
         "shoulder_deg,energy_balance_rel_err,wall_s,diff_forces_exact_dem_pct,p_forces_stderr_w,impact_deg,"
-        "gap_frame_pct,gap_centre_of_pressure_pct,gap_window_pulse_pct,gap_paper_frame_pct");
-    EXPECT_EQ(row0, "0.7,3.2,0.3,55.5,1268,190.5,140.25,330.75,180,5.5,91,-1,-47,9,238.5,60.5,-0.002,61.5,1."
-                    "25,4.5,nan,0,1.5,"
-                    "-0.5,nan");
-    EXPECT_EQ(row1, "0.8,3.2,0.4,55.5,1268,190.5,140.25,330.75,180,5.5,91,-1,-47,9,nan,60.5,-0.002,61.5,1.25,"
-                    "4.5,nan,0,1.5,"
-                    "-0.5,nan");
+        "gap_frame_pct,gap_centre_of_pressure_pct,gap_window_pulse_pct,gap_paper_frame_pct,revolutions,"
+        "p_dem_ring_stderr_w,p_dem_mill_stderr_w");
+    EXPECT_EQ(row0, "0.7,3.2,0.3,55.5,1268,190.5,140.25,330.75,180,5.5,91,-1,-47,9,238.5,60.5,-0.002,61.5,"
+                    "1.25,4.5,nan,0,1.5,-0.5,nan,3,1.25,nan");
+    EXPECT_EQ(row1, "0.8,3.2,0.4,55.5,1268,190.5,140.25,330.75,180,5.5,91,-1,-47,9,nan,60.5,-0.002,61.5,"
+                    "1.25,4.5,nan,0,1.5,-0.5,nan,3,1.25,nan");
 
     const auto j = nlohmann::json::parse(ms::io::read_file((t.path / "summary.json").string()));
     EXPECT_EQ(j["rows"].size(), 2u);
@@ -341,10 +343,11 @@ TEST(SweepSummary, MissingKeyIsAFailureNotANaN) {
     const SweepSpec s = parse("speed_frac = [0.7]\nfill_frac = [0.3]\n");
     const auto cases = sweep_cases(s);
     fs::create_directories(case_dir(dir, cases[0].name) + "/analysis");
-    nlohmann::json run{{"speed_frac", 0.7},    {"omega_rad_s", 3.2},    {"fill_frac", 0.3},
-                       {"load_mass_kg", 55.5}, {"ball_count", 1268},    {"p_dem_ring_w", 190.5},
-                       {"p_dem_covers_w", 1},  {"p_dem_mill_w", 191.5}, {"energy_balance_rel_err", nullptr},
-                       {"wall_s", 1}};
+    nlohmann::json run{
+        {"speed_frac", 0.7},    {"omega_rad_s", 3.2},       {"fill_frac", 0.3},
+        {"load_mass_kg", 55.5}, {"ball_count", 1268},       {"p_dem_ring_w", 190.5},
+        {"p_dem_covers_w", 1},  {"p_dem_mill_w", 191.5},    {"energy_balance_rel_err", nullptr},
+        {"wall_s", 1},          {"p_dem_ring_stderr_w", 1}, {"p_dem_mill_stderr_w", 1}};
     nlohmann::json ana{{"p_forces_w", 180.0},
                        {"diff_forces_dem_pct", 5.5},
                        {"t_ff_nm", 91.0},
@@ -358,7 +361,8 @@ TEST(SweepSummary, MissingKeyIsAFailureNotANaN) {
                        {"gap_frame_pct", 0},
                        {"gap_centre_of_pressure_pct", 0},
                        {"gap_window_pulse_pct", 0},
-                       {"gap_paper_frame_pct", 0}}; // no diff_forces_exact_dem_pct
+                       {"gap_paper_frame_pct", 0},
+                       {"revolutions", 3}}; // no diff_forces_exact_dem_pct
     ms::io::write_file_atomic(case_dir(dir, cases[0].name) + "/summary.json", run.dump());
     ms::io::write_file_atomic(case_dir(dir, cases[0].name) + "/analysis/analysis.json", ana.dump());
     record_done(dir, cases[0], 60, 1);
