@@ -120,16 +120,29 @@ LoadShape load_shape_from_front_view(const CsvTable& fv, double radius_m, double
     const std::size_t shoulder_bin = dir > 0 ? (best_start + best_len - 1) % nb : best_start;
     const double bw = ls.bin_deg;
     // The edge between a carried bin and its free neighbour (step -1 or +1
-    // bins away): where the occupancy crosses the threshold, linearly
-    // between the two bin centres, when the neighbour is free for lack of
-    // occupancy; else the bin boundary. Without this the angles move in
-    // whole bins (2 deg) and look insensitive to the operating condition.
+    // bins away): linearly between the two bin centres, where the first of
+    // the two criteria the neighbour fails crosses its limit: the occupancy
+    // the threshold, or the mean tangential velocity zero (dense balls
+    // rolling back against the rotation). Without this the angles move in
+    // whole bins (2 deg) and look insensitive to the operating condition:
+    // the velocity edge on the bin boundary pinned the toe at 208.0 deg at
+    // 95 % speed for every fill.
+    const auto mean_vt = [&](std::size_t b) { return mass[b] > 0 ? dir * vt_mass[b] / mass[b] : 0.0; };
     const auto edge_deg = [&](std::size_t carried_b, int step) {
         const std::size_t free_b = (step > 0 ? carried_b + 1 : carried_b + nb - 1) % nb;
         const double oc = max_occ[carried_b], of = max_occ[free_b];
-        double w = 0.5; // fraction of the way from the carried centre to the free centre
-        if (of < ls.dense_threshold && oc > of)
-            w = std::clamp((oc - ls.dense_threshold) / (oc - of), 0.0, 1.0);
+        double w = 1.0; // fraction of the way from the carried centre to the free centre
+        bool crossed = false;
+        if (of < ls.dense_threshold && oc > of) {
+            w = std::min(w, std::clamp((oc - ls.dense_threshold) / (oc - of), 0.0, 1.0));
+            crossed = true;
+        }
+        const double vc = mean_vt(carried_b), vf = mean_vt(free_b);
+        if (any_velocity && vf <= 0 && vc > 0) {
+            w = std::min(w, std::clamp(vc / (vc - vf), 0.0, 1.0));
+            crossed = true;
+        }
+        if (!crossed) w = 0.5; // carried only by the one-bin gap rule's neighbours: the bin boundary
         const double a = (static_cast<double>(carried_b) + 0.5 + w * step) * bw;
         return std::fmod(a + 360.0, 360.0);
     };

@@ -164,3 +164,57 @@ TEST(LoadShape, DegenerateViewsAreReportedNotGuessed) {
     EXPECT_FALSE(full.computed);
     EXPECT_FALSE(full.warnings.empty());
 }
+
+namespace {
+// A dense bed on [190, 40] deg whose tangential velocity turns from against
+// the rotation to with it smoothly about theta_s: v_t = 1 m/s tanh((deg -
+// theta_s) / 2 deg). Below theta_s the balls are dense on the shell but
+// rolling back down (the cascade's foot at high speed); the toe, where the
+// lifters take the load up, is where v_t crosses zero.
+CsvTable bed_turning_at(double theta_s) {
+    CsvTable t;
+    t.source = "front_view.csv";
+    t.columns = {"x_m", "y_m", "occupancy", "vx_m_s", "vy_m_s"};
+    t.data.resize(5);
+    const double cell = 0.01;
+    for (double x = -kR + cell / 2; x < kR; x += cell)
+        for (double y = -kR + cell / 2; y < kR; y += cell) {
+            const double r = std::hypot(x, y);
+            if (r > kR) continue;
+            double deg = std::atan2(y, x) * 180 / kPiL;
+            if (deg < 0) deg += 360;
+            double occ = 0, vx = 0, vy = 0;
+            if (r > 0.2 && in_arc(deg, 190, 40)) {
+                const double d = std::fmod(deg - 190 + 720, 360.0) - (theta_s - 190); // along the bed
+                const double vt = std::tanh(d / 2.0);
+                occ = 0.55, vx = -vt * y / r, vy = vt * x / r;
+            }
+            t.data[0].push_back(x), t.data[1].push_back(y), t.data[2].push_back(occ), t.data[3].push_back(vx),
+                t.data[4].push_back(vy);
+            t.row_line.push_back(static_cast<long>(t.row_line.size()) + 2);
+        }
+    return t;
+}
+} // namespace
+
+// Issue 18 item 3: the toe sat at 208.03 / 208.03 / 208.05 deg at 95 % speed
+// for three fills, a bin boundary: where the free bin fails on velocity (dense
+// balls rolling back), the edge was put on the boundary, so the toe moved in
+// whole 2 deg bins. It is now where the mean tangential velocity crosses
+// zero, linearly between the bin centres, like the occupancy edges: the toe
+// follows theta_s to a fraction of a bin (0.3 deg: the linear interpolation of
+// a tanh over 2 deg bins), and half-degree steps of theta_s move it by half
+// a degree.
+TEST(LoadShape, TheToeFollowsTheVelocityCrossingNotTheBinBoundary) {
+    double prev = -1;
+    for (double ts = 206.0; ts <= 210.01; ts += 0.5) {
+        const LoadShape ls = load_shape_from_front_view(bed_turning_at(ts), kR, kH, kOmega);
+        ASSERT_TRUE(ls.computed);
+        EXPECT_NEAR(ls.toe_deg, ts, 0.3) << ts;
+        if (prev >= 0) {
+            EXPECT_NEAR(ls.toe_deg - prev, 0.5, 0.25) << ts;
+        }
+        prev = ls.toe_deg;
+        EXPECT_NEAR(ls.shoulder_deg, 40, 2.5) << ts; // occupancy edge at the construction angle
+    }
+}
