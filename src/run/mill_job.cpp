@@ -206,6 +206,7 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     auto phases = std::make_unique<MillPhases>(sc, m, layout);
     std::vector<std::unique_ptr<Observer>> obs;
     obs.push_back(std::make_unique<SignalsCsv>(layout, 1.0 / m.sensors.sample_rate_hz, sc.motion));
+    obs.push_back(std::make_unique<EdgeContactSampler>(*phases, sc.mesh));
     obs.push_back(std::make_unique<FrontViewSampler>(*phases, 0.5 * m.geometry.diameter_m,
                                                      2 * sc.op.ball_radius_m, m.geometry.length_m));
     scene.set_phases(phases.get());

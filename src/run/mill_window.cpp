@@ -207,6 +207,14 @@ void FrontViewSampler::finish(RunContext& ctx, nlohmann::json&) {
     io::write_file_atomic((fs::path(ctx.dir) / "front_view.csv").string(), grid_.to_csv());
 }
 
+void EdgeContactSampler::save(std::ostream& o) const {
+    put_vec(o, meter_.state());
+}
+
+void EdgeContactSampler::restore(std::istream& i) {
+    meter_.set_state(get_vec(i));
+}
+
 void FrontViewSampler::save(std::ostream& o) const {
     put_vec(o, grid_.state());
 }

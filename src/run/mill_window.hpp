@@ -11,6 +11,7 @@
 
 #include "mill/mill_scene.hpp"
 #include "run/observer.hpp"
+#include "sensors/edge_contacts.hpp"
 #include "sensors/front_view.hpp"
 #include "sensors/power_meter.hpp"
 #include "sensors/steady_state.hpp"
@@ -76,6 +77,29 @@ class FrontViewSampler final : public Observer {
   private:
     const MillPhases& phases_;
     sensors::FrontViewGrid grid_;
+};
+
+/// The share of each face's torque from contacts on a sheet edge or corner
+/// (sensors/edge_contacts.hpp), sampled every 20 steps over the analysis
+/// window into summary.json's edge_contacts.
+class EdgeContactSampler final : public Observer {
+  public:
+    EdgeContactSampler(const MillPhases& phases, const mill::MillMesh& mesh)
+        : phases_(phases), meter_(mesh, 0) {}
+    std::string name() const override { return "edge_contacts"; }
+    Trigger trigger() const override { return Trigger::every_n_steps(20); }
+    void after_step(RunContext& ctx) override {
+        if (phases_.in_window()) meter_.sample(ctx.world);
+    }
+    void finish(RunContext&, nlohmann::json& summary) override {
+        summary["edge_contacts"] = meter_.to_json();
+    }
+    void save(std::ostream& o) const override;
+    void restore(std::istream& i) override;
+
+  private:
+    const MillPhases& phases_;
+    sensors::EdgeContactMeter meter_;
 };
 
 /// What only the finished analysis window can tell: an energy balance that
