@@ -237,13 +237,17 @@ TEST(Checkpoint, SensorStatesRoundTrip) {
     EXPECT_EQ(d2.forced(), d.forced());
 
     WindowSums ws;
-    std::vector<double> s(12);
+    std::vector<double> s(16 + 2 * 2); // the sums, the last batch's end, 2 batches of ring and mill power
     for (std::size_t i = 0; i < s.size(); ++i)
         s[i] = 0.1 * static_cast<double>(i) + 1;
-    s[10] = 3, s[11] = 600; // counts
+    s[10] = 3, s[11] = 600, s[15] = 2; // counts
     ws.set_state(s);
     EXPECT_EQ(ws.state(), s);
+    EXPECT_EQ(ws.batch_ring_w(), (std::vector<double>{s[16], s[17]}));
+    EXPECT_EQ(ws.batch_mill_w(), (std::vector<double>{s[18], s[19]}));
     EXPECT_THROW(ws.set_state({1.0}), Error);
+    s[15] = 3; // a batch count the sizes do not hold
+    EXPECT_THROW(ws.set_state(s), Error);
 
     FrontViewGrid f(0.1, 0.02, 0.05), g(0.1, 0.02, 0.05), other(0.2, 0.02, 0.05);
     dem::Particles p;
