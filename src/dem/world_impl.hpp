@@ -5,8 +5,8 @@
 
 #include "dem/contact_kernel.hpp"
 #include "dem/mesh_grid.hpp"
-#include "dem/plane_map.hpp"
 #include "dem/pair_kernel.hpp"
+#include "dem/plane_map.hpp"
 #include "dem/wall_kinds.hpp"
 #include "dem/world.hpp"
 

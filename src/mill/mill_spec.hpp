@@ -52,7 +52,7 @@ struct ScheduleSpec {
     double window_rel_stderr = 0;
     int min_revolutions = 6;
     int max_revolutions = 20;
-    int seed = 12345;          // filling RNG
+    int seed = 12345; // filling RNG
 };
 
 /// Critical speed, eq. 1: N_c = 42.3 / sqrt(D_M) rpm, in rad/s.
