@@ -37,6 +37,17 @@ def wall_ids(drum_reader):
     return {names.GetValue(i): i for i in range(names.GetNumberOfValues())}
 
 
+def walls_between(source, name, lo, hi):
+    """The cells of walls lo..hi (cell data `wall`)."""
+    t = pv.Threshold(registrationName=name, Input=source, Scalars=["CELLS", "wall"])
+    try:
+        t.LowerThreshold, t.UpperThreshold = lo, hi
+        t.ThresholdMethod = "Between"
+    except AttributeError:  # ParaView < 5.10
+        t.ThresholdRange = [lo, hi]
+    return t
+
+
 def build(run_dir, size):
     vtk_dir = os.path.join(run_dir, "vtk")
     paths = [os.path.join(vtk_dir, f) for f in ("particles.pvd", "drum.pvd")]
@@ -83,27 +94,17 @@ def build(run_dir, size):
     # coloured by the mean force on each triangle since the previous frame
     force = pv.Calculator(registrationName="face force", Input=drum, AttributeType="Cell Data",
                           ResultArrayName="face_force_N", Function="mag(force_time_avg)")
-    shown = pv.Threshold(registrationName="ring and back cover", Input=force, Scalars=["CELLS", "wall"])
     lo, hi = sorted((ids["ring"], ids["cover1"]))
     if hi - lo != 1:
         raise SystemExit(f"vtk/drum.pvd: expected the ring and cover1 to have adjacent ids, got {ids}")
-    try:
-        shown.LowerThreshold, shown.UpperThreshold = lo, hi
-        shown.ThresholdMethod = "Between"
-    except AttributeError:  # ParaView < 5.10
-        shown.ThresholdRange = [lo, hi]
+    shown = walls_between(force, "ring and back cover", lo, hi)
     drum_display = pv.Show(shown, view)
     pv.ColorBy(drum_display, ("CELLS", "face_force_N"))
     force_lut = pv.GetColorTransferFunction("face_force_N")
     force_lut.ApplyPreset("Reds", True)
     force_lut.InvertTransferFunction()  # ParaView's "Reds" runs dark to light: an unloaded cover stays light
     # the lifters' outline: the ring's feature edges (front and back coincide in the front view)
-    ring = pv.Threshold(registrationName="ring", Input=drum, Scalars=["CELLS", "wall"])
-    try:
-        ring.LowerThreshold, ring.UpperThreshold = ids["ring"], ids["ring"]
-        ring.ThresholdMethod = "Between"
-    except AttributeError:
-        ring.ThresholdRange = [ids["ring"], ids["ring"]]
+    ring = walls_between(drum, "ring", ids["ring"], ids["ring"])
     outline = pv.FeatureEdges(registrationName="lifter outline", Input=pv.ExtractSurface(Input=ring))
     outline.BoundaryEdges, outline.FeatureEdges, outline.NonManifoldEdges = 1, 1, 0
     outline.FeatureAngle = 20.0

@@ -21,6 +21,22 @@ namespace {
 using namespace ms::dem;
 using namespace ms::dem::verify;
 
+/// The mesh's ring alone as the world's walls (its groups keep the mesh's ids), with a ball and a
+/// liner material; returns the ball material.
+MaterialId add_ring(World& w, const mill::MillMesh& mesh) {
+    const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
+    w.materials.set_interaction(ball, ball, interaction(0.5, 0.5, 0.4));
+    w.materials.set_interaction(ball, liner, interaction(0.5, 0.5, 0.4));
+    Wall ring;
+    ring.name = "ring";
+    ring.material = liner;
+    ring.mesh = mesh.ring;
+    w.add_wall(std::move(ring));
+    for (std::size_t g = 0; g < mesh.group_names.size(); ++g)
+        if (mesh.group_wall[g] == 0) w.add_group(mesh.group_names[g], 0);
+    return ball;
+}
+
 TEST(EdgeContacts, OnlyTheSheetsBoundariesAreShared) {
     const mill::MillGeometrySpec spec; // SetupD100
     const mill::MillMesh mesh = mill::build_mill_mesh(spec, 0);
@@ -52,16 +68,7 @@ TEST(EdgeContacts, ABallOnTheBackAndTopFacesEdgeLoadsTheBackFaceOnly) {
     spec.first_lifter_back_face_deg = 270; // lifter 0 at the bottom, its top face up
     const mill::MillMesh mesh = mill::build_mill_mesh(spec, 0);
     World w;
-    const MaterialId ball = add_material(w, kBall), liner = add_material(w, kLiner);
-    w.materials.set_interaction(ball, ball, interaction(0.5, 0.5, 0.4));
-    w.materials.set_interaction(ball, liner, interaction(0.5, 0.5, 0.4));
-    Wall ring;
-    ring.name = "ring";
-    ring.material = liner;
-    ring.mesh = mesh.ring;
-    w.add_wall(std::move(ring));
-    for (std::size_t g = 0; g < mesh.group_names.size(); ++g)
-        if (mesh.group_wall[g] == 0) w.add_group(mesh.group_names[g], 0);
+    const MaterialId ball = add_ring(w, mesh);
     const double R = 0.5 * spec.diameter_m, h = spec.lifter.height_m, r = 0.0055;
     const double weight = sphere_mass(r, kBall.rho) * 9.81;
     const double d0 = hertz_static_overlap(weight, e_star_of(kBall, kLiner), r);
@@ -92,17 +99,8 @@ TEST(EdgeContacts, ABallOnTheBackAndTopFacesEdgeLoadsTheBackFaceOnly) {
 
     // straight above the corner, gravity down: the top face's contact, not an edge's
     World w2;
-    const MaterialId b2 = add_material(w2, kBall), l2 = add_material(w2, kLiner);
-    w2.materials.set_interaction(b2, b2, interaction(0.5, 0.5, 0.4));
-    w2.materials.set_interaction(b2, l2, interaction(0.5, 0.5, 0.4));
-    Wall ring2;
-    ring2.name = "ring";
-    ring2.material = l2;
-    ring2.mesh = mesh.ring;
-    w2.add_wall(std::move(ring2));
-    for (std::size_t g = 0; g < mesh.group_names.size(); ++g)
-        if (mesh.group_wall[g] == 0) w2.add_group(mesh.group_names[g], 0);
-    w2.particles.add({0, -(R - h) + r - d0, 0.5 * spec.length_m}, {}, {}, r, kBall.rho, b2);
+    const MaterialId ball2 = add_ring(w2, mesh);
+    w2.particles.add({0, -(R - h) + r - d0, 0.5 * spec.length_m}, {}, {}, r, kBall.rho, ball2);
     EngineSettings es2;
     es2.gravity = {0, -9.81, 0};
     w2.setup(es2);
