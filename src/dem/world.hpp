@@ -72,10 +72,13 @@ struct WallSlot {
     std::uint16_t wall = 0;
     GroupId group = 0;
     std::uint8_t active = 0;
-    std::uint8_t pad_a_[7]{}; // explicit padding (zero): the state digest and checkpoints copy raw bytes
-    double power_w = 0;       // F . v_wall + M_rolling . Omega_wall: what the wall delivers to the particle
-    double dissipated_j = 0;  // this step
-    double overlap = 0;       // m
+    std::uint8_t pad_a_[3]{}; // explicit padding (zero): the state digest and checkpoints copy raw bytes
+    // a plane contact on a wall with a force map: the map triangle under the contact point (found in
+    // the parallel particle pass, summed in the serial accounting); kNoMapTriangle otherwise
+    std::uint32_t map_triangle = 0xffffffffu;
+    double power_w = 0;      // F . v_wall + M_rolling . Omega_wall: what the wall delivers to the particle
+    double dissipated_j = 0; // this step
+    double overlap = 0;      // m
     std::uint8_t is_plane = 0;
     std::uint8_t pad_b_[7]{};
 };

@@ -256,6 +256,11 @@ template <class N, class R> long World::particle_pass(bool kick) {
                     sl.wall = static_cast<std::uint16_t>(w);
                     sl.primitive = wc.primitive;
                     sl.is_plane = local[q].plane;
+                    sl.map_triangle = 0xffffffffu;
+                    if (local[q].plane && settings_.accumulate_triangle_forces && !im.plane_maps[w].empty()) {
+                        const std::int64_t mt = im.plane_maps[w].locate(wc.point); // body frame, on the plane
+                        if (mt >= 0) sl.map_triangle = static_cast<std::uint32_t>(mt);
+                    }
                     sl.group = wc.group;
                     sl.normal_body = wc.normal;
                     sl.force = r.force;
@@ -386,13 +391,9 @@ void World::finish_accounting() {
                 const int q = __builtin_ctz(m);
                 if (!s[q].is_plane) {
                     tri_force_sum_[s[q].wall][s[q].primitive] -= s[q].force;
-                } else if (!im.plane_maps[s[q].wall].empty()) {
-                    // this step's pose and the position the force was computed at
+                } else if (s[q].map_triangle != 0xffffffffu) { // found in the particle pass
                     const std::uint16_t w = s[q].wall;
-                    const std::int64_t t = im.plane_maps[w].locate(im.poses[w].to_body(particles.pos[i]));
-                    if (t >= 0)
-                        tri_force_sum_[w][walls[w].mesh.n_triangles() + static_cast<std::size_t>(t)] -=
-                            s[q].force;
+                    tri_force_sum_[w][walls[w].mesh.n_triangles() + s[q].map_triangle] -= s[q].force;
                 }
             }
         }

@@ -19,7 +19,8 @@ constexpr std::uint64_t kMagic = 0x4d494c4c53454e53ull; // "MILLSENS"
 // struct's layout (WallSlot, ContactHistory, PairResult, WallCandidate,
 // GroupLoad): an old checkpoint is then refused by name instead of being
 // misread. load_state also checks every array's size against the case.
-constexpr std::uint32_t kStateVersion = 2; // 2: WallSlot holds the wall torque, rolling couple included
+constexpr std::uint32_t kStateVersion = 3; // 2: WallSlot holds the wall torque, rolling couple included;
+                                           // 3: and the force-map triangle of a plane contact
 
 // Checkpoints copy these records as raw bytes: a change of their layout
 // must come with a new kStateVersion (and the sizes here), or a checkpoint
@@ -31,7 +32,7 @@ static_assert(sizeof(WallSlot) == 184 && sizeof(WallCandidate) == 8 && sizeof(Gr
 // held, and bench's state digest, a hash of these bytes, varied from one
 // invocation to the next): every field's size summed is the record's size
 static_assert(sizeof(WallSlot) == sizeof(ContactHistory) + 3 * sizeof(Vec3) + 4 + 2 + sizeof(GroupId) + 1 +
-                                      7 + 3 * sizeof(double) + 1 + 7);
+                                      3 + 4 + 3 * sizeof(double) + 1 + 7);
 static_assert(sizeof(GroupLoad) == 2 * sizeof(Vec3) + 2 * sizeof(double) + 4 + 4);
 static_assert(sizeof(ContactHistory) == 2 * sizeof(Vec3) + sizeof(double) + 1 + 1 + 6);
 
@@ -118,7 +119,8 @@ void World::load_state(std::istream& in) {
     get(in, magic);
     if (magic != kMagic) throw Error("not a millsense checkpoint");
     get(in, version);
-    if (version != kStateVersion)
+    // version 2 differs only by the zero padding where a slot now keeps its force-map triangle
+    if (version != kStateVersion && version != 2)
         throw Error(fmt::format("checkpoint state version {} is not this build's version {}", version,
                                 kStateVersion));
     get(in, time_);
@@ -144,6 +146,9 @@ void World::load_state(std::istream& in) {
         throw Error(fmt::format("checkpoint holds {} particles, the case {}: it was written for another case",
                                 p.size(), n_expected));
     get_vec(in, wall_slots_);
+    if (version == 2)
+        for (WallSlot& sl : wall_slots_)
+            sl.map_triangle = 0xffffffffu;
     get_vec(in, im.row_start);
     get_vec(in, im.partner);
     get_vec(in, im.pair_hist);
@@ -187,6 +192,11 @@ void World::load_state(std::istream& in) {
     tri_force_sum_.resize(nt);
     for (auto& t : tri_force_sum_)
         get_vec(in, t);
+    // a state written without a wall's sums (accumulation off, or a build before its force map)
+    // starts them from zero: the sums are output, and the step writes into every one of them
+    if (settings_.accumulate_triangle_forces && tri_force_sum_.size() == walls.size())
+        for (std::size_t w = 0; w < walls.size(); ++w)
+            if (tri_force_sum_[w].empty()) tri_force_sum_[w].assign(walls[w].output_triangles(), Vec3{});
     get_vec(in, group_loads_);
     check_loaded_sizes();
     for (std::size_t w = 0; w < walls.size(); ++w)

@@ -146,7 +146,7 @@ double read_any(const std::string& run_dir, const CheckpointIdentity& expect, de
     if (h.kind != expect.kind)
         throw Error(fmt::format("{}: a checkpoint of a {} run, and this case is a {} run", path, h.kind,
                                 expect.kind));
-    if (h.case_fp != hex(expect.case_fp))
+    if (h.case_fp != hex(expect.case_fp) && !any_physics)
         throw Error(fmt::format(
             "{}: written for another case (case fingerprint {}, this case {}): case.resolved.toml was edited "
             "or the checkpoint was copied from another run. Restore the file, or start the run again with "

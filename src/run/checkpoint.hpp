@@ -47,8 +47,10 @@ double read_checkpoint(const std::string& run_dir, const CheckpointIdentity& exp
 
 /// Only the World of run_dir/checkpoint.bin (`bench`): the header is checked
 /// as by read_checkpoint, the observers' sections are not read. any_physics:
-/// a state stepped by another engine is accepted (`bench --from` times two
-/// builds on the very same state; nothing is continued as a run).
+/// a state of another build is accepted, stepped by another engine or for a
+/// case another build resolved with other keys (`bench --from` times two
+/// builds on the very same state; nothing is continued as a run); the World's
+/// own consistency checks still apply.
 void read_checkpoint_world(const std::string& run_dir, const CheckpointIdentity& expect, dem::World& w,
                            bool any_physics = false);
 
