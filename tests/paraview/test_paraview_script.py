@@ -19,8 +19,14 @@ SCRIPT = os.path.join(ROOT, "scripts", "paraview-mill.py")
 
 
 def pv(*args):
-    return subprocess.run(["xvfb-run", "-a", "pvpython", SCRIPT, *args], capture_output=True, text=True,
-                          timeout=300)
+    # xvfb-run starts a fresh X server; now and then the first connection comes before it is ready
+    # ("bad X server connection"): that is the display, not the script, so it is tried again
+    for _ in range(3):
+        r = subprocess.run(["xvfb-run", "-a", "pvpython", SCRIPT, *args], capture_output=True, text=True,
+                           timeout=300)
+        if "bad X server connection" not in r.stdout + r.stderr:
+            return r
+    return r
 
 
 def main(run_dir):
