@@ -15,12 +15,14 @@ namespace {
 struct CellGrid {
     Vec3 lo;
     double inv = 1;
+    double inv_z = 1; // = inv, except in a periodic domain: nz cells fill the period exactly
     int nx = 1, ny = 1, nz = 1;
+    bool periodic_z = false; // z neighbours wrap around (nz >= 3)
     int clampi(double v, int n) const { return std::clamp(static_cast<int>(std::floor(v)), 0, n - 1); }
     int cell_of(const Vec3& p, int& ix, int& iy, int& iz) const {
         ix = clampi((p.x - lo.x) * inv, nx);
         iy = clampi((p.y - lo.y) * inv, ny);
-        iz = clampi((p.z - lo.z) * inv, nz);
+        iz = clampi((p.z - lo.z) * inv_z, nz);
         return (iz * ny + iy) * nx + ix;
     }
 };
@@ -33,7 +35,7 @@ struct CellGrid {
 constexpr double kCellsPerParticle = 8;
 constexpr double kMinCells = 4096;
 
-CellGrid make_grid(const Particles& p, double cell, int team) {
+CellGrid make_grid(const Particles& p, double cell, int team, const PeriodicZ& per) {
     // min and max are exact, so the parallel reduction gives the serial box
     double lx = 1e300, ly = 1e300, lz = 1e300, hx = -1e300, hy = -1e300, hz = -1e300;
     const auto ni = static_cast<long>(p.size());
@@ -46,6 +48,8 @@ CellGrid make_grid(const Particles& p, double cell, int team) {
         lx = std::min(lx, x.x), ly = std::min(ly, x.y), lz = std::min(lz, x.z);
         hx = std::max(hx, x.x), hy = std::max(hy, x.y), hz = std::max(hz, x.z);
     }
+    // a periodic period is one box along z, from its origin (positions are wrapped into it)
+    if (per.on()) lz = per.origin, hz = per.origin + per.length;
     const Vec3 lo{lx, ly, lz}, hi{hx, hy, hz};
     const double cap = std::max(kMinCells, kCellsPerParticle * static_cast<double>(p.size()));
     auto count = [&](double a, double b, double c) { return std::min(std::floor((b - a) / c) + 1, 1e15); };
@@ -63,6 +67,17 @@ CellGrid make_grid(const Particles& p, double cell, int team) {
     g.nx = n(lo.x, hi.x);
     g.ny = n(lo.y, hi.y);
     g.nz = n(lo.z, hi.z);
+    g.inv_z = g.inv;
+    if (per.on()) {
+        // whole cells in the period, each at least the cutoff (setup checked
+        // that three fit). Cells grown by the cap (a stray particle far out in
+        // x or y) may not: then one cell spans the period, and the nearest
+        // image in the distance test still finds every pair.
+        const int fit = static_cast<int>(std::floor(per.length / cell));
+        g.periodic_z = fit >= 3;
+        g.nz = g.periodic_z ? fit : 1;
+        g.inv_z = g.periodic_z ? g.nz * per.inv : 0;
+    }
     return g;
 }
 
@@ -144,7 +159,8 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
     const HugeVector<ContactHistory>& old_hist = im.old_hist;
     const std::vector<std::uint8_t>& old_active = im.old_active;
 
-    CellGrid g = make_grid(p, cell, team);
+    const PeriodicZ per = im.periodic;
+    CellGrid g = make_grid(p, cell, team, per);
     const int ncell = g.nx * g.ny * g.nz;
     std::vector<int>& cell_of = im.cell_of;
     cell_of.resize(n);
@@ -204,8 +220,12 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
         const int x0 = std::max(ix - 1, 0), x1 = std::min(ix + 1, g.nx - 1);
         const Vec3 xi = p.pos[i];
         const double ri = p.radius[i];
-        for (int cz = std::max(iz - 1, 0); cz <= std::min(iz + 1, g.nz - 1); ++cz)
+        // z neighbours: iz - 1 .. iz + 1, wrapped around a periodic period
+        const int z0 = g.periodic_z ? iz - 1 : std::max(iz - 1, 0);
+        const int z1 = g.periodic_z ? iz + 1 : std::min(iz + 1, g.nz - 1);
+        for (int zz = z0; zz <= z1; ++zz)
             for (int cy = std::max(iy - 1, 0); cy <= std::min(iy + 1, g.ny - 1); ++cy) {
+                const int cz = g.periodic_z ? (zz + g.nz) % g.nz : zz;
                 const int row = (cz * g.ny + cy) * g.nx;
                 const std::uint32_t k0 = im.cell_start[row + x0], k1 = im.cell_start[row + x1 + 1];
                 // branch-free: every item is written, and kept when it is a
@@ -218,7 +238,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
                     const std::uint32_t j = im.cell_items[k];
                     const double reach = ri + p.radius[j] + im.skin;
                     o[m] = j;
-                    m += (j > i) & (norm2(xi - p.pos[j]) < reach * reach);
+                    m += (j > i) & (norm2(per.image(xi - p.pos[j])) < reach * reach);
                 }
                 out.resize(m);
             }

@@ -6,11 +6,13 @@
 // rounding could differ, and a pair's bits do not depend on which lane, pack
 // or thread it lands in.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
 #include "dem/contact_kernel.hpp"
 #include "dem/materials.hpp"
+#include "dem/periodic.hpp"
 
 namespace ms::dem {
 
@@ -40,6 +42,7 @@ struct PairArrays {
     PairSide* side_j;     // by reverse slot
     double* dissipated_j; // by pair k
     double dt;
+    PeriodicZ periodic{}; // the partner at its nearest image along z (no shift when off)
 };
 
 /// A velocity (or spin) at the force time t + dt, to second order: the
@@ -84,7 +87,9 @@ template <class N, class R> void resolve_pairs(const PairArrays& a, const PairJo
             const std::uint32_t i = job.i, j = a.partner[job.k];
             kk[l] = job.k;
             put(xi, l, a.pos[i]);
-            put(xj, l, a.pos[j]);
+            Vec3 xj_image = a.pos[j];
+            xj_image.z += a.periodic.length * std::nearbyint((a.pos[i].z - xj_image.z) * a.periodic.inv);
+            put(xj, l, xj_image);
             put(vi, l, at_force_time(a.vel[i], a.force[i], a.inv_mass[i], h));
             put(vj, l, at_force_time(a.vel[j], a.force[j], a.inv_mass[j], h));
             put(wi, l, at_force_time(a.omega[i], a.torque[i], a.inv_inertia[i], h));

@@ -91,6 +91,38 @@ std::string time_step_warning(const Particles& p, const std::vector<Wall>& walls
 
 } // namespace
 
+namespace {
+
+// An axially periodic domain (dem/periodic.hpp): the period must hold three
+// cells of the list cutoff, so that a particle meets one image of each
+// neighbour only, and every turning wall must turn about an axis along z, so
+// that a body frame's z is the world's and a move is measured to the same
+// nearest image in both. Positions start wrapped into the period.
+void setup_periodic(World& w, World::Impl& im, const EngineSettings& s, double rmax) {
+    im.periodic = PeriodicZ::make(s.periodic_z_length_m, s.periodic_z_origin_m);
+    if (s.periodic_z_length_m < 0)
+        throw Error(fmt::format("periodic length along z must be > 0 (or 0: not periodic), got {} m",
+                                s.periodic_z_length_m));
+    if (!im.periodic.on()) return;
+    const double cutoff = 2 * rmax + im.skin;
+    if (s.periodic_z_length_m < 3 * cutoff)
+        throw Error(fmt::format("periodic length along z {:.4g} m is shorter than three list cutoffs "
+                                "(3 x (2 r_max + skin) = {:.4g} m): a particle would meet two images of "
+                                "a neighbour",
+                                s.periodic_z_length_m, 3 * cutoff));
+    for (const Wall& wall : w.walls) {
+        const Vec3 a = wall.kinematics.axis_dir;
+        if (wall.kinematics.moving() && (std::abs(a.x) > 1e-12 || std::abs(a.y) > 1e-12))
+            throw Error("wall '" + wall.name +
+                        "' turns about an axis that is not z: a periodic domain along z needs every "
+                        "turning wall to turn about z");
+    }
+    for (Vec3& x : w.particles.pos)
+        x.z = im.periodic.wrap(x.z);
+}
+
+} // namespace
+
 void World::setup(const EngineSettings& s) {
     settings_ = s;
     governor_.reset(omp_get_max_threads(), adaptive_threads_);
@@ -139,6 +171,7 @@ void World::setup(const EngineSettings& s) {
             !w.empty())
             warnings_.push_back(std::move(w));
     im.skin = s.skin_fraction * rmax;
+    setup_periodic(*this, im, s, rmax);
     im.grids.assign(walls.size(), MeshGrid{});
     for (std::size_t w = 0; w < walls.size(); ++w)
         if (!walls[w].mesh.triangles.empty()) im.grids[w].build(walls[w].mesh, 2 * (rmax + im.skin));
@@ -224,6 +257,7 @@ bool World::kick_drift() {
     const double h = 0.5 * dt_, dt = dt_;
     const auto ni = static_cast<long>(p.size());
     const double wall_lim2 = im.skin * im.skin;
+    const PeriodicZ per = im.periodic; // moves to the nearest image along z (zero shifts when off)
     const std::size_t nw = walls.size();
     long bad = -1;
     int flag = 0;
@@ -236,13 +270,15 @@ bool World::kick_drift() {
     for (long i = 0; i < ni; ++i) {
         p.vel[i] += p.force[i] * (p.inv_mass[i] * h);
         p.omega[i] += p.torque[i] * (p.inv_inertia[i] * h);
-        const Vec3 x = p.pos[i] + p.vel[i] * dt;
+        Vec3 x = p.pos[i] + p.vel[i] * dt;
+        if (per.on()) x.z = per.wrap(x.z);
         p.pos[i] = x;
         if (!std::isfinite(x.x + x.y + x.z)) bad = std::max(bad, i);
-        moved.add(norm2(x - im.ref_pos[i]));
+        moved.add(norm2(per.image(x - im.ref_pos[i])));
         int f = 0;
         for (std::size_t w = 0; w < nw; ++w)
-            if (!im.ref_body[w].empty()) f |= norm2(im.poses[w].to_body(x) - im.ref_body[w][i]) > wall_lim2;
+            if (!im.ref_body[w].empty())
+                f |= norm2(per.image(im.poses[w].to_body(x) - im.ref_body[w][i])) > wall_lim2;
         flag |= f;
     }
     // a NaN move (a non-finite position) fails the comparison: it throws below

@@ -49,6 +49,10 @@ struct EngineSettings {
     Vec3 torque_axis_dir{0, 0, 1};
     bool accumulate_triangle_forces = false;    // per-triangle force sums for VTK "nodal forces"
     bool uniform_hertz_damping_formula = false; // true: printed beta formula, no calibration
+    // > 0: the domain repeats along z with this period (an axial slice of a
+    // drum, dem/periodic.hpp); positions are kept in [origin, origin + length)
+    double periodic_z_length_m = 0;
+    double periodic_z_origin_m = 0;
 };
 
 /// What the particles did to one wall group during the last step.

@@ -100,7 +100,7 @@ template <class N, class R> void World::pair_pass() {
         for (std::uint32_t k = k0; k < k1; ++k) {
             const std::uint32_t j = im.partner[k];
             const double rsum = ri + p.radius[j];
-            const bool touch = norm2(xi - p.pos[j]) < rsum * rsum;
+            const bool touch = norm2(im.periodic.image(xi - p.pos[j])) < rsum * rsum;
             // written always, kept when touching: a third of the listed pairs
             // touch, and a branch on it was mispredicted
             jobs[njobs] = {k, static_cast<std::uint32_t>(i)};
@@ -132,7 +132,8 @@ template <class N, class R> void World::pair_pass() {
                             im.side_i.data(),
                             im.side_j.data(),
                             im.pair_dissipated_j.data(),
-                            dt_};
+                            dt_,
+                            im.periodic};
     resolve_pairs<N, R>(arrays, jobs.data(), njobs);
     // the particle pass reads every thread's results
 #pragma omp barrier

@@ -6,6 +6,7 @@
 #include "dem/contact_kernel.hpp"
 #include "dem/mesh_grid.hpp"
 #include "dem/pair_kernel.hpp"
+#include "dem/periodic.hpp"
 #include "dem/plane_map.hpp"
 #include "dem/wall_kinds.hpp"
 #include "dem/world.hpp"
@@ -71,6 +72,7 @@ struct World::Impl {
     std::vector<Vec3> ref_pos;
     std::vector<std::vector<Vec3>> ref_body; // [wall][particle], empty for fixed walls
     double skin = 0;
+    PeriodicZ periodic; // off unless EngineSettings::periodic_z_length_m > 0
 
     // cell grid scratch
     std::vector<std::uint32_t> cell_start, cell_items;

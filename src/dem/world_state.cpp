@@ -244,7 +244,7 @@ World::OverlapStats World::overlap_stats() const {
     for (std::size_t i = 0; i < p.size(); ++i) {
         for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
             const std::uint32_t j = im.partner[k];
-            const double ov = p.radius[i] + p.radius[j] - norm(p.pos[i] - p.pos[j]);
+            const double ov = p.radius[i] + p.radius[j] - norm(im.periodic.image(p.pos[i] - p.pos[j]));
             if (ov <= 0) continue;
             const double ratio = ov / std::min(p.radius[i], p.radius[j]);
             sum += ratio;
