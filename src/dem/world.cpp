@@ -188,9 +188,13 @@ void World::setup(const EngineSettings& s) {
         im.plane_maps[w].build(walls[w].plane_map, walls[w].planes[0], what.c_str());
     }
     tri_force_sum_.assign(walls.size(), {});
+    tri_wear_sum_.assign(walls.size(), {});
+    slot_wear_.assign(s.accumulate_triangle_forces ? n * kWallSlots : 0, TriangleWear{});
     if (s.accumulate_triangle_forces)
-        for (std::size_t w = 0; w < walls.size(); ++w)
+        for (std::size_t w = 0; w < walls.size(); ++w) {
             tri_force_sum_[w].assign(walls[w].output_triangles(), {});
+            tri_wear_sum_[w].assign(walls[w].output_triangles(), {});
+        }
     im.poses.resize(walls.size());
     for (std::size_t w = 0; w < walls.size(); ++w)
         im.poses[w] = walls[w].pose_at(time_);
@@ -328,6 +332,8 @@ void World::run_steps(std::uint64_t n) {
 void World::reset_triangle_force_sums() {
     for (auto& v : tri_force_sum_)
         std::fill(v.begin(), v.end(), Vec3{});
+    for (auto& v : tri_wear_sum_)
+        std::fill(v.begin(), v.end(), TriangleWear{});
     tri_force_steps_ = 0;
 }
 

@@ -88,6 +88,17 @@ struct WallSlot {
 };
 inline constexpr int kWallSlots = 6;
 
+/// Contact work on one wall triangle, summed over steps (the wear measures of
+/// EDEM's relative-wear model): shear = sum |F_t . v_t| dt, the friction work
+/// that Archard's law turns into a wear volume (mu F_N times the sliding
+/// distance for a sliding contact); impact = sum |F_n v_n| dt, the work of
+/// the normal force on the approach and rebound of impacts. v is the
+/// particle's contact point relative to the wall's surface.
+struct TriangleWear {
+    double shear_j = 0;
+    double impact_j = 0;
+};
+
 /// Wall-clock seconds spent in each phase of step() since the last reset: one
 /// steady_clock read per phase boundary (a few tens of ns against a step of
 /// milliseconds), always on, so `bench` and a run's summary can say where
@@ -160,7 +171,10 @@ class World {
     /// step's pose), or -1.
     std::int64_t plane_map_triangle(std::size_t wall, const Vec3& x_world) const;
     std::uint64_t triangle_force_steps() const { return tri_force_steps_; }
-    void reset_triangle_force_sums();
+    /// Per wall, per output triangle: the contact work on it since the last
+    /// reset (TriangleWear), summed with the forces (accumulate_triangle_forces).
+    const std::vector<std::vector<TriangleWear>>& triangle_wear_sums() const { return tri_wear_sum_; }
+    void reset_triangle_force_sums(); // and the wear sums
 
     EnergyReport energy() const;
     /// Per particle: active wall contacts (read-only view, slot-indexed).
@@ -220,6 +234,10 @@ class World {
     HugeVector<WallSlot> wall_slots_;
     std::vector<GroupLoad> group_loads_;
     std::vector<std::vector<Vec3>> tri_force_sum_;
+    std::vector<std::vector<TriangleWear>> tri_wear_sum_;
+    // per wall slot, this step's contact work (written by the particle pass,
+    // summed into tri_wear_sum_ by the accounting): scratch, not state
+    std::vector<TriangleWear> slot_wear_;
     std::uint64_t tri_force_steps_ = 0;
     std::uint64_t slot_overflows_ = 0;
     PhaseTimes phase_times_;

@@ -272,6 +272,12 @@ template <class N, class R> long World::particle_pass(bool kick) {
                     sl.power_w = dot(r.force, vw) + dot(r.rolling, pose.angular_velocity());
                     sl.dissipated_j = r.dissipated_j;
                     sl.overlap = wc.overlap;
+                    if (!slot_wear_.empty()) {
+                        const double fn = dot(r.force, n);
+                        const Vec3 ft = r.force - n * fn;
+                        slot_wear_[i * kWallSlots + static_cast<std::size_t>(s)] = {
+                            std::abs(dot(ft, vrel - n * c.vn)) * dt, std::abs(fn * c.vn) * dt};
+                    }
                 }
             }
             for (unsigned m = mask & ~touched; m; m &= m - 1)
@@ -390,12 +396,16 @@ void World::finish_accounting() {
             const WallSlot* s = &wall_slots_[i * kWallSlots];
             for (unsigned m = im.slot_mask[i]; m; m &= m - 1) {
                 const int q = __builtin_ctz(m);
-                if (!s[q].is_plane) {
-                    tri_force_sum_[s[q].wall][s[q].primitive] -= s[q].force;
-                } else if (s[q].map_triangle != 0xffffffffu) { // found in the particle pass
-                    const std::uint16_t w = s[q].wall;
-                    tri_force_sum_[w][walls[w].mesh.n_triangles() + s[q].map_triangle] -= s[q].force;
+                const std::uint16_t w = s[q].wall;
+                std::size_t t = s[q].primitive;
+                if (s[q].is_plane) {
+                    if (s[q].map_triangle == 0xffffffffu) continue;      // no force map, or off it
+                    t = walls[w].mesh.n_triangles() + s[q].map_triangle; // found in the particle pass
                 }
+                tri_force_sum_[w][t] -= s[q].force;
+                const TriangleWear& sw = slot_wear_[i * kWallSlots + static_cast<std::size_t>(q)];
+                tri_wear_sum_[w][t].shear_j += sw.shear_j;
+                tri_wear_sum_[w][t].impact_j += sw.impact_j;
             }
         }
         ++tri_force_steps_;

@@ -19,8 +19,9 @@ constexpr std::uint64_t kMagic = 0x4d494c4c53454e53ull; // "MILLSENS"
 // struct's layout (WallSlot, ContactHistory, PairResult, WallCandidate,
 // GroupLoad): an old checkpoint is then refused by name instead of being
 // misread. load_state also checks every array's size against the case.
-constexpr std::uint32_t kStateVersion = 3; // 2: WallSlot holds the wall torque, rolling couple included;
-                                           // 3: and the force-map triangle of a plane contact
+constexpr std::uint32_t kStateVersion = 4; // 2: WallSlot holds the wall torque, rolling couple included;
+                                           // 3: and the force-map triangle of a plane contact;
+                                           // 4: the triangles' wear sums follow the group loads
 
 // Checkpoints copy these records as raw bytes: a change of their layout
 // must come with a new kStateVersion (and the sizes here), or a checkpoint
@@ -110,6 +111,9 @@ void World::save_state(std::ostream& o) const {
     for (const auto& t : tri_force_sum_)
         put_vec(o, t);
     put_vec(o, group_loads_);
+    put<std::uint64_t>(o, tri_wear_sum_.size());
+    for (const auto& t : tri_wear_sum_)
+        put_vec(o, t);
 }
 
 void World::load_state(std::istream& in) {
@@ -119,8 +123,9 @@ void World::load_state(std::istream& in) {
     get(in, magic);
     if (magic != kMagic) throw Error("not a millsense checkpoint");
     get(in, version);
-    // version 2 differs only by the zero padding where a slot now keeps its force-map triangle
-    if (version != kStateVersion && version != 2)
+    // version 2 differs only by the zero padding where a slot now keeps its force-map triangle,
+    // version 3 by the wear sums it lacks at the end
+    if (version != kStateVersion && version != 2 && version != 3)
         throw Error(fmt::format("checkpoint state version {} is not this build's version {}", version,
                                 kStateVersion));
     get(in, time_);
@@ -198,6 +203,19 @@ void World::load_state(std::istream& in) {
         for (std::size_t w = 0; w < walls.size(); ++w)
             if (tri_force_sum_[w].empty()) tri_force_sum_[w].assign(walls[w].output_triangles(), Vec3{});
     get_vec(in, group_loads_);
+    // versions 2 and 3 had no wear sums: they start from zero (output, like the force sums)
+    tri_wear_sum_.assign(walls.size(), {});
+    if (version >= 4) {
+        std::uint64_t nw = 0;
+        get(in, nw);
+        tri_wear_sum_.resize(nw);
+        for (auto& t : tri_wear_sum_)
+            get_vec(in, t);
+    }
+    if (settings_.accumulate_triangle_forces && tri_wear_sum_.size() == walls.size())
+        for (std::size_t w = 0; w < walls.size(); ++w)
+            if (tri_wear_sum_[w].empty())
+                tri_wear_sum_[w].assign(walls[w].output_triangles(), TriangleWear{});
     check_loaded_sizes();
     for (std::size_t w = 0; w < walls.size(); ++w)
         im.poses[w] = walls[w].pose_at(time_);
@@ -233,6 +251,10 @@ void World::check_loaded_sizes() const {
         need(tri_force_sum_[w].empty() || tri_force_sum_[w].size() == walls[w].output_triangles(),
              "triangle force sums");
     need(group_loads_.size() == groups.size(), "wall group loads");
+    need(tri_wear_sum_.size() == walls.size(), "triangle wear sums");
+    for (std::size_t w = 0; w < walls.size(); ++w)
+        need(tri_wear_sum_[w].empty() || tri_wear_sum_[w].size() == walls[w].output_triangles(),
+             "triangle wear sums");
 }
 
 World::OverlapStats World::overlap_stats() const {
