@@ -47,4 +47,28 @@ void TriangleMesh::append(const TriangleMesh& o) {
     }
 }
 
+namespace {
+double triangle_area(const TriangleMesh& m, std::size_t t) {
+    const auto& tri = m.triangles[t];
+    const Vec3 a = m.vertices[tri[0]], b = m.vertices[tri[1]], c = m.vertices[tri[2]];
+    return 0.5 * norm(cross(b - a, c - a));
+}
+} // namespace
+
+std::vector<double> Wall::output_triangle_areas() const {
+    std::vector<double> a;
+    a.reserve(output_triangles());
+    for (std::size_t t = 0; t < mesh.n_triangles(); ++t)
+        a.push_back(triangle_area(mesh, t));
+    for (std::size_t t = 0; t < plane_map.n_triangles(); ++t)
+        a.push_back(triangle_area(plane_map, t));
+    return a;
+}
+
+std::vector<GroupId> Wall::output_triangle_groups() const {
+    std::vector<GroupId> g(mesh.triangle_group.begin(), mesh.triangle_group.end());
+    g.insert(g.end(), plane_map.n_triangles(), planes.empty() ? GroupId{0} : planes[0].group);
+    return g;
+}
+
 } // namespace ms::dem

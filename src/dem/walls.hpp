@@ -90,6 +90,10 @@ struct Wall {
     WallPose pose_at(double t) const;
     /// Triangles of the wall's output surface: the mesh's, then the plane map's.
     std::size_t output_triangles() const { return mesh.n_triangles() + plane_map.n_triangles(); }
+    /// Per output triangle (the mesh's, then the plane map's): its area, m^2, and its group (a
+    /// plane map's triangles belong to the wall's one plane).
+    std::vector<double> output_triangle_areas() const;
+    std::vector<GroupId> output_triangle_groups() const;
 };
 
 /// A named surface. Every plane and triangle belongs to exactly one group; the

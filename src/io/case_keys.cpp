@@ -768,6 +768,21 @@ std::vector<CaseKey> declare() {
          .unit = "",
          .doc = "filling RNG",
          .ref = MS_AT(MillCaseSpec, schedule.seed)},
+        // ---- [wear]
+        {.table = "wear",
+         .name = "shear_coefficient_m3_per_j",
+         .type = K::Number,
+         .unit = "m^3/J",
+         .doc = "liner wear volume per joule of friction work (Archard's k / H); 0: report the work only",
+         .ref = MS_AT(MillCaseSpec, wear.shear_coefficient_m3_per_j),
+         .range = non_negative()},
+        {.table = "wear",
+         .name = "impact_coefficient_m3_per_j",
+         .type = K::Number,
+         .unit = "m^3/J",
+         .doc = "liner wear volume per joule of impact (normal) work; 0: report the work only",
+         .ref = MS_AT(MillCaseSpec, wear.impact_coefficient_m3_per_j),
+         .range = non_negative()},
     };
 }
 #undef MS_AT
@@ -837,6 +852,7 @@ const std::vector<CaseTable>& case_tables() {
         {"operating", false, true, "the operating condition"},
         {"sensors", false, true, "the virtual sensors"},
         {"schedule", false, true, "the phases of a mill run"},
+        {"wear", false, true, "liner wear coefficients (summary.json `wear`)"},
     };
     return tables;
 }

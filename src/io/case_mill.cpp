@@ -138,6 +138,7 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
         if (sc.window_rel_stderr > 0 && sc.min_revolutions < 2)
             sr.fail("min_revolutions", "a batch-means standard error needs at least 2 revolutions");
     }
+    read_plain_keys(table("wear"), "wear", &m);
     return m;
 }
 

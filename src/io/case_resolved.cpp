@@ -40,7 +40,7 @@ std::string resolved_toml(const CaseSpec& c) {
     }
     o.table("[output]", "output", &c.output);
     if (c.mill)
-        for (const char* t : {"mill", "mill.lifter", "operating", "sensors", "schedule"})
+        for (const char* t : {"mill", "mill.lifter", "operating", "sensors", "schedule", "wear"})
             o.table(std::string("[") + t + "]", t, &*c.mill);
     return o.text;
 }

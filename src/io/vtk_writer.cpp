@@ -62,6 +62,9 @@ void VtpBuilder::point_array(const std::string& name, const std::vector<Vec3>& v
 void VtpBuilder::point_array(const std::string& name, const std::vector<std::int32_t>& v) {
     point_data_.push_back({name, "Int32", 1, raw_bytes(v.data(), v.size())});
 }
+void VtpBuilder::cell_array(const std::string& name, const std::vector<double>& v) {
+    cell_data_.push_back({name, "Float64", 1, raw_bytes(v.data(), v.size())});
+}
 void VtpBuilder::cell_array(const std::string& name, const std::vector<Vec3>& v) {
     cell_data_.push_back({name, "Float64", 3, vec_bytes(v)});
 }
@@ -153,6 +156,10 @@ void write_mesh_vtp(const std::string& path, const MeshFrame& m) {
     b.cell_array("group", m.group);
     b.cell_array("wall", m.wall);
     if (!m.force_time_avg.empty()) b.cell_array("force_time_avg", m.force_time_avg);
+    if (!m.wear_shear_j.empty()) b.cell_array("wear_shear_j", m.wear_shear_j);
+    if (!m.wear_impact_j.empty()) b.cell_array("wear_impact_j", m.wear_impact_j);
+    if (!m.wear_shear_w_m2.empty()) b.cell_array("wear_shear_w_m2", m.wear_shear_w_m2);
+    if (!m.wear_impact_w_m2.empty()) b.cell_array("wear_impact_w_m2", m.wear_impact_w_m2);
     if (!m.group_names.empty()) b.field_strings("group_names", m.group_names);
     if (!m.wall_names.empty()) b.field_strings("wall_names", m.wall_names);
     write_file_atomic(path, b.str());

@@ -22,6 +22,7 @@ class VtpBuilder {
     void point_array(const std::string& name, const std::vector<double>& v);
     void point_array(const std::string& name, const std::vector<Vec3>& v);
     void point_array(const std::string& name, const std::vector<std::int32_t>& v);
+    void cell_array(const std::string& name, const std::vector<double>& v);
     void cell_array(const std::string& name, const std::vector<Vec3>& v);
     void cell_array(const std::string& name, const std::vector<std::int32_t>& v);
     /// A string array of the whole data set (FieldData): names of the ids an
@@ -50,10 +51,13 @@ void write_particles_vtp(const std::string& path, const dem::Particles& p,
 struct MeshFrame {
     std::vector<Vec3> points;
     std::vector<std::array<std::uint32_t, 3>> triangles;
-    std::vector<Vec3> force;              // N, exerted by the particles on each triangle this step
-    std::vector<std::int32_t> group;      // wall group id
-    std::vector<std::int32_t> wall;       // wall index
-    std::vector<Vec3> force_time_avg;     // N, mean over the averaging window (empty: not written)
+    std::vector<Vec3> force;          // N, exerted by the particles on each triangle this step
+    std::vector<std::int32_t> group;  // wall group id
+    std::vector<std::int32_t> wall;   // wall index
+    std::vector<Vec3> force_time_avg; // N, mean over the averaging window (empty: not written)
+    // contact work on each triangle since the window began (dem::TriangleWear; empty: not written):
+    // J, and W/m^2 over the window's duration (the wear intensity)
+    std::vector<double> wear_shear_j, wear_impact_j, wear_shear_w_m2, wear_impact_w_m2;
     std::vector<std::string> group_names; // by group id (FieldData group_names; empty: not written)
     std::vector<std::string> wall_names;  // by wall index (FieldData wall_names; empty: not written)
 };

@@ -84,6 +84,16 @@ MeshFrame capture_mesh_frame(const dem::World& w) {
             for (std::size_t t = 0; t < sums[wi].size() && t < w.walls[wi].output_triangles(); ++t)
                 f.force_time_avg[first_triangle[wi] + t] = sums[wi][t] * inv;
     }
+    const auto& wear = w.triangle_wear_sums();
+    if (wear.size() == w.walls.size()) {
+        f.wear_shear_j.assign(f.triangles.size(), 0.0);
+        f.wear_impact_j.assign(f.triangles.size(), 0.0);
+        for (std::size_t wi = 0; wi < w.walls.size(); ++wi)
+            for (std::size_t t = 0; t < wear[wi].size() && t < w.walls[wi].output_triangles(); ++t) {
+                f.wear_shear_j[first_triangle[wi] + t] = wear[wi][t].shear_j;
+                f.wear_impact_j[first_triangle[wi] + t] = wear[wi][t].impact_j;
+            }
+    }
     return f;
 }
 
@@ -100,6 +110,19 @@ MeshFrame wall_average_frame(const dem::World& w, std::size_t wi) {
     if (wi < sums.size())
         for (std::size_t t = 0; t < sums[wi].size() && t < f.triangles.size(); ++t)
             f.force_time_avg[t] = sums[wi][t] * inv;
+    // the window's contact work per triangle, and per unit area and time (the wear intensity)
+    const auto& wear = w.triangle_wear_sums();
+    if (wi < wear.size() && wear[wi].size() == f.triangles.size()) {
+        const double window_s = static_cast<double>(w.triangle_force_steps()) * w.dt();
+        const std::vector<double> area = wall.output_triangle_areas();
+        for (std::size_t t = 0; t < f.triangles.size(); ++t) {
+            f.wear_shear_j.push_back(wear[wi][t].shear_j);
+            f.wear_impact_j.push_back(wear[wi][t].impact_j);
+            const double per = window_s > 0 && area[t] > 0 ? 1.0 / (window_s * area[t]) : 0.0;
+            f.wear_shear_w_m2.push_back(wear[wi][t].shear_j * per);
+            f.wear_impact_w_m2.push_back(wear[wi][t].impact_j * per);
+        }
+    }
     return f;
 }
 

@@ -55,6 +55,14 @@ struct ScheduleSpec {
     int seed = 12345; // filling RNG
 };
 
+/// Energy wear coefficients of the liner (sensors/wear_meter.hpp): wear
+/// volume per joule of contact work; 0 = not given (the run then reports the
+/// work and its intensity, without volumes and depths).
+struct WearSpec {
+    double shear_coefficient_m3_per_j = 0;  // Archard: k / H, per joule of friction work
+    double impact_coefficient_m3_per_j = 0; // per joule of impact (normal) work
+};
+
 /// Critical speed, eq. 1: N_c = 42.3 / sqrt(D_M) rpm, in rad/s.
 /// The mill part of a case ([mill], [operating], [sensors], [schedule]).
 struct MillCaseSpec {
@@ -62,6 +70,7 @@ struct MillCaseSpec {
     OperatingSpec operating;
     SensorSpec sensors;
     ScheduleSpec schedule;
+    WearSpec wear;
     std::string ball_material = "steel";
     std::string ring_material = "technyl";
     std::string cover_material = "acrylic";

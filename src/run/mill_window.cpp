@@ -11,6 +11,7 @@
 #include "io/vtk_writer.hpp"
 #include "io/world_frames.hpp"
 #include "run/binary_io.hpp"
+#include "sensors/wear_meter.hpp"
 
 namespace fs = std::filesystem;
 
@@ -174,6 +175,12 @@ void MillPhases::finish(RunContext& ctx, nlohmann::json& s) {
     s["max_overlap_ratio"] = r.max_overlap_ratio;
     for (const auto& x : window_warnings(r))
         s["warnings"].push_back(x);
+    // the triangle sums run from the window's start (reset there)
+    const double wear_window_s = static_cast<double>(ctx.world.triangle_force_steps()) * ctx.world.dt();
+    if (wear_window_s > 0)
+        s["wear"] =
+            sensors::wear_summary(ctx.world, wear_window_s,
+                                  {m_.wear.shear_coefficient_m3_per_j, m_.wear.impact_coefficient_m3_per_j});
     write_mesh_average(ctx.world, ctx.dir);
 }
 
