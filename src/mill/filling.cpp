@@ -185,11 +185,11 @@ class OpenDrumTest {
 std::vector<Vec3> fill_positions(const MillGeometrySpec& spec, int n, double radius_m, unsigned seed,
                                  const FillOptions& opt) {
     const MillProfile prof = build_profile(spec);
-    const double R = spec.diameter_m / 2, h = spec.lifter.height_m;
+    // the cross-section's boundary is at least this far from the axis (any liner, rows of any lifters)
+    const double inner_radius = signed_profile_distance(prof.points, 0, 0);
     return fill_lattice(spec, n, radius_m, seed, opt,
                         [&](double x, double y, const std::vector<double>&, double clear_xy, double) {
-                            // every profile point is at least R - h from the axis
-                            return std::hypot(x, y) + clear_xy <= R - h ||
+                            return std::hypot(x, y) + clear_xy <= inner_radius ||
                                    signed_profile_distance(prof.points, x, y) >= clear_xy;
                         });
 }

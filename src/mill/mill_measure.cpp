@@ -52,6 +52,15 @@ double polar_angle(const Vec3& p) {
     return std::atan2(p.y, p.x);
 }
 
+/// The BF foot: the BF's vertex farthest from the axis, on the liner (the BF
+/// rises from it radially or leaning back); the lifter's angle.
+Vec3 back_face_foot(const FaceStats& bf) {
+    Vec3 foot = bf.vertices.front();
+    for (const Vec3& p : bf.vertices)
+        if (std::hypot(p.x, p.y) > std::hypot(foot.x, foot.y)) foot = p;
+    return foot;
+}
+
 } // namespace
 
 std::array<SheetGeometry, 4> measure_sheets(const MillMesh& mesh, int lifter) {
@@ -79,22 +88,25 @@ MeasuredAngles measure_face_angles(const MillMesh& mesh, int lifter) {
                     ff = stats(lifter, LifterFace::FF), al = stats(lifter, LifterFace::AL);
     const FaceStats bf_next = stats((lifter + 1) % mesh.n_lifters, LifterFace::BF);
 
-    // Lifter frame: n along the BF's radial direction, s perpendicular (CCW).
-    const double th = polar_angle(bf.centroid);
+    // Lifter frame: n along the radial through the BF foot, s perpendicular (CCW).
+    const Vec3 foot = back_face_foot(bf);
+    const double th = polar_angle(foot);
     const Vec3 u{std::cos(th), std::sin(th), 0}, t{-std::sin(th), std::cos(th), 0};
     const auto rel = [&](const Vec3& p) { return wrap_pi(polar_angle(p) - th); };
 
     MeasuredAngles m;
-    m.pitch_deg = rad2deg(rel(bf_next.centroid));
+    m.pitch_deg = rad2deg(rel(back_face_foot(bf_next)));
     if (m.pitch_deg <= 0) m.pitch_deg += 360;
 
-    double n_min = std::numeric_limits<double>::max(), n_max = -n_min;
-    for (const Vec3& p : bf.vertices) {
-        n_min = std::min(n_min, dot(p, u));
-        n_max = std::max(n_max, dot(p, u));
-    }
-    m.ring_radius_m = n_max;
-    m.height_m = n_max - n_min;
+    // the liner's radius at the foot; the height to the lifter's point nearest the axis along u
+    m.ring_radius_m = dot(foot, u);
+    double n_min = m.ring_radius_m;
+    for (const FaceStats* f : {&bf, &tf, &ff})
+        for (const Vec3& p : f->vertices)
+            n_min = std::min(n_min, dot(p, u));
+    m.height_m = m.ring_radius_m - n_min;
+    for (const Vec3& p : mesh.cover1.vertices)
+        m.shell_radius_m = std::max(m.shell_radius_m, std::hypot(p.x, p.y));
     double s_min = std::numeric_limits<double>::max(), s_max = -s_min;
     for (const Vec3& p : tf.vertices) {
         s_min = std::min(s_min, dot(p, t));
@@ -106,6 +118,8 @@ MeasuredAngles measure_face_angles(const MillMesh& mesh, int lifter) {
     const double nn = dot(ff.normal, u), ns = dot(ff.normal, t);
     const double alpha = std::atan2(-nn, ns);
     m.front_face_angle_deg = rad2deg(alpha);
+    // BF leaning back by b: inward normal (-sin b, -cos b) in (n, s)
+    m.back_face_angle_deg = rad2deg(std::atan2(-dot(bf.normal, u), -dot(bf.normal, t)));
     const double n_c = dot(ff.centroid, u), s_c = dot(ff.centroid, t);
     const auto ff_s_at = [&](double n) { return s_c + (n - n_c) * std::tan(alpha); };
     m.projected_base_width_m = ff_s_at(m.ring_radius_m);
@@ -134,8 +148,8 @@ std::vector<double> back_face_angles_deg(const MillMesh& mesh) {
             out.push_back(std::numeric_limits<double>::quiet_NaN());
             continue;
         }
-        const Vec3 c = face_stats(mesh.ring, mesh.group_id(name), name).centroid;
-        out.push_back(wrap_360(rad2deg(std::atan2(c.y, c.x))));
+        const Vec3 foot = back_face_foot(face_stats(mesh.ring, mesh.group_id(name), name));
+        out.push_back(wrap_360(rad2deg(polar_angle(foot))));
     }
     return out;
 }

@@ -10,8 +10,9 @@
 
 namespace ms::mill {
 
-/// Angles of one lifter, in degrees, relative to the angle of its back-face
-/// centroid (positive CCW, the sense of rotation).
+/// Angles of one lifter, in degrees, relative to the angle of its BF foot,
+/// the BF's vertex farthest from the axis (positive CCW, the sense of
+/// rotation); lengths along the radial through that foot (n) and across it (s).
 ///
 /// Paper definitions (eqs. 8-11), evaluated on the measured lifter: the paper
 /// places the face centres on the lifter "as if the curvature of the ring did
@@ -31,9 +32,12 @@ struct MeasuredAngles {
     double tf_centroid_deg = 0, ff_centroid_deg = 0, al_centroid_deg = 0; // area centroids
     double base_angle_deg = 0;                                            // FF foot = AL start
     double pitch_deg = 0;                                                 // BF to next BF
-    // lifter dimensions measured from the faces
-    double ring_radius_m = 0, height_m = 0, top_width_m = 0, projected_base_width_m = 0;
-    double front_face_angle_deg = 0;
+    // lifter dimensions measured from the faces: ring_radius_m is the liner's (the BF foot's distance
+    // from the axis), shell_radius_m the covers' (the liner plus its plate); the height runs from the
+    // foot to the lifter's vertex nearest the axis along n, the top width is the TF's extent in s
+    double ring_radius_m = 0, shell_radius_m = 0, height_m = 0, top_width_m = 0, projected_base_width_m = 0;
+    double front_face_angle_deg = 0; // the FF's lean from n (its area-weighted normal)
+    double back_face_angle_deg = 0;  // the BF's lean back from n, away from the FF (its normal)
 };
 
 /// Measure lifter `lifter` of a mesh built by build_mill_mesh (or a user mesh
@@ -56,7 +60,8 @@ struct SheetGeometry {
 /// AL). Throws ms::Error if a group is empty.
 std::array<SheetGeometry, 4> measure_sheets(const MillMesh& mesh, int lifter);
 
-/// Angle of each lifter's back-face centroid at t = 0, degrees in [0, 360):
+/// Angle of each lifter's BF foot at t = 0 (the BF vertex farthest from the
+/// axis), degrees in [0, 360):
 /// where the virtual sensors of a user mesh (mill.user_stl) start. NaN for a
 /// lifter without a lifter{i}_BF group.
 std::vector<double> back_face_angles_deg(const MillMesh& mesh);

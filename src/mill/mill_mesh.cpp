@@ -7,49 +7,9 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "mill/lifter_outline.hpp"
 
 namespace ms::mill {
-
-LifterCorners lifter_corners(const MillGeometrySpec& spec) {
-    const double R = spec.diameter_m / 2;
-    const double h = spec.lifter.height_m;
-    const double k = std::tan(deg2rad(spec.lifter.front_face_angle_deg));
-    const double w_top = spec.lifter.base_width_m - h * k;
-    if (!(spec.diameter_m > 0) || !(spec.length_m > 0))
-        throw Error(fmt::format("mill geometry: diameter ({} m) and length ({} m) must be positive",
-                                spec.diameter_m, spec.length_m));
-    if (spec.n_lifters < 1)
-        throw Error(fmt::format("mill geometry: n_lifters = {} must be >= 1", spec.n_lifters));
-    if (!(h > 0) || h >= R)
-        throw Error(fmt::format("mill geometry: lifter height {} m must be in (0, D_M/2 = {} m)", h, R));
-    if (!(spec.lifter.front_face_angle_deg >= 0) || spec.lifter.front_face_angle_deg >= 80)
-        throw Error(fmt::format("mill geometry: front-face angle {} deg must be in [0, 80)",
-                                spec.lifter.front_face_angle_deg));
-    if (!(w_top > 0))
-        throw Error(fmt::format("mill geometry: lifter top width w_b0 - h tan(alpha) = {} m must be positive "
-                                "(w_b0 = {} m, h = {} m, alpha = {} deg)",
-                                w_top, spec.lifter.base_width_m, h, spec.lifter.front_face_angle_deg));
-    LifterCorners c{};
-    c.bf_foot_n = R;
-    c.bf_top_n = R - h;
-    c.tf_front_n = R - h;
-    c.tf_front_s = w_top;
-    // FF: n = R - h + tau, s = w_top + tau tan(alpha), down to n^2 + s^2 = R^2.
-    const double qa = 1 + k * k;
-    const double qb = 2 * ((R - h) + w_top * k);
-    const double qc = (R - h) * (R - h) + w_top * w_top - R * R;
-    if (!(qc < 0)) throw Error("mill geometry: the lifter's top face reaches outside the ring");
-    const double tau = -2 * qc / (qb + std::sqrt(qb * qb - 4 * qa * qc)); // stable root, tau > 0
-    c.ff_foot_n = R - h + tau;
-    c.ff_foot_s = w_top + tau * k;
-    c.foot_angle_rad = std::atan2(c.ff_foot_s, c.ff_foot_n);
-    const double pitch = 2 * kPi / spec.n_lifters;
-    if (c.foot_angle_rad >= pitch * 0.999)
-        throw Error(
-            fmt::format("mill geometry: {} lifters of base angle {:.3f} deg do not fit (pitch {:.3f} deg)",
-                        spec.n_lifters, rad2deg(c.foot_angle_rad), rad2deg(pitch)));
-    return c;
-}
 
 double MillProfile::area_m2() const {
     double a = 0;
@@ -61,39 +21,117 @@ double MillProfile::area_m2() const {
     return a / 2;
 }
 
-static int liner_facets(const MillGeometrySpec& spec, double span_rad) {
+namespace {
+
+int liner_facets(const MillGeometrySpec& spec, double span_rad) {
     if (spec.liner_segments > 0) return spec.liner_segments;
-    if (spec.liner_segments < 0) throw Error("mill geometry: liner_segments must be >= 0 (0: automatic)");
+    if (spec.liner_segments < 0) throw LinerError({-1, "liner_segments", "must be >= 0 (0: automatic)"});
     return std::max(1, static_cast<int>(std::ceil(span_rad / deg2rad(1.5))));
 }
 
-MillProfile build_profile(const MillGeometrySpec& spec) {
-    const LifterCorners c = lifter_corners(spec);
-    const double R = spec.diameter_m / 2;
+/// The outline of each profile row, after the checks of the ring as a whole:
+/// each lifter stays behind the next one, with some liner between them.
+std::vector<LifterOutline> row_outlines(const MillGeometrySpec& spec) {
+    if (!(spec.diameter_m > 0))
+        throw LinerError({-1, "diameter_m", fmt::format("{} m must be positive", spec.diameter_m)});
+    if (!(spec.length_m > 0))
+        throw LinerError({-1, "length_m", fmt::format("{} m must be positive", spec.length_m)});
+    if (spec.n_lifters < 1)
+        throw LinerError({-1, "n_lifters", fmt::format("{} must be >= 1", spec.n_lifters)});
+    const double R = liner_radius_m(spec);
+    if (!(spec.plate_thickness_m >= 0) || !(R > 0))
+        throw LinerError({-1, "plate_thickness_m",
+                          fmt::format("{} m must be in [0, {} m), the shell radius", spec.plate_thickness_m,
+                                      spec.diameter_m / 2)});
+    const int rows = n_profile_rows(spec);
+    std::vector<LifterOutline> out;
+    for (int r = 0; r < rows; ++r)
+        out.push_back(lifter_outline(row_profile(spec, r), R, spec.lifter_rows.empty() ? -1 : r));
     const double pitch = 2 * kPi / spec.n_lifters;
-    const int m = liner_facets(spec, pitch - c.foot_angle_rad);
+    for (int i = 0; i < std::min(spec.n_lifters, rows); ++i) {
+        const LifterOutline &o = out[static_cast<std::size_t>(i)],
+                            &next = out[static_cast<std::size_t>((i + 1) % spec.n_lifters % rows)];
+        if (o.foot_angle_rad < pitch * 0.999 && o.max_angle_rad < pitch + next.min_angle_rad) continue;
+        const std::string which = spec.lifter_rows.empty() ? "" : fmt::format(" of mill.lifter_rows[{}]", i);
+        throw LinerError(
+            {-1, "n_lifters",
+             fmt::format(
+                 "{} lifters do not fit: the lifter{} reaches {:.3f} deg ahead of its BF foot (FF foot "
+                 "at {:.3f} deg), the pitch is {:.3f} deg and the next lifter starts {:.3f} deg behind "
+                 "its own; make the lifters narrower, lower or their faces steeper, or use fewer",
+                 spec.n_lifters, which, rad2deg(o.max_angle_rad), rad2deg(o.foot_angle_rad), rad2deg(pitch),
+                 rad2deg(std::max(0.0, -next.min_angle_rad)))});
+    }
+    return out;
+}
+
+/// No edge of the cross-section meets another one of its own lifter or of
+/// the next (an outline reaching over a liner facet, its own or its
+/// neighbour's). first[i]: the index of lifter i's first point, its BF foot.
+void check_no_crossings(const MillGeometrySpec& spec, const MillProfile& prof,
+                        const std::vector<std::size_t>& first) {
+    const std::size_t np = prof.points.size();
+    const auto n = static_cast<std::size_t>(spec.n_lifters);
+    const auto edges_of = [&](std::size_t i) { return std::pair{first[i], i + 1 < n ? first[i + 1] : np}; };
+    const auto adjacent = [&](std::size_t a, std::size_t b) {
+        return (a + 1) % np == b || (b + 1) % np == a;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto [lo, hi] = edges_of(i);
+        const auto [next_lo, next_hi] = edges_of((i + 1) % n);
+        for (std::size_t a = lo; a < hi; ++a) {
+            const auto crosses = [&](std::size_t b) {
+                return !adjacent(a, b) && segments_touch(prof.points[a], prof.points[(a + 1) % np],
+                                                         prof.points[b], prof.points[(b + 1) % np]);
+            };
+            bool crossed = false;
+            for (std::size_t b = a + 1; b < hi && !crossed; ++b)
+                crossed = crosses(b);
+            for (std::size_t b = next_lo; n > 1 && b < next_hi && !crossed; ++b)
+                crossed = crosses(b);
+            if (!crossed) continue;
+            const int row = static_cast<int>(i) % n_profile_rows(spec);
+            const bool polyline = !row_profile(spec, static_cast<int>(i)).profile_polyline_m.empty();
+            throw LinerError({polyline && !spec.lifter_rows.empty() ? row : -1,
+                              polyline ? "profile_polyline_m" : "n_lifters",
+                              fmt::format("the cross-section crosses itself between lifters {} and {}: a "
+                                          "lifter's outline reaches over a facet of the liner",
+                                          i, (i + 1) % n)});
+        }
+    }
+}
+
+} // namespace
+
+MillProfile build_profile(const MillGeometrySpec& spec) {
+    const std::vector<LifterOutline> rows = row_outlines(spec);
+    const double R = liner_radius_m(spec);
+    const double pitch = 2 * kPi / spec.n_lifters;
     MillProfile prof;
+    std::vector<std::size_t> first;
     for (int i = 0; i < spec.n_lifters; ++i) {
+        const LifterOutline& o = rows[static_cast<std::size_t>(i % static_cast<int>(rows.size()))];
+        const int m = liner_facets(spec, pitch - o.foot_angle_rad);
         const double th = deg2rad(spec.first_lifter_back_face_deg) + i * pitch;
         const Vec3 u{std::cos(th), std::sin(th), 0}, t{-std::sin(th), std::cos(th), 0};
         const auto at = [&](double n, double s) { return u * n + t * s; };
         const int g = kFacesPerLifter * i;
-        prof.points.push_back(at(c.bf_foot_n, 0));
-        prof.edge_group.push_back(g + static_cast<int>(LifterFace::BF));
-        prof.points.push_back(at(c.bf_top_n, 0));
-        prof.edge_group.push_back(g + static_cast<int>(LifterFace::TF));
-        prof.points.push_back(at(c.tf_front_n, c.tf_front_s));
-        prof.edge_group.push_back(g + static_cast<int>(LifterFace::FF));
-        prof.points.push_back(at(c.ff_foot_n, c.ff_foot_s));
+        first.push_back(prof.points.size());
+        for (std::size_t k = 0; k < o.segment_face.size(); ++k) {
+            prof.points.push_back(at(o.points[k].n, o.points[k].s));
+            prof.edge_group.push_back(g + static_cast<int>(o.segment_face[k]));
+        }
+        prof.points.push_back(at(o.points.back().n, o.points.back().s));
         // Liner arc from the FF foot to the next BF foot, vertices on the circle.
         for (int j = 0; j < m; ++j) {
             if (j > 0) {
-                const double a = th + c.foot_angle_rad + (pitch - c.foot_angle_rad) * j / m;
+                const double a = th + o.foot_angle_rad + (pitch - o.foot_angle_rad) * j / m;
                 prof.points.push_back({R * std::cos(a), R * std::sin(a), 0});
             }
             prof.edge_group.push_back(g + static_cast<int>(LifterFace::AL));
         }
     }
+    check_no_crossings(spec, prof, first);
     return prof;
 }
 
@@ -179,8 +217,9 @@ MillMesh build_mill_mesh(const MillGeometrySpec& spec, dem::GroupId first_group)
         mm.ring.triangles.push_back({a0, a1, b1});
         mm.ring.triangle_group.push_back(g);
     }
-    const double R = spec.diameter_m / 2;
-    const double edge = std::min(0.025, R / 4); // cover triangles ~ 2 ball diameters
+    const double R = spec.diameter_m / 2; // the covers reach the shell, behind the plates
+    // cover triangles ~ 2 ball diameters of SetupD100, at most 40 rings on an industrial mill
+    const double edge = std::max(std::min(0.025, R / 4), R / 40);
     mm.cover1 = build_cover_disc(R, 0.0, true, edge, mm.cover1_group());
     mm.cover2 = build_cover_disc(R, spec.length_m, false, edge, mm.cover2_group());
     return mm;

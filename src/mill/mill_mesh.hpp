@@ -8,12 +8,15 @@
 // from a lifter's back face (BF, radial, trailing) one crosses its top face
 // (TF), its front face (FF, leading) and then the adjacent liner (AL) up to
 // the next lifter's BF. Every triangle normal points into the drum interior.
+// A lifter's angle is that of its BF foot on the liner; its outline comes
+// from its row's profile (mill/lifter_outline.hpp).
 #include <string>
 #include <vector>
 
 #include "common/file_schema.hpp"
 #include "common/vec3.hpp"
 #include "dem/walls.hpp"
+#include "mill/lifter_outline.hpp"
 #include "mill/mill_spec.hpp"
 
 namespace ms::mill {
@@ -24,19 +27,6 @@ using ms::face_name;
 using ms::kFacesPerLifter;
 using ms::LifterFace;
 
-/// One lifter's corners in its own frame: n along the back face's radial
-/// direction (distance from the axis), s perpendicular to it, positive CCW.
-struct LifterCorners {
-    double bf_foot_n, bf_top_n;    // BF from (R, 0) to (R - h, 0)
-    double tf_front_n, tf_front_s; // TF from (R - h, 0) to (R - h, w_top)
-    double ff_foot_n, ff_foot_s;   // FF from the TF front corner down to the liner circle
-    double foot_angle_rad;         // angle of the FF foot from the BF (start of the AL)
-};
-
-/// Closed-form corners of the lifter described by `spec` (throws ms::Error on
-/// impossible dimensions: top width <= 0, lifters overlapping, h >= R, ...).
-LifterCorners lifter_corners(const MillGeometrySpec& spec);
-
 /// The lined cross-section, a CCW polygon in the xy plane (z = 0), interior on
 /// the left. Edge k runs from point k to point k+1 (mod size) and belongs to
 /// group edge_group[k] (relative: lifter i face f -> 4 i + f).
@@ -45,6 +35,9 @@ struct MillProfile {
     std::vector<int> edge_group;
     double area_m2() const; // shoelace
 };
+/// Throws LinerError naming the case key when the liner cannot be built: a
+/// lifter that cannot be (lifter_outline), lifters overlapping their
+/// neighbours, an outline crossing its neighbour's liner.
 MillProfile build_profile(const MillGeometrySpec& spec);
 
 struct MillMesh {
@@ -68,8 +61,9 @@ struct MillMesh {
 };
 
 /// Build the SetupD100-style drum. Group ids: lifter i face f -> first_group +
-/// 4 i + f (f as LifterFace), then cover1, cover2. Lifter 0's BF lies at
-/// spec.first_lifter_back_face_deg, lifter i at that + i 360/N_lf.
+/// 4 i + f (f as LifterFace), then cover1, cover2. Lifter 0's BF foot lies at
+/// spec.first_lifter_back_face_deg, lifter i at that + i 360/N_lf; the
+/// covers reach the shell, radius D_M/2.
 MillMesh build_mill_mesh(const MillGeometrySpec& spec, dem::GroupId first_group);
 
 /// Covers as flat discs of radius D_M/2 triangulated in concentric rings of

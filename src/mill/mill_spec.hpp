@@ -1,24 +1,38 @@
 #pragma once
 // What defines a mill and its operating condition. Defaults are SetupD100
 // (paper §2-3; lifter dimensions derived in docs/mill-geometry.md).
+#include <array>
 #include <string>
 #include <vector>
 
 namespace ms::mill {
 
+/// One lifter, in its own frame (docs/mill-geometry.md, "General liner
+/// profiles"): either the trapezoid given by its height, one of its widths and
+/// its two face angles, or the user's polyline. Heights are measured from the
+/// liner (the plate's surface), along the radial through the BF foot.
 struct LifterProfile {
     double height_m = 0.034;            // h
-    double base_width_m = 0.04774;      // w_b0, projected base width (no ring curvature)
-    double front_face_angle_deg = 30.0; // alpha; the back face is radial
+    double base_width_m = 0.04774;      // w_b0, projected base width (no ring curvature); 0: top_width_m
+    double top_width_m = 0;             // w_top, the alternative to base_width_m; 0: from base_width_m
+    double front_face_angle_deg = 30.0; // alpha, the FF's lean from the BF foot's radial
+    double back_face_angle_deg = 0.0;   // the BF's lean back (away from the FF); 0: radial
+    // (height, offset) points from the BF foot [0, 0] over the top to the FF foot; empty: the trapezoid
+    // above, else the fields above are unused
+    std::vector<std::array<double, 2>> profile_polyline_m;
+    int profile_bf_segments = 1; // the polyline's first segments form the BF,
+    int profile_ff_segments = 1; // its last ones the FF, those between the TF
 };
 
 struct MillGeometrySpec {
-    double diameter_m = 0.945; // D_M, inner diameter of the ring (liner surface)
+    double diameter_m = 0.945; // D_M, inside diameter of the shell; the liner is at D_M/2 - plate_thickness_m
     double length_m = 0.060;   // L, inner length between covers
-    int n_lifters = 30;        // N_lf
+    int n_lifters = 30;        // N_lf, rows of lifters
     LifterProfile lifter;
+    std::vector<LifterProfile> lifter_rows; // non-empty: lifter i is lifter_rows[i % size] (high-low liners)
+    double plate_thickness_m = 0;           // liner plate between the lifters, on the shell
     int liner_segments = 8; // facets per liner span between lifters (0: automatic, <= 1.5 deg)
-    double first_lifter_back_face_deg = 90.0; // angle of lifter 0's back face at t = 0
+    double first_lifter_back_face_deg = 90.0; // angle of lifter 0's BF foot at t = 0
     std::vector<std::string> user_stl;        // optional user geometry, one STL per group (group = file stem)
 };
 

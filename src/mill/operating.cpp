@@ -6,6 +6,7 @@
 
 #include "common/error.hpp"
 #include "common/vec3.hpp"
+#include "mill/lifter_outline.hpp"
 
 namespace ms::mill {
 
@@ -60,7 +61,8 @@ OperatingCondition resolve_operating(const MillGeometrySpec& geom, const Operati
     if (!(op.speed_frac > 0) || !std::isfinite(op.speed_frac))
         throw Error(fmt::format("speed fraction {} must be positive", op.speed_frac));
     OperatingCondition c;
-    c.critical_speed_rad_s = critical_speed_rad_s(geom.diameter_m);
+    // inside the liner plates, as industrial practice quotes it (SetupD100 has none: D_M)
+    c.critical_speed_rad_s = critical_speed_rad_s(2 * liner_radius_m(geom));
     c.omega_rad_s = op.speed_frac * c.critical_speed_rad_s;
     c.load_mass_kg = load_mass_kg(op);
     c.ball_count = ball_count(op);

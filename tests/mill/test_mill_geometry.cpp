@@ -62,17 +62,17 @@ TEST(MillGeometry, MeasuredLifterDimensionsAreTheSpec) {
 // faceted arc is symmetric about its middle). 1e-9 deg: round-off.
 TEST(MillGeometry, CentroidAnglesMatchClosedForm) {
     const MeasuredAngles m = measure_face_angles(build_mill_mesh(kSetup, 0));
-    const LifterCorners c = lifter_corners(kSetup);
+    const LifterOutline o = lifter_outline(kSetup.lifter, liner_radius_m(kSetup));
+    const FramePoint &front = o.points[2], &foot = o.points[3]; // the TF's front corner, the FF foot
     const double gamma8 =
         rad2deg(std::atan((0.04774 - 0.034 * std::tan(deg2rad(30.0))) / (0.945 - 2 * 0.034)));
     EXPECT_NEAR(m.tf_centroid_deg, gamma8, 1e-9);
     EXPECT_NEAR(m.gamma_deg, gamma8, 1e-9);
-    const double ff_mid =
-        rad2deg(std::atan2((c.tf_front_s + c.ff_foot_s) / 2, (c.tf_front_n + c.ff_foot_n) / 2));
+    const double ff_mid = rad2deg(std::atan2((front.s + foot.s) / 2, (front.n + foot.n) / 2));
     EXPECT_NEAR(m.ff_centroid_deg, ff_mid, 1e-9);
-    EXPECT_NEAR(m.base_angle_deg, rad2deg(c.foot_angle_rad), 1e-9);
-    EXPECT_NEAR(m.al_centroid_deg, (rad2deg(c.foot_angle_rad) + 12.0) / 2, 1e-9);
-    EXPECT_NEAR(std::hypot(c.ff_foot_n, c.ff_foot_s), 0.4725, 1e-12); // the FF ends on the liner
+    EXPECT_NEAR(m.base_angle_deg, rad2deg(o.foot_angle_rad), 1e-9);
+    EXPECT_NEAR(m.al_centroid_deg, (rad2deg(o.foot_angle_rad) + 12.0) / 2, 1e-9);
+    EXPECT_NEAR(std::hypot(foot.n, foot.s), 0.4725, 1e-12); // the FF ends on the liner
     // the documented size of the curvature effect (docs/mill-geometry.md)
     EXPECT_NEAR(m.epsilon_deg - m.ff_centroid_deg, 0.07, 0.01);
 }
