@@ -26,9 +26,119 @@ using K = KeyType;
 using dem::Kinematics;
 using dem::Material;
 
+void append(std::vector<CaseKey>& to, std::vector<CaseKey> more) {
+    for (auto& k : more)
+        to.push_back(std::move(k));
+}
+
+std::string toml_pairs(const std::vector<std::array<double, 2>>& pairs) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+        s += fmt::format("{}[{}, {}]", i ? ", " : "", toml_number(pairs[i][0]), toml_number(pairs[i][1]));
+    return s + "]";
+}
+
+/// The keys of one lifter profile in `table`, whose struct S holds it at
+/// profile(s). inherited: the default a key takes when absent ("" for the
+/// struct's own, SetupD100's). The trapezoid's keys are written only for a
+/// trapezoid, so that a resolved polyline lifter reads back without them.
+template <class S, class P>
+std::vector<CaseKey> lifter_keys(const std::string& table, P profile, const std::string& inherited) {
+    const auto trapezoid_only = [profile](auto member) {
+        return text<S>([profile, member](const S& s, const CaseSpec&) {
+            const mill::LifterProfile& p = profile(const_cast<S&>(s));
+            return p.profile_polyline_m.empty() ? toml_number(p.*member) : std::string();
+        });
+    };
+    const auto ref = [profile](auto member) {
+        return at<S>([profile, member](S& s) { return &(profile(s).*member); });
+    };
+    using L = mill::LifterProfile;
+    return {
+        {.table = table,
+         .name = "height_m",
+         .type = K::Number,
+         .unit = "m",
+         .doc = "h, from the liner along the radial through the BF foot; below the liner radius",
+         .ref = ref(&L::height_m),
+         .range = positive(),
+         .default_doc = inherited,
+         .write = trapezoid_only(&L::height_m)},
+        {.table = table,
+         .name = "base_width_m",
+         .type = K::Number,
+         .unit = "m",
+         .doc =
+             "w_b0, projected base width (where the FF meets the tangent to the liner at the BF foot); the "
+             "top width `base_width_m − height_m (tan α + tan(back_face_angle_deg))` must be positive; 0: "
+             "from `top_width_m` (give one of the two; giving only `top_width_m` sets this to 0)",
+         .ref = ref(&L::base_width_m),
+         .range = non_negative(),
+         .default_doc = inherited,
+         .write = trapezoid_only(&L::base_width_m)},
+        {.table = table,
+         .name = "top_width_m",
+         .type = K::Number,
+         .unit = "m",
+         .doc = "w_top, the flat top's width, instead of `base_width_m`; 0: from `base_width_m`",
+         .ref = ref(&L::top_width_m),
+         .range = non_negative(),
+         .default_doc = inherited,
+         .write = trapezoid_only(&L::top_width_m)},
+        {.table = table,
+         .name = "front_face_angle_deg",
+         .type = K::Number,
+         .unit = "deg",
+         .doc = "α, the FF's lean from the radial through the BF foot (0: rectangular lifter)",
+         .ref = ref(&L::front_face_angle_deg),
+         .range = between(0, true, 80, false),
+         .default_doc = inherited,
+         .write = trapezoid_only(&L::front_face_angle_deg)},
+        {.table = table,
+         .name = "back_face_angle_deg",
+         .type = K::Number,
+         .unit = "deg",
+         .doc =
+             "the BF's lean back (away from the FF) from that radial, its foot staying at the lifter's angle "
+             "(0: radial, as SetupD100's)",
+         .ref = ref(&L::back_face_angle_deg),
+         .range = between(0, true, 80, false),
+         .default_doc = inherited,
+         .write = trapezoid_only(&L::back_face_angle_deg)},
+        {.table = table,
+         .name = "profile_polyline_m",
+         .type = K::Pairs,
+         .unit = "m",
+         .doc = "the lifter's own profile instead of the keys above (which it excludes): [height, offset] "
+                "points from the BF foot `[0.0, 0.0]` over the top to the FF foot, height from the tangent "
+                "to the liner at the BF foot, offset towards the FF; the FF follows its last segment to the "
+                "liner circle (docs/mill-geometry.md, \"General liner profiles\"); [] : the trapezoid",
+         .default_doc = inherited.empty() ? "`[]`" : inherited,
+         .write = text<S>([profile](const S& s, const CaseSpec&) {
+             return toml_pairs(profile(const_cast<S&>(s)).profile_polyline_m);
+         })},
+        {.table = table,
+         .name = "profile_bf_segments",
+         .type = K::Integer,
+         .unit = "",
+         .doc = "the polyline's first segments that form the BF (the segments between BF and FF form the TF)",
+         .ref = ref(&L::profile_bf_segments),
+         .range = at_least(1),
+         .default_doc = inherited},
+        {.table = table,
+         .name = "profile_ff_segments",
+         .type = K::Integer,
+         .unit = "",
+         .doc = "the polyline's last segments that form the FF",
+         .ref = ref(&L::profile_ff_segments),
+         .range = at_least(1),
+         .default_doc = inherited},
+    };
+}
+
 std::vector<CaseKey> declare() {
     const std::string req = "required";
-    return {
+    std::vector<CaseKey> keys{
         // ---- [simulation]
         {.table = "simulation",
          .name = "end_time_s",
@@ -525,7 +635,9 @@ std::vector<CaseKey> declare() {
          .name = "diameter_m",
          .type = K::Number,
          .unit = "m",
-         .doc = "inner diameter of the ring (liner surface), D_M",
+         .doc = "D_M, inside diameter of the shell; the liner (the lifters' base, the AL) lies at D_M − 2 "
+                "`mill.lifter.plate_thickness_m`, which eq. 1's critical speed uses (without plates, as "
+                "SetupD100, the two are one)",
          .ref = MS_AT(MillCaseSpec, geometry.diameter_m),
          .range = positive()},
         {.table = "mill",
@@ -539,7 +651,8 @@ std::vector<CaseKey> declare() {
          .name = "n_lifters",
          .type = K::Integer,
          .unit = "",
-         .doc = "lifters (the face angles of eqs. 8–11 use the pitch between them)",
+         .doc = "rows of lifters (the face angles of eqs. 8–11 use the pitch between them); with "
+                "`[[mill.lifter_rows]]` lifter i has row i mod count's profile",
          .ref = MS_AT(MillCaseSpec, geometry.n_lifters),
          .range = at_least(2)},
         {.table = "mill",
@@ -553,7 +666,8 @@ std::vector<CaseKey> declare() {
          .name = "first_lifter_back_face_deg",
          .type = K::Number,
          .unit = "deg",
-         .doc = "angle of lifter 0's back face at t = 0",
+         .doc = "angle of lifter 0 at t = 0: that of its BF foot on the liner (lifter i at this + i "
+                "360°/n_lifters)",
          .ref = MS_AT(MillCaseSpec, geometry.first_lifter_back_face_deg)},
         {.table = "mill",
          .name = "user_stl",
@@ -593,29 +707,6 @@ std::vector<CaseKey> declare() {
          .default_doc = "`\"acrylic\"`",
          .write = text<MillCaseSpec>(
              [](const MillCaseSpec& m, const CaseSpec&) { return toml_string(m.cover_material); })},
-
-        // ---- [mill.lifter]
-        {.table = "mill.lifter",
-         .name = "height_m",
-         .type = K::Number,
-         .unit = "m",
-         .doc = "h; smaller than the mill radius",
-         .ref = MS_AT(MillCaseSpec, geometry.lifter.height_m),
-         .range = positive()},
-        {.table = "mill.lifter",
-         .name = "base_width_m",
-         .type = K::Number,
-         .unit = "m",
-         .doc = "w_b0, projected base width; the top width `base_width_m − height_m tan α` must be positive",
-         .ref = MS_AT(MillCaseSpec, geometry.lifter.base_width_m),
-         .range = positive()},
-        {.table = "mill.lifter",
-         .name = "front_face_angle_deg",
-         .type = K::Number,
-         .unit = "deg",
-         .doc = "α (0: rectangular lifter); the back face is radial",
-         .ref = MS_AT(MillCaseSpec, geometry.lifter.front_face_angle_deg),
-         .range = between(0, true, 80, false)},
 
         // ---- [operating]
         {.table = "operating",
@@ -693,7 +784,8 @@ std::vector<CaseKey> declare() {
          .name = "theta0_deg",
          .type = K::Numbers,
          .unit = "deg",
-         .doc = "back-face angles of the recorded lifters at t = 0 (each within 0.5° of a lifter's)",
+         .doc = "angles of the recorded lifters at t = 0, those of their BF feet (each within 0.5° of a "
+                "lifter's)",
          .ref = MS_AT(MillCaseSpec, sensors.theta0_deg)},
         {.table = "sensors",
          .name = "all_lifters",
@@ -769,6 +861,22 @@ std::vector<CaseKey> declare() {
          .doc = "filling RNG",
          .ref = MS_AT(MillCaseSpec, schedule.seed)},
     };
+    // [mill.lifter] and each [[mill.lifter_rows]] entry: one lifter profile
+    append(keys, lifter_keys<MillCaseSpec>(
+                     "mill.lifter", [](MillCaseSpec & m) -> auto& { return m.geometry.lifter; }, ""));
+    keys.push_back({.table = "mill.lifter",
+                    .name = "plate_thickness_m",
+                    .type = K::Number,
+                    .unit = "m",
+                    .doc =
+                        "liner plates on the shell between the lifters: the liner (the AL) is the circle of "
+                        "diameter `diameter_m − 2 plate_thickness_m`, the lifters stand on it; every row",
+                    .ref = MS_AT(MillCaseSpec, geometry.plate_thickness_m),
+                    .range = non_negative()});
+    append(keys,
+           lifter_keys<mill::LifterProfile>(
+               "mill.lifter_rows", [](mill::LifterProfile & p) -> auto& { return p; }, "[mill.lifter]'s"));
+    return keys;
 }
 #undef MS_AT
 
@@ -816,6 +924,8 @@ const char* key_type_name(KeyType t) {
         return "array of numbers";
     case KeyType::Strings:
         return "array of strings";
+    case KeyType::Pairs:
+        return "array of [a, b]";
     }
     return "?";
 }
@@ -833,7 +943,9 @@ const std::vector<CaseTable>& case_tables() {
         {"walls.rotation", false, false, "the motion of the [[walls]] entry before it"},
         {"output", false, false, "what a run writes"},
         {"mill", false, true, "the parametric drum (its presence makes the case a mill case)"},
-        {"mill.lifter", false, true, "the lifter profile"},
+        {"mill.lifter", false, true, "the lifter profile and the liner plates"},
+        {"mill.lifter_rows", true, true,
+         "rows of different lifters (high-low): lifter i is entry i mod count"},
         {"operating", false, true, "the operating condition"},
         {"sensors", false, true, "the virtual sensors"},
         {"schedule", false, true, "the phases of a mill run"},
@@ -866,6 +978,7 @@ const void* default_object(const std::string& table) {
     static const Kinematics rot;
     static const OutputSpec out;
     static const MillCaseSpec mill;
+    static const mill::LifterProfile lifter;
     if (table == "simulation") return &sim;
     if (table == "materials") return &mat;
     if (table == "interactions") return &inter;
@@ -874,6 +987,7 @@ const void* default_object(const std::string& table) {
     if (table == "walls") return &wall;
     if (table == "walls.rotation") return &rot;
     if (table == "output") return &out;
+    if (table == "mill.lifter_rows") return &lifter;
     return &mill;
 }
 

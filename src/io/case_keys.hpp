@@ -24,7 +24,8 @@ namespace ms::io {
 
 class TomlReader;
 
-enum class KeyType { Number, Integer, Boolean, String, Vec3, Numbers, Strings };
+// Pairs: an array of [a, b] number pairs (a rule key: read and written by its table's code)
+enum class KeyType { Number, Integer, Boolean, String, Vec3, Numbers, Strings, Pairs };
 const char* key_type_name(KeyType t); // "number", "integer", ...
 
 /// Where a plain key's value lives in its table's struct.

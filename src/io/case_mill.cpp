@@ -9,6 +9,7 @@
 #include "common/vec3.hpp"
 #include "io/case_internal.hpp"
 #include "io/case_keys.hpp"
+#include "mill/mill_mesh.hpp"
 
 namespace ms::io {
 
@@ -53,6 +54,35 @@ std::string mill_material(const CaseSpec& c, const TomlReader& r, const char* ke
     return name;
 }
 
+/// The rules of one lifter table beyond its plain keys: one of the two
+/// widths (a width the table gives replaces the other, inherited or default),
+/// and a polyline profile excluding the trapezoid's keys. A row starts from
+/// [mill.lifter]'s profile, polyline included.
+void read_lifter_rules(const TomlReader& r, mill::LifterProfile& p, bool is_row) {
+    if (r.has("top_width_m") && !r.has("base_width_m") && p.top_width_m > 0) p.base_width_m = 0;
+    if (r.has("base_width_m") && !r.has("top_width_m") && p.base_width_m > 0) p.top_width_m = 0;
+    if (p.base_width_m > 0 && p.top_width_m > 0)
+        r.fail(r.has("top_width_m") ? "top_width_m" : "base_width_m",
+               fmt::format("give one of base_width_m ({} m) and top_width_m ({} m), the other 0 or left out: "
+                           "each fixes the other",
+                           p.base_width_m, p.top_width_m));
+    p.profile_polyline_m = r.pairs("profile_polyline_m", p.profile_polyline_m);
+    if (!p.profile_polyline_m.empty()) {
+        for (const char* key :
+             {"height_m", "base_width_m", "top_width_m", "front_face_angle_deg", "back_face_angle_deg"})
+            if (r.has(key))
+                r.fail(key, is_row && !r.has("profile_polyline_m")
+                                ? "does not apply: this row's profile is [mill.lifter]'s profile_polyline_m "
+                                  "(give the row profile_polyline_m = [] for a trapezoid)"
+                                : "does not apply with profile_polyline_m, which gives the whole profile");
+    } else { // a trapezoid: one segment per face (a row may have inherited a polyline's counts)
+        for (const char* key : {"profile_bf_segments", "profile_ff_segments"})
+            if (r.has(key) && r.integer(key, 1) != 1)
+                r.fail(key, "applies only with profile_polyline_m (the trapezoid has one segment per face)");
+        p.profile_bf_segments = p.profile_ff_segments = 1;
+    }
+}
+
 } // namespace
 
 MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& resolve_path) {
@@ -72,18 +102,27 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
         m.cover_material = mill_material(c, r, "cover_material", m.cover_material);
 
         const TomlReader lr = r.sub("lifter");
-        mill::LifterProfile& l = g.lifter;
-        // front_face_angle_deg in [0, 80), the mesher's range (mill_mesh.cpp): 0 is a
-        // rectangular lifter; near 90 the face lies flat
         read_plain_keys(lr, "mill.lifter", &m);
-        if (l.height_m >= 0.5 * g.diameter_m) lr.fail("height_m", "must be smaller than the mill radius");
-        const double top_width = l.base_width_m - l.height_m * std::tan(deg2rad(l.front_face_angle_deg));
-        if (!(top_width > 0))
-            lr.fail(
-                "base_width_m",
-                fmt::format("the lifter has no top face: base_width_m - height_m tan(front_face_angle_deg) "
-                            "= {:.4g} m must be positive",
-                            top_width));
+        read_lifter_rules(lr, g.lifter, false);
+        if (g.lifter.profile_polyline_m.empty() && g.lifter.height_m >= 0.5 * g.diameter_m)
+            lr.fail("height_m", "must be smaller than the mill radius");
+        const std::vector<TomlReader> rows = r.subs("lifter_rows");
+        for (const TomlReader& rr : rows) {
+            mill::LifterProfile row = g.lifter; // a row's keys replace [mill.lifter]'s
+            read_plain_keys(rr, "mill.lifter_rows", &row);
+            read_lifter_rules(rr, row, true);
+            g.lifter_rows.push_back(row);
+        }
+        try {
+            (void)mill::build_profile(g); // every lifter, and the ring of them
+        } catch (const mill::LinerError& e) {
+            const mill::LinerProblem& p = e.problem();
+            const std::string t = p.table();
+            (t == "mill"          ? r
+             : t == "mill.lifter" ? lr
+                                  : rows.at(static_cast<std::size_t>(p.row)))
+                .fail(p.key, p.message);
+        }
     }
     {
         const TomlReader r = table("operating");

@@ -39,9 +39,14 @@ std::string resolved_toml(const CaseSpec& c) {
         o.table("[walls.rotation]", "walls.rotation", &w.rotation);
     }
     o.table("[output]", "output", &c.output);
-    if (c.mill)
-        for (const char* t : {"mill", "mill.lifter", "operating", "sensors", "schedule"})
+    if (c.mill) {
+        o.table("[mill]", "mill", &*c.mill);
+        o.table("[mill.lifter]", "mill.lifter", &*c.mill);
+        for (const auto& row : c.mill->geometry.lifter_rows)
+            o.table("[[mill.lifter_rows]]", "mill.lifter_rows", &row);
+        for (const char* t : {"operating", "sensors", "schedule"})
             o.table(std::string("[") + t + "]", t, &*c.mill);
+    }
     return o.text;
 }
 

@@ -75,6 +75,17 @@ TomlReader TomlReader::sub(std::string_view key) const {
     return TomlReader(t ? *t : empty, file_, full_key(key), overridden_);
 }
 
+std::vector<TomlReader> TomlReader::subs(std::string_view key) const {
+    std::vector<TomlReader> out;
+    if (const toml::array* a = table_.get_as<toml::array>(key)) {
+        std::size_t i = 0;
+        for (const auto& e : *a)
+            if (const toml::table* t = e.as_table())
+                out.emplace_back(*t, file_, full_key(key) + "[" + std::to_string(i++) + "]", overridden_);
+    }
+    return out;
+}
+
 std::string TomlReader::where(std::string_view key) const {
     if (overridden_ &&
         std::find(overridden_->begin(), overridden_->end(), full_key(key)) != overridden_->end())
@@ -195,6 +206,23 @@ std::vector<double> TomlReader::numbers(std::string_view key, const std::vector<
         if (!e.is_number())
             fail(key, std::string("expected an array of numbers, found ") + toml_type_name(e));
         out.push_back(as_number(e, key));
+    }
+    return out;
+}
+
+std::vector<std::array<double, 2>>
+TomlReader::pairs(std::string_view key, const std::vector<std::array<double, 2>>& fallback) const {
+    const toml::node* n = table_.get(key);
+    if (!n) return fallback;
+    const auto* a = n->as_array();
+    if (!a) fail(key, std::string("expected an array of [a, b] pairs, got ") + toml_type_name(*n));
+    std::vector<std::array<double, 2>> out;
+    for (const auto& e : *a) {
+        const auto* pair = e.as_array();
+        if (!pair || pair->size() != 2 || !(*pair)[0].is_number() || !(*pair)[1].is_number())
+            fail(key, fmt::format("expected an array of [a, b] pairs of numbers; entry {} is not one",
+                                  out.size()));
+        out.push_back({as_number((*pair)[0], key), as_number((*pair)[1], key)});
     }
     return out;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Typed, located reads from a toml++ table. Every error names file, line and
 // the full key ("particles[2].radius_m"), so a user can go straight to it.
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -48,6 +49,9 @@ class TomlReader {
     std::vector<double> numbers(std::string_view key, const std::vector<double>& fallback) const;
     std::vector<std::string> strings(std::string_view key, const std::vector<std::string>& fallback) const;
     std::vector<std::string> strings(std::string_view key) const; // required
+    /// An array of [a, b] number pairs, e.g. [[0.0, 0.0], [0.065, 0.017]].
+    std::vector<std::array<double, 2>> pairs(std::string_view key,
+                                             const std::vector<std::array<double, 2>>& fallback) const;
 
     const toml::table& table() const { return table_; }
     const std::string& file() const { return file_; }
@@ -55,6 +59,8 @@ class TomlReader {
     /// A reader of the sub-table `key` (an empty table when absent), with the
     /// same file and command-line keys.
     TomlReader sub(std::string_view key) const;
+    /// Readers of the entries of the array of tables `key` ("mill.lifter_rows[1]"), none when absent.
+    std::vector<TomlReader> subs(std::string_view key) const;
 
   private:
     const toml::table& table_;
