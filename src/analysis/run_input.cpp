@@ -55,7 +55,9 @@ RunInput load_run(const std::filesystem::path& run_dir) {
         throw input_error(sfile, 0, "geometry", "required object is missing");
     const json& g = s["geometry"];
     const std::string gfile = sfile + " (geometry)";
-    in.geometry.diameter_m = number(g, "diameter_m", gfile);
+    // D_M of eqs. 8-11 is the liner's (inside the plates); runs before plates wrote only the shell's
+    in.geometry.diameter_m =
+        optional_number(g, "liner_diameter_m", gfile).value_or(number(g, "diameter_m", gfile));
     in.geometry.n_lifters = static_cast<int>(std::lround(number(g, "n_lifters", gfile)));
     in.geometry.lifter_height_m = number(g, "lifter_height_m", gfile);
     in.geometry.base_width_m = number(g, "lifter_base_width_m", gfile);

@@ -10,6 +10,7 @@
 #include "dem/contact_models.hpp"
 #include "dem/health.hpp"
 #include "io/engine_stats.hpp"
+#include "mill/lifter_outline.hpp"
 #include "mill/mill_measure.hpp"
 #include "mill/mill_scene.hpp"
 #include "run/driver.hpp"
@@ -43,13 +44,20 @@ nlohmann::json condition_json(const io::CaseSpec& spec, const mill::MillScene& s
     j["n_triangles"] = sc.mesh.n_triangles();
     j["normal_model"] = io::normal_model_name(spec.simulation.engine.normal);
     j["rolling_model"] = io::rolling_model_name(spec.simulation.engine.rolling);
+    // lifter 0's row as the paper's trapezoid (its analysis model); the liner diameter is the plates'
+    const mill::LifterDimensions lifter0 =
+        mill::lifter_dimensions(mill::row_profile(m.geometry, 0), mill::liner_radius_m(m.geometry));
     j["geometry"] = {{"diameter_m", m.geometry.diameter_m},
                      {"length_m", m.geometry.length_m},
                      {"n_lifters", m.geometry.n_lifters},
-                     {"lifter_height_m", m.geometry.lifter.height_m},
-                     {"lifter_base_width_m", m.geometry.lifter.base_width_m},
-                     {"front_face_angle_deg", m.geometry.lifter.front_face_angle_deg},
-                     {"first_lifter_back_face_deg", m.geometry.first_lifter_back_face_deg}};
+                     {"lifter_height_m", lifter0.height_m},
+                     {"lifter_base_width_m", lifter0.projected_base_width_m},
+                     {"front_face_angle_deg", lifter0.front_face_angle_deg},
+                     {"first_lifter_back_face_deg", m.geometry.first_lifter_back_face_deg},
+                     {"liner_diameter_m", 2 * mill::liner_radius_m(m.geometry)},
+                     {"plate_thickness_m", m.geometry.plate_thickness_m},
+                     {"back_face_angle_deg", lifter0.back_face_angle_deg},
+                     {"lifter_rows", mill::n_profile_rows(m.geometry)}};
     nlohmann::json sensors = nlohmann::json::array();
     for (const auto& s : layout.sensors) {
         // each sheet's centroid and compressive normal, as angles from the sensor's back face
