@@ -48,11 +48,13 @@ std::vector<LifterOutline> row_outlines(const MillGeometrySpec& spec) {
     for (int r = 0; r < rows; ++r)
         out.push_back(lifter_outline(row_profile(spec, r), R, spec.lifter_rows.empty() ? -1 : r));
     const double pitch = 2 * kPi / spec.n_lifters;
-    for (int i = 0; i < std::min(spec.n_lifters, rows); ++i) {
-        const LifterOutline &o = out[static_cast<std::size_t>(i)],
+    for (int i = 0; i < spec.n_lifters; ++i) { // every pair of neighbours: a count not a multiple of the rows
+        const int row = i % rows;              // puts two of the same row side by side at the wrap
+        const LifterOutline &o = out[static_cast<std::size_t>(row)],
                             &next = out[static_cast<std::size_t>((i + 1) % spec.n_lifters % rows)];
         if (o.foot_angle_rad < pitch * 0.999 && o.max_angle_rad < pitch + next.min_angle_rad) continue;
-        const std::string which = spec.lifter_rows.empty() ? "" : fmt::format(" of mill.lifter_rows[{}]", i);
+        const std::string which =
+            spec.lifter_rows.empty() ? "" : fmt::format(" of mill.lifter_rows[{}]", row);
         throw LinerError(
             {-1, "n_lifters",
              fmt::format(
