@@ -23,6 +23,23 @@ template <class S, class F> std::function<std::string(const void*, const CaseSpe
 }
 
 using K = KeyType;
+using mill::ChargeComponentSpec;
+
+/// Resolved text of an optional list or share of a charge entry: "" (not
+/// written) when the case did not give it.
+std::function<std::string(const void*, const CaseSpec&)>
+numbers_if_given(std::vector<double> ChargeComponentSpec::*v) {
+    return [v](const void* p, const CaseSpec&) -> std::string {
+        const auto& c = *static_cast<const ChargeComponentSpec*>(p);
+        return (c.*v).empty() ? std::string() : toml_value(const_cast<std::vector<double>*>(&(c.*v)));
+    };
+}
+std::function<std::string(const void*, const CaseSpec&)> number_if_given(double ChargeComponentSpec::*v) {
+    return [v](const void* p, const CaseSpec&) -> std::string {
+        const auto& c = *static_cast<const ChargeComponentSpec*>(p);
+        return c.*v > 0 ? toml_number(c.*v) : std::string();
+    };
+}
 using dem::Kinematics;
 using dem::Material;
 
@@ -573,10 +590,11 @@ std::vector<CaseKey> declare() {
          .name = "ball_material",
          .type = K::String,
          .unit = "",
-         .doc = "a name from `[[materials]]`",
+         .doc = "a name from `[[materials]]`; not with `[[operating.charge]]` (each entry names its own)",
          .default_doc = "`\"steel\"`",
-         .write = text<MillCaseSpec>(
-             [](const MillCaseSpec& m, const CaseSpec&) { return toml_string(m.ball_material); })},
+         .write = text<MillCaseSpec>([](const MillCaseSpec& m, const CaseSpec&) {
+             return m.operating.charge.empty() ? toml_string(m.ball_material) : std::string();
+         })},
         {.table = "mill",
          .name = "ring_material",
          .type = K::String,
@@ -629,7 +647,8 @@ std::vector<CaseKey> declare() {
          .name = "fill_frac",
          .type = K::Number,
          .unit = "",
-         .doc = "J_c, within the load-mass table",
+         .doc = "J_c, within the load-mass table; with `[[operating.charge]]` the bulk volume of the "
+                "charge as a fraction of the drum's internal volume (any value in (0, 1))",
          .ref = MS_AT(MillCaseSpec, operating.fill_frac),
          .range = between(0, false, 1, false)},
         {.table = "operating",
@@ -644,21 +663,35 @@ std::vector<CaseKey> declare() {
          .name = "table_fill",
          .type = K::Numbers,
          .unit = "",
-         .doc = "fill levels of the load-mass table (Table 1), increasing, at least 2",
-         .ref = MS_AT(MillCaseSpec, operating.table_fill)},
+         .doc = "fill levels of the load-mass table (Table 1), increasing, at least 2; not with "
+                "`[[operating.charge]]`",
+         .ref = MS_AT(MillCaseSpec, operating.table_fill),
+         .write = text<MillCaseSpec>([](const MillCaseSpec& m, const CaseSpec&) {
+             return m.operating.charge.empty()
+                        ? toml_value(const_cast<decltype(m.operating.table_fill)*>(&m.operating.table_fill))
+                        : std::string();
+         })},
         {.table = "operating",
          .name = "table_mass_kg",
          .type = K::Numbers,
          .unit = "kg",
          .doc = "load mass at each fill level, > 0",
-         .ref = MS_AT(MillCaseSpec, operating.table_mass_kg)},
+         .ref = MS_AT(MillCaseSpec, operating.table_mass_kg),
+         .write = text<MillCaseSpec>([](const MillCaseSpec& m, const CaseSpec&) {
+             return m.operating.charge.empty() ? toml_value(const_cast<decltype(m.operating.table_mass_kg)*>(
+                                                     &m.operating.table_mass_kg))
+                                               : std::string();
+         })},
         {.table = "operating",
          .name = "ball_diameter_m",
          .type = K::Number,
          .unit = "m",
-         .doc = "",
+         .doc = "the one ball size of the Table 1 route; not with `[[operating.charge]]`",
          .ref = MS_AT(MillCaseSpec, operating.ball_diameter_m),
-         .range = positive()},
+         .range = positive(),
+         .write = text<MillCaseSpec>([](const MillCaseSpec& m, const CaseSpec&) {
+             return m.operating.charge.empty() ? toml_number(m.operating.ball_diameter_m) : std::string();
+         })},
         {.table = "operating",
          .name = "ball_density_kg_m3",
          .type = K::Number,
@@ -666,13 +699,13 @@ std::vector<CaseKey> declare() {
          .doc = "must agree with the ball material's density",
          .default_doc = "the ball material's density",
          .write = text<MillCaseSpec>([](const MillCaseSpec& m, const CaseSpec&) {
-             return toml_number(m.operating.ball_density_kg_m3);
+             return m.operating.charge.empty() ? toml_number(m.operating.ball_density_kg_m3) : std::string();
          })},
         {.table = "operating",
          .name = "mass_scale",
          .type = K::Number,
          .unit = "",
-         .doc = "reduced cases: fraction of the Table 1 mass to load",
+         .doc = "reduced cases: fraction of the Table 1 mass (or of the charge's) to load",
          .ref = MS_AT(MillCaseSpec, operating.mass_scale),
          .range = between(0, false, 1, true)},
         {.table = "operating",
@@ -687,6 +720,88 @@ std::vector<CaseKey> declare() {
          .unit = "",
          .doc = "a speed_frac above 1 (the charge centrifuges) is an error; true: it runs, with a warning",
          .ref = MS_AT(MillCaseSpec, operating.allow_supercritical)},
+        {.table = "operating",
+         .name = "bulk_porosity",
+         .type = K::Number,
+         .unit = "",
+         .doc = "with `[[operating.charge]]` (else it must keep its default): void fraction of the charge's "
+                "bulk; solid volume = fill × "
+                "internal volume × (1 − porosity) (docs/charge.md)",
+         .ref = MS_AT(MillCaseSpec, operating.bulk_porosity),
+         .range = between(0, true, 1, false)},
+        {.table = "operating",
+         .name = "charge_mass_kg",
+         .type = K::Number,
+         .unit = "kg",
+         .doc = "with `[[operating.charge]]` (else it must keep its default): total load mass instead of "
+                "the one `fill_frac` gives; 0: from `fill_frac`",
+         .ref = MS_AT(MillCaseSpec, operating.charge_mass_kg),
+         .range = non_negative()},
+
+        // ---- [[operating.charge]]
+        {.table = "operating.charge",
+         .name = "material",
+         .type = K::String,
+         .unit = "",
+         .doc = "a name from `[[materials]]` (its density gives the particles' mass)",
+         .ref = MS_AT(ChargeComponentSpec, material),
+         .required = true},
+        {.table = "operating.charge",
+         .name = "diameters_m",
+         .type = K::Numbers,
+         .unit = "m",
+         .doc = "size classes, each of equal spheres, distinct, > 0; one diameter alone needs no fractions",
+         .ref = MS_AT(ChargeComponentSpec, diameters_m),
+         .write = numbers_if_given(&ChargeComponentSpec::diameters_m)},
+        {.table = "operating.charge",
+         .name = "mass_fractions",
+         .type = K::Numbers,
+         .unit = "",
+         .doc = "the classes' shares of the component's mass, one per diameter, adding up to 1 (±0.001, "
+                "normalised)",
+         .ref = MS_AT(ChargeComponentSpec, mass_fractions),
+         .write = numbers_if_given(&ChargeComponentSpec::mass_fractions)},
+        {.table = "operating.charge",
+         .name = "number_fractions",
+         .type = K::Numbers,
+         .unit = "",
+         .doc = "instead of `mass_fractions`: the classes' shares of the particle count",
+         .ref = MS_AT(ChargeComponentSpec, number_fractions),
+         .write = numbers_if_given(&ChargeComponentSpec::number_fractions)},
+        {.table = "operating.charge",
+         .name = "sizes_m",
+         .type = K::Numbers,
+         .unit = "m",
+         .doc = "instead of `diameters_m`: a size distribution table, sizes increasing; each interval with "
+                "mass becomes a class at the geometric mean of its bounds",
+         .ref = MS_AT(ChargeComponentSpec, sizes_m),
+         .write = numbers_if_given(&ChargeComponentSpec::sizes_m)},
+        {.table = "operating.charge",
+         .name = "passing_fractions",
+         .type = K::Numbers,
+         .unit = "",
+         .doc = "cumulative mass fraction passing each of `sizes_m`: non-decreasing, 0 first, 1 last",
+         .ref = MS_AT(ChargeComponentSpec, passing_fractions),
+         .write = numbers_if_given(&ChargeComponentSpec::passing_fractions)},
+        {.table = "operating.charge",
+         .name = "volume_fraction_of_mill",
+         .type = K::Number,
+         .unit = "",
+         .doc = "the component's bulk volume as a fraction of the internal volume (e.g. balls 0.12)",
+         .ref = MS_AT(ChargeComponentSpec, volume_fraction_of_mill),
+         .range = between(0, false, 1, false),
+         .default_doc = "—",
+         .write = number_if_given(&ChargeComponentSpec::volume_fraction_of_mill)},
+        {.table = "operating.charge",
+         .name = "mass_fraction",
+         .type = K::Number,
+         .unit = "",
+         .doc = "instead: the component's share of the total load mass. One entry may give neither share: "
+                "it takes the rest of the load",
+         .ref = MS_AT(ChargeComponentSpec, mass_fraction),
+         .range = between(0, false, 1, true),
+         .default_doc = "—",
+         .write = number_if_given(&ChargeComponentSpec::mass_fraction)},
 
         // ---- [sensors]
         {.table = "sensors",
@@ -835,6 +950,9 @@ const std::vector<CaseTable>& case_tables() {
         {"mill", false, true, "the parametric drum (its presence makes the case a mill case)"},
         {"mill.lifter", false, true, "the lifter profile"},
         {"operating", false, true, "the operating condition"},
+        {"operating.charge", true, true,
+         "a polydisperse charge, one entry per component (replaces the ball size and Table 1; "
+         "docs/charge.md)"},
         {"sensors", false, true, "the virtual sensors"},
         {"schedule", false, true, "the phases of a mill run"},
     };
@@ -866,6 +984,8 @@ const void* default_object(const std::string& table) {
     static const Kinematics rot;
     static const OutputSpec out;
     static const MillCaseSpec mill;
+    static const ChargeComponentSpec charge;
+    if (table == "operating.charge") return &charge;
     if (table == "simulation") return &sim;
     if (table == "materials") return &mat;
     if (table == "interactions") return &inter;

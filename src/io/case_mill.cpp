@@ -9,6 +9,7 @@
 #include "common/vec3.hpp"
 #include "io/case_internal.hpp"
 #include "io/case_keys.hpp"
+#include "mill/charge.hpp"
 
 namespace ms::io {
 
@@ -53,10 +54,68 @@ std::string mill_material(const CaseSpec& c, const TomlReader& r, const char* ke
     return name;
 }
 
+/// The Table 1 route: one ball size, the load mass from the fill by the table.
+void parse_table_load(const TomlReader& r, const CaseSpec& c, MillCaseSpec& m) {
+    mill::OperatingSpec& o = m.operating;
+    // written to every resolved case at their defaults, which do nothing here
+    const mill::OperatingSpec defaults;
+    if (o.bulk_porosity != defaults.bulk_porosity)
+        r.fail("bulk_porosity", "applies only with [[operating.charge]] (a polydisperse charge)");
+    if (o.charge_mass_kg != defaults.charge_mass_kg)
+        r.fail("charge_mass_kg", "applies only with [[operating.charge]] (a polydisperse charge)");
+    if (o.table_fill.size() < 2) r.fail("table_fill", "needs at least 2 fill levels");
+    if (o.table_fill.size() != o.table_mass_kg.size())
+        r.fail("table_mass_kg", fmt::format("has {} values but table_fill has {}", o.table_mass_kg.size(),
+                                            o.table_fill.size()));
+    for (std::size_t i = 0; i < o.table_fill.size(); ++i) {
+        if (i > 0 && !(o.table_fill[i] > o.table_fill[i - 1])) r.fail("table_fill", "must be increasing");
+        if (!(o.table_mass_kg[i] > 0)) r.fail("table_mass_kg", "masses must be > 0");
+    }
+    if (!o.allow_fill_extrapolation &&
+        (o.fill_frac < o.table_fill.front() - 1e-12 || o.fill_frac > o.table_fill.back() + 1e-12))
+        r.fail("fill_frac", fmt::format("{} is outside the load-mass table [{}, {}]; extend "
+                                        "operating.table_fill and operating.table_mass_kg, or set "
+                                        "operating.allow_fill_extrapolation = true",
+                                        o.fill_frac, o.table_fill.front(), o.table_fill.back()));
+    const double material_density = find_material(c, m.ball_material)->density_kg_m3;
+    o.ball_density_kg_m3 = r.number("ball_density_kg_m3", material_density);
+    if (o.ball_density_kg_m3 != material_density)
+        r.fail("ball_density_kg_m3", fmt::format("{} differs from the density of ball material '{}' ({}); "
+                                                 "set it in [[materials]] only",
+                                                 o.ball_density_kg_m3, m.ball_material, material_density));
+}
+
+/// [[operating.charge]]: the entries, each checked where it stands, then how
+/// they share the load (mill/charge.hpp holds the rules).
+void parse_charge(const TomlReader& r, const CaseSpec& c, mill::OperatingSpec& o) {
+    for (const char* key : {"table_fill", "table_mass_kg", "ball_diameter_m", "ball_density_kg_m3"})
+        if (r.has(key))
+            r.fail(key, "applies only to the Table 1 route (one ball size); with [[operating.charge]] the "
+                        "entries give the sizes and fill_frac or charge_mass_kg the load");
+    const std::vector<TomlReader> entries = r.array_of_tables("charge");
+    if (entries.empty()) r.fail("charge", "needs at least one [[operating.charge]] entry");
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        const TomlReader& cr = entries[i];
+        mill::ChargeComponentSpec comp;
+        read_plain_keys(cr, "operating.charge", &comp);
+        comp.material = mill_material(c, cr, "material", comp.material);
+        comp.density_kg_m3 = find_material(c, comp.material)->density_kg_m3;
+        if (auto p = mill::charge_component_problem(comp, i)) cr.fail(p->key, p->message);
+        o.charge.push_back(std::move(comp));
+    }
+    if (auto p = mill::charge_shares_problem(o)) {
+        if (p->component)
+            entries[*p->component].fail(p->key, p->message);
+        else
+            r.fail(p->key, p->message);
+    }
+}
+
 } // namespace
 
 MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& resolve_path) {
     MillCaseSpec m;
+    const bool has_charge = table("operating").has("charge");
     {
         const TomlReader r = table("mill");
         mill::MillGeometrySpec& g = m.geometry;
@@ -67,7 +126,12 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
             std::error_code ec; // a path the OS rejects (too long, ...) is "not found" too, not an exception
             if (!std::filesystem::is_regular_file(p, ec)) r.fail("user_stl", "STL file not found: " + p);
         }
-        m.ball_material = mill_material(c, r, "ball_material", m.ball_material);
+        // a charge names a material per entry; the one ball material is the Table 1 route's
+        if (!has_charge)
+            m.ball_material = mill_material(c, r, "ball_material", m.ball_material);
+        else if (r.has("ball_material"))
+            r.fail("ball_material",
+                   "does not apply with [[operating.charge]]: each entry names its material");
         m.ring_material = mill_material(c, r, "ring_material", m.ring_material);
         m.cover_material = mill_material(c, r, "cover_material", m.cover_material);
 
@@ -96,14 +160,6 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
                    "is no longer a key (it had no effect): the load mass comes from table_fill / "
                    "table_mass_kg (the paper's Table 1, which refers to its 0.0396 m3); the drum's own "
                    "internal volume is written to summary.json as internal_volume_m3");
-        if (o.table_fill.size() < 2) r.fail("table_fill", "needs at least 2 fill levels");
-        if (o.table_fill.size() != o.table_mass_kg.size())
-            r.fail("table_mass_kg", fmt::format("has {} values but table_fill has {}", o.table_mass_kg.size(),
-                                                o.table_fill.size()));
-        for (std::size_t i = 0; i < o.table_fill.size(); ++i) {
-            if (i > 0 && !(o.table_fill[i] > o.table_fill[i - 1])) r.fail("table_fill", "must be increasing");
-            if (!(o.table_mass_kg[i] > 0)) r.fail("table_mass_kg", "masses must be > 0");
-        }
         if (o.speed_frac > 1 && !o.allow_supercritical)
             r.fail("speed_frac",
                    fmt::format("{} is above the critical speed: the charge centrifuges against the "
@@ -111,19 +167,10 @@ MillCaseSpec parse_mill_tables(const TableFn& table, CaseSpec& c, const PathFn& 
                                "tumbling charge; set operating.allow_supercritical = true to run it "
                                "anyway",
                                o.speed_frac));
-        if (!o.allow_fill_extrapolation &&
-            (o.fill_frac < o.table_fill.front() - 1e-12 || o.fill_frac > o.table_fill.back() + 1e-12))
-            r.fail("fill_frac", fmt::format("{} is outside the load-mass table [{}, {}]; extend "
-                                            "operating.table_fill and operating.table_mass_kg, or set "
-                                            "operating.allow_fill_extrapolation = true",
-                                            o.fill_frac, o.table_fill.front(), o.table_fill.back()));
-        const double material_density = find_material(c, m.ball_material)->density_kg_m3;
-        o.ball_density_kg_m3 = r.number("ball_density_kg_m3", material_density);
-        if (o.ball_density_kg_m3 != material_density)
-            r.fail("ball_density_kg_m3",
-                   fmt::format("{} differs from the density of ball material '{}' ({}); "
-                               "set it in [[materials]] only",
-                               o.ball_density_kg_m3, m.ball_material, material_density));
+        if (has_charge)
+            parse_charge(r, c, o);
+        else
+            parse_table_load(r, c, m);
     }
     {
         read_plain_keys(table("sensors"), "sensors", &m);
@@ -154,7 +201,9 @@ void check_case_references(CaseSpec& c, const std::string& file) {
         wall_of_material.emplace(w.material, "wall '" + w.name + "'");
     }
     if (c.mill) {
-        particle_mats.insert(c.mill->ball_material);
+        if (c.mill->operating.charge.empty()) particle_mats.insert(c.mill->ball_material);
+        for (const auto& comp : c.mill->operating.charge)
+            particle_mats.insert(comp.material);
         wall_mats.insert(c.mill->ring_material);
         wall_mats.insert(c.mill->cover_material);
         wall_of_material.emplace(c.mill->ring_material, "the mill ring");
@@ -192,7 +241,7 @@ void check_case_references(CaseSpec& c, const std::string& file) {
             "operating.allow_supercritical): the charge centrifuges against the shell, and the load "
             "shape and the pulses of the analysis assume a tumbling charge",
             c.mill->operating.speed_frac));
-    if (c.mill) {
+    if (c.mill && c.mill->operating.charge.empty()) {
         const auto& o = c.mill->operating;
         if (o.fill_frac < o.table_fill.front() - 1e-12 || o.fill_frac > o.table_fill.back() + 1e-12)
             c.warnings.push_back(

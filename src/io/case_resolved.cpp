@@ -40,8 +40,12 @@ std::string resolved_toml(const CaseSpec& c) {
     }
     o.table("[output]", "output", &c.output);
     if (c.mill)
-        for (const char* t : {"mill", "mill.lifter", "operating", "sensors", "schedule"})
+        for (const char* t : {"mill", "mill.lifter", "operating", "sensors", "schedule"}) {
             o.table(std::string("[") + t + "]", t, &*c.mill);
+            if (std::string(t) == "operating")
+                for (const auto& comp : c.mill->operating.charge)
+                    o.table("[[operating.charge]]", "operating.charge", &comp);
+        }
     return o.text;
 }
 

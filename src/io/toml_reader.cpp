@@ -75,6 +75,18 @@ TomlReader TomlReader::sub(std::string_view key) const {
     return TomlReader(t ? *t : empty, file_, full_key(key), overridden_);
 }
 
+std::vector<TomlReader> TomlReader::array_of_tables(std::string_view key) const {
+    std::vector<TomlReader> out;
+    if (const toml::array* a = table_.get_as<toml::array>(key)) {
+        std::size_t i = 0;
+        for (const auto& e : *a) {
+            const std::string prefix = fmt::format("{}[{}]", full_key(key), i++);
+            if (const toml::table* t = e.as_table()) out.emplace_back(*t, file_, prefix, overridden_);
+        }
+    }
+    return out;
+}
+
 std::string TomlReader::where(std::string_view key) const {
     if (overridden_ &&
         std::find(overridden_->begin(), overridden_->end(), full_key(key)) != overridden_->end())

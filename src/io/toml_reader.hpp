@@ -55,6 +55,9 @@ class TomlReader {
     /// A reader of the sub-table `key` (an empty table when absent), with the
     /// same file and command-line keys.
     TomlReader sub(std::string_view key) const;
+    /// Readers of the entries of the array of tables `key` ("charge" gives
+    /// "operating.charge[0]", ...); none when absent.
+    std::vector<TomlReader> array_of_tables(std::string_view key) const;
 
   private:
     const toml::table& table_;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <random>
 
 #include <fmt/format.h>
@@ -221,6 +222,39 @@ std::vector<Vec3> fill_positions_clear_of(const MillGeometrySpec& spec, const de
             }
             return true;
         });
+}
+
+LinerClearance profile_clearance(const MillGeometrySpec& spec) {
+    auto points = std::make_shared<const std::vector<Vec3>>(build_profile(spec).points);
+    double inner = std::numeric_limits<double>::max(); // no liner point is nearer the axis
+    for (const Vec3& q : *points)
+        inner = std::min(inner, std::hypot(q.x, q.y));
+    return [points, inner](const Vec3& p, double clearance) {
+        return std::hypot(p.x, p.y) + clearance <= inner ||
+               signed_profile_distance(*points, p.x, p.y) >= clearance;
+    };
+}
+
+LinerClearance mesh_clearance(const MillGeometrySpec& spec, const dem::TriangleMesh& liner,
+                              double max_clearance) {
+    if (liner.n_triangles() == 0) throw Error("fill: the liner mesh has no triangles");
+    auto grid = std::make_shared<dem::MeshGrid>();
+    grid->build(liner, 2 * max_clearance);
+    auto drum = std::make_shared<const OpenDrumTest>(liner);
+    auto near = std::make_shared<std::vector<std::uint32_t>>();
+    const double R = spec.diameter_m / 2;
+    return [&liner, grid, drum, near, R](const Vec3& p, double clearance) {
+        if (std::hypot(p.x, p.y) + clearance > R) return false; // inside the nominal ring
+        near->clear();
+        grid->query(liner, p, clearance, *near);
+        for (std::uint32_t t : *near) {
+            const auto& tri = liner.triangles[t];
+            const dem::ClosestPoint q = dem::closest_point_on_triangle(
+                p, liner.vertices[tri[0]], liner.vertices[tri[1]], liner.vertices[tri[2]]);
+            if (q.dist2 < clearance * clearance) return false;
+        }
+        return drum->open(p); // clear of every face, but maybe inside a lifter
+    };
 }
 
 } // namespace ms::mill

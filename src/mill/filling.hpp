@@ -1,6 +1,7 @@
 #pragma once
 // Initial ball positions: a loose jittered cubic lattice filled from the
 // bottom of the lined drum upwards, clear of every wall and of each other.
+#include <functional>
 #include <vector>
 
 #include "common/vec3.hpp"
@@ -33,6 +34,19 @@ std::vector<Vec3> fill_positions(const MillGeometrySpec& spec, int n, double rad
 /// the nominal ring (spec.diameter_m), instead of testing the parametric profile.
 std::vector<Vec3> fill_positions_clear_of(const MillGeometrySpec& spec, const dem::TriangleMesh& liner, int n,
                                           double radius_m, unsigned seed, const FillOptions& opt = {});
+
+/// Whether a sphere centre p is at least `clearance` inside the lined drum:
+/// clear of the ring and lifters (the covers, in z, are the caller's).
+using LinerClearance = std::function<bool(const Vec3& p, double clearance)>;
+
+/// The parametric liner: signed_profile_distance on build_profile(spec).
+LinerClearance profile_clearance(const MillGeometrySpec& spec);
+
+/// A user's liner: clear of every triangle of `liner` (which must outlive
+/// the test), on its particle side and inside the nominal ring, as
+/// fill_positions_clear_of tests a column. Clearances up to max_clearance.
+LinerClearance mesh_clearance(const MillGeometrySpec& spec, const dem::TriangleMesh& liner,
+                              double max_clearance);
 
 /// Distance from (x, y) to the lined cross-section's boundary, negative when
 /// outside the drum (in the lifters or beyond the liner).

@@ -22,6 +22,24 @@ struct MillGeometrySpec {
     std::vector<std::string> user_stl;        // optional user geometry, one STL per group (group = file stem)
 };
 
+/// One component of a charge ([[operating.charge]]): particles of one
+/// material, by size classes (diameters_m with mass_fractions or
+/// number_fractions) or by a size distribution (sizes_m with cumulative
+/// passing_fractions), and the component's share of the load. Empty vectors
+/// and zero shares are "not given"; fractions are kept as the case gives
+/// them and normalised where they are used (docs/charge.md).
+struct ChargeComponentSpec {
+    std::string material;
+    std::vector<double> diameters_m;
+    std::vector<double> mass_fractions;
+    std::vector<double> number_fractions;
+    std::vector<double> sizes_m;           // increasing
+    std::vector<double> passing_fractions; // cumulative mass passing each size, 0 first, 1 last
+    double volume_fraction_of_mill = 0;    // bulk volume / mill internal volume; 0: not given
+    double mass_fraction = 0;              // share of the total load mass; 0: not given
+    double density_kg_m3 = 0;              // of the material (filled in by the case parser)
+};
+
 struct OperatingSpec {
     double speed_frac = 0.75; // fraction of critical speed (eq. 1)
     double fill_frac = 0.30;  // J_c, fraction of the internal volume
@@ -33,6 +51,12 @@ struct OperatingSpec {
     double mass_scale = 1.0;               // reduced cases: fraction of the Table 1 mass to load
     bool allow_fill_extrapolation = false; // fill outside the table: extrapolate linearly instead of an error
     bool allow_supercritical = false;      // speed_frac > 1: run it (a warning) instead of an error
+    // A polydisperse charge replaces the ball size and Table 1 above: empty
+    // for SetupD100. The total load is fill_frac of the internal volume as a
+    // bulk of this porosity, or charge_mass_kg when that is > 0.
+    std::vector<ChargeComponentSpec> charge;
+    double bulk_porosity = 0.4;
+    double charge_mass_kg = 0;
 };
 
 struct SensorSpec {

@@ -56,18 +56,40 @@ int ball_count(const OperatingSpec& spec) {
     return static_cast<int>(n);
 }
 
-OperatingCondition resolve_operating(const MillGeometrySpec& geom, const OperatingSpec& op) {
+OperatingCondition resolve_operating(const MillGeometrySpec& geom, const OperatingSpec& op,
+                                     double internal_volume_m3) {
     if (!(op.speed_frac > 0) || !std::isfinite(op.speed_frac))
         throw Error(fmt::format("speed fraction {} must be positive", op.speed_frac));
     OperatingCondition c;
     c.critical_speed_rad_s = critical_speed_rad_s(geom.diameter_m);
     c.omega_rad_s = op.speed_frac * c.critical_speed_rad_s;
+    if (!op.charge.empty()) {
+        c.charge = resolve_charge(op, internal_volume_m3);
+        for (const ChargeClass& k : c.charge) {
+            c.load_mass_kg += k.requested_mass_kg;
+            c.loaded_mass_kg += k.mass_kg();
+            c.ball_count += k.count;
+        }
+        if (c.charge.size() == 1) {
+            c.ball_radius_m = c.charge[0].diameter_m / 2;
+            c.ball_mass_kg = c.charge[0].particle_mass_kg();
+        }
+        return c;
+    }
     c.load_mass_kg = load_mass_kg(op);
     c.ball_count = ball_count(op);
     c.ball_radius_m = op.ball_diameter_m / 2;
     c.ball_mass_kg = ball_mass_kg(op);
     c.loaded_mass_kg = c.ball_count * c.ball_mass_kg;
+    c.charge = {ChargeClass{"", op.ball_diameter_m, op.ball_density_kg_m3, c.load_mass_kg, c.ball_count, 0}};
     return c;
+}
+
+double smallest_diameter_m(const std::vector<ChargeClass>& classes) {
+    double d = 0;
+    for (const ChargeClass& k : classes)
+        if (k.count > 0 && (d == 0 || k.diameter_m < d)) d = k.diameter_m;
+    return d;
 }
 
 } // namespace ms::mill

@@ -1,5 +1,6 @@
 #include "run/mill_job.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -37,8 +38,16 @@ nlohmann::json condition_json(const io::CaseSpec& spec, const mill::MillScene& s
     j["fill_frac"] = m.operating.fill_frac;
     j["load_mass_kg"] = sc.op.loaded_mass_kg;
     j["table_load_mass_kg"] = sc.op.load_mass_kg;
-    j["ball_count"] = sc.op.ball_count;
-    j["ball_diameter_m"] = 2 * sc.op.ball_radius_m;
+    j["ball_count"] = sc.op.ball_count;                                          // particles of every class
+    if (sc.op.ball_radius_m > 0) j["ball_diameter_m"] = 2 * sc.op.ball_radius_m; // one size only
+    nlohmann::json charge = nlohmann::json::array();
+    for (const mill::ChargeClass& k : sc.op.charge)
+        charge.push_back({{"material", k.material},
+                          {"diameter_m", k.diameter_m},
+                          {"count", k.count},
+                          {"mass_kg", k.mass_kg()},
+                          {"requested_mass_kg", k.requested_mass_kg}});
+    j["charge"] = charge;
     j["dt_s"] = dt;
     j["n_triangles"] = sc.mesh.n_triangles();
     j["normal_model"] = io::normal_model_name(spec.simulation.engine.normal);
@@ -70,16 +79,47 @@ nlohmann::json condition_json(const io::CaseSpec& spec, const mill::MillScene& s
     return j;
 }
 
-// dt the engine will choose, computed without building the load (dry run)
+// dt the engine will choose, computed without building the load (dry run):
+// the shortest Rayleigh time of the classes, each with its own material, as
+// rayleigh_time_step takes it over the particles
 double planned_dt(const io::CaseSpec& spec, const mill::MillScene& sc) {
     if (spec.simulation.engine.dt_s > 0) return spec.simulation.engine.dt_s;
-    for (const auto& mat : spec.materials)
-        if (mat.name == spec.mill->ball_material)
-            return spec.simulation.engine.rayleigh_fraction *
-                   dem::rayleigh_time(sc.op.ball_radius_m, mat.density_kg_m3, mat.youngs_modulus_pa,
-                                      mat.poisson_ratio);
-    throw Error(
-        fmt::format("{}: ball material '{}' is not defined", spec.source_path, spec.mill->ball_material));
+    double t = 0;
+    for (const mill::ChargeClass& k : sc.op.charge) {
+        if (k.count == 0) continue;
+        const auto mat = std::find_if(spec.materials.begin(), spec.materials.end(),
+                                      [&](const dem::Material& m) { return m.name == k.material; });
+        if (mat == spec.materials.end())
+            throw Error(fmt::format("{}: charge material '{}' is not defined", spec.source_path, k.material));
+        const double tk = dem::rayleigh_time(k.diameter_m / 2, mat->density_kg_m3, mat->youngs_modulus_pa,
+                                             mat->poisson_ratio);
+        t = t == 0 ? tk : std::min(t, tk);
+    }
+    return spec.simulation.engine.rayleigh_fraction * t;
+}
+
+/// "12345 balls of 11.0 mm", or "20512 particles in 5 classes (40-80 mm; steel)".
+std::string charge_text(const mill::OperatingCondition& op) {
+    if (op.ball_radius_m > 0)
+        return fmt::format("{} balls of {:.1f} mm", op.ball_count, 2e3 * op.ball_radius_m);
+    double d_lo = 0, d_hi = 0;
+    std::vector<std::string> materials;
+    for (const auto& k : op.charge) {
+        d_lo = d_lo == 0 ? k.diameter_m : std::min(d_lo, k.diameter_m);
+        d_hi = std::max(d_hi, k.diameter_m);
+        if (std::find(materials.begin(), materials.end(), k.material) == materials.end())
+            materials.push_back(k.material);
+    }
+    std::string names;
+    for (const auto& m : materials)
+        names += (names.empty() ? "" : ", ") + m;
+    return fmt::format("{} particles in {} classes ({:.1f}-{:.1f} mm; {})", op.ball_count, op.charge.size(),
+                       1e3 * d_lo, 1e3 * d_hi, names);
+}
+
+/// Cell of the front view: one ball; for several sizes the mass-weighted mean diameter.
+double front_view_cell_m(const mill::OperatingCondition& op) {
+    return op.ball_radius_m > 0 ? 2 * op.ball_radius_m : mill::mass_mean_diameter_m(op.charge);
 }
 
 int dry_run(const io::CaseSpec& spec, const SimulateOptions& opt) {
@@ -100,12 +140,11 @@ int dry_run(const io::CaseSpec& spec, const SimulateOptions& opt) {
     }
     // as for a generic scene: the resolved case, then what it builds
     fmt::print("{}", io::resolved_toml(spec));
-    fmt::print(
-        "\n# dry run: {} balls of {:.1f} mm ({:.2f} kg), speed {:.0f} % of critical ({:.4f} rad/s), fill "
-        "{:.1f} %, dt = {:.3g} s, drum internal volume {:.6f} m3; --json gives every value\n",
-        j.value("ball_count", 0), 1e3 * j.value("ball_diameter_m", 0.0), j.value("load_mass_kg", 0.0),
-        100 * j.value("speed_frac", 0.0), j.value("omega_rad_s", 0.0), 100 * j.value("fill_frac", 0.0),
-        j.value("dt_s", 0.0), j.value("internal_volume_m3", 0.0));
+    fmt::print("\n# dry run: {} ({:.2f} kg), speed {:.0f} % of critical ({:.4f} rad/s), fill "
+               "{:.1f} %, dt = {:.3g} s, drum internal volume {:.6f} m3; --json gives every value\n",
+               charge_text(sc.op), j.value("load_mass_kg", 0.0), 100 * j.value("speed_frac", 0.0),
+               j.value("omega_rad_s", 0.0), 100 * j.value("fill_frac", 0.0), j.value("dt_s", 0.0),
+               j.value("internal_volume_m3", 0.0));
     return 0;
 }
 
@@ -141,11 +180,11 @@ class MillJobScene final : public Scene {
     std::string phase() const override { return phases_->phase(w_.time()); }
     dem::HealthLimits health_limits() const override { return limits_; }
     std::vector<std::string> start_lines(bool resumed) const override {
-        return {fmt::format("millsense mill run{}: {} balls of {:.1f} mm, {} triangles, speed {:.0f} % of "
+        return {fmt::format("millsense mill run{}: {}, {} triangles, speed {:.0f} % of "
                             "critical ({:.4f} rad/s), fill {:.1f} %, dt = {:.3g} s, {}",
-                            resumed ? " (resumed)" : "", sc_.op.ball_count, 2e3 * sc_.op.ball_radius_m,
-                            sc_.mesh.n_triangles(), 100 * m_.operating.speed_frac, sc_.op.omega_rad_s,
-                            100 * m_.operating.fill_frac, w_.dt(), io::threads_text(w_))};
+                            resumed ? " (resumed)" : "", charge_text(sc_.op), sc_.mesh.n_triangles(),
+                            100 * m_.operating.speed_frac, sc_.op.omega_rad_s, 100 * m_.operating.fill_frac,
+                            w_.dt(), io::threads_text(w_))};
     }
     void write_inputs(const std::string& dir) const override {
         mill::export_stl(sc_.mesh, (std::filesystem::path(dir) / "geometry").string(), false);
@@ -208,7 +247,7 @@ int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {
     obs.push_back(std::make_unique<SignalsCsv>(layout, 1.0 / m.sensors.sample_rate_hz, sc.motion));
     obs.push_back(std::make_unique<EdgeContactSampler>(*phases, sc.mesh));
     obs.push_back(std::make_unique<FrontViewSampler>(*phases, 0.5 * m.geometry.diameter_m,
-                                                     2 * sc.op.ball_radius_m, m.geometry.length_m));
+                                                     front_view_cell_m(sc.op), m.geometry.length_m));
     scene.set_phases(phases.get());
     const MillPhases* phases_ptr = phases.get();
     obs.push_back(std::move(phases));
