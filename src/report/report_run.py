@@ -242,6 +242,14 @@ def power_table(ctx):
     add("fill level", s, "fill_frac", "%", 100, "{:.1f}")
     add("load mass", s, "load_mass_kg", "kg")
     add("balls", s, "ball_count", "", 1, "{:.0f}")
+    charge = s.get("charge")
+    if isinstance(charge, list) and len(charge) > 1:  # a polydisperse charge: its classes (docs/charge.md)
+        for c in charge:
+            numbers = isinstance(c, dict) and all(isinstance(c.get(k), (int, float))
+                                                  for k in ("diameter_m", "count", "mass_kg"))
+            if numbers:
+                rows.append((f"class {c.get('material', '?')} {1e3 * c['diameter_m']:.1f} mm",
+                             f"{c['count']:.0f} ({c['mass_kg']:.4g} kg)", "particles"))
     add("P_DEM,Ring (ring: shell + lifters)", s, "p_dem_ring_w", "W")
     add("P_DEM,Covers", s, "p_dem_covers_w", "W")
     add("P_DEM,Mill", s, "p_dem_mill_w", "W")

@@ -321,6 +321,36 @@ TEST(ChargeFilling, TenToOneSizeRatio) {
     expect_inside_drum(g, p, classes);
 }
 
+// A user's liner (mill.user_stl) with taller, steeper lifters than the
+// case's: the charge is kept clear of that mesh's own triangles and out of
+// its lifters, as the equal-ball filler does.
+TEST(ChargeFilling, UserLinerIsFilledClearOfItsOwnTriangles) {
+    const MillGeometrySpec spec;
+    MillGeometrySpec tall = spec;
+    tall.lifter.height_m = 0.07;
+    tall.lifter.front_face_angle_deg = 10;
+    tall.first_lifter_back_face_deg = 95;
+    const MillMesh user = build_mill_mesh(tall, 0);
+    ChargeComponentSpec b = component("steel", 7850);
+    b.diameters_m = {0.008, 0.016};
+    b.mass_fractions = {0.5, 0.5};
+    OperatingSpec op;
+    op.fill_frac = 0.3;
+    op.charge = {b};
+    const auto classes = resolve_charge(op, ring_enclosed_volume_m3(user.ring));
+    const auto p = fill_charge(spec, classes, mesh_clearance(spec, user.ring, 0.016 * 0.51), 5);
+    const auto n = counts_per_class(p, classes.size());
+    EXPECT_EQ(n[0], classes[0].count);
+    EXPECT_EQ(n[1], classes[1].count);
+    const MillProfile tall_profile = build_profile(tall);
+    double worst = 1e9; // least clearance from the user's profile, in diameters beyond the radius
+    for (const PlacedParticle& q : p) {
+        const double d = classes[static_cast<std::size_t>(q.charge_class)].diameter_m;
+        worst = std::min(worst, (signed_profile_distance(tall_profile.points, q.pos.x, q.pos.y) - d / 2) / d);
+    }
+    EXPECT_GE(worst, 0.01 * 0.999);
+}
+
 TEST(ChargeFilling, ChargeThatDoesNotFitNamesTheKeys) {
     const MillGeometrySpec g;
     ChargeComponentSpec b = component("steel", 7850);
@@ -384,4 +414,12 @@ TEST(ChargeFilling, TimeStepFromTheSmallestParticleAndItsMaterial) {
         small_rock += mat.name == "rock" && w.particles.radius[i] == 0.004;
     }
     EXPECT_EQ(small_rock, sc.op.charge[1].count);
+    // the time-step check sees every material pair present: with a coarse step the
+    // shortest contact, small rock on small rock (stiffest pair, lightest spheres), is named
+    EXPECT_TRUE(w.warnings().empty());
+    s.dt_s = 2e-4;
+    w.setup(s);
+    ASSERT_FALSE(w.warnings().empty());
+    EXPECT_NE(w.warnings().back().find("sphere-sphere contact of 'rock' with 'rock'"), std::string::npos)
+        << w.warnings().back();
 }
