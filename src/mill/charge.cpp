@@ -68,10 +68,10 @@ std::optional<ChargeProblem> classes_problem(const ChargeComponentSpec& c, std::
                        : fractions_problem(i, "number_fractions", c.number_fractions, c.diameters_m.size(),
                                            "diameters_m");
     }
-    for (const char* key : {"mass_fractions", "number_fractions"})
-        if (!(key[0] == 'm' ? c.mass_fractions : c.number_fractions).empty())
-            return problem(i, key,
-                           "applies only to diameters_m (size classes); sizes_m takes passing_fractions");
+    const char* only_for_classes =
+        "applies only to diameters_m (size classes); sizes_m takes passing_fractions";
+    if (!c.mass_fractions.empty()) return problem(i, "mass_fractions", only_for_classes);
+    if (!c.number_fractions.empty()) return problem(i, "number_fractions", only_for_classes);
     const auto& s = c.sizes_m;
     const auto& p = c.passing_fractions;
     if (s.size() < 2) return problem(i, "sizes_m", "needs at least 2 sizes (the bounds of one class)");
@@ -146,9 +146,10 @@ std::optional<ChargeProblem> charge_shares_problem(const OperatingSpec& op) {
             rest = i;
     }
     if (by_volume && by_mass)
+        // reported at the later of the two entries, with the key it gives
         return problem(
             std::max(*by_volume, *by_mass),
-            ch[*by_volume].mass_fraction > 0 ? "mass_fraction" : "volume_fraction_of_mill",
+            *by_mass > *by_volume ? "mass_fraction" : "volume_fraction_of_mill",
             fmt::format("operating.charge[{}] gives volume_fraction_of_mill and [{}] mass_fraction: "
                         "share the load by one of them",
                         *by_volume, *by_mass));
