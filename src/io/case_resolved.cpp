@@ -44,7 +44,10 @@ std::string resolved_toml(const CaseSpec& c) {
         o.table("[mill.lifter]", "mill.lifter", &*c.mill);
         for (const auto& row : c.mill->geometry.lifter_rows)
             o.table("[[mill.lifter_rows]]", "mill.lifter_rows", &row);
-        for (const char* t : {"operating", "sensors", "schedule", "wear"})
+        o.table("[operating]", "operating", &*c.mill);
+        for (const auto& comp : c.mill->operating.charge)
+            o.table("[[operating.charge]]", "operating.charge", &comp);
+        for (const char* t : {"sensors", "schedule", "wear"})
             o.table(std::string("[") + t + "]", t, &*c.mill);
     }
     return o.text;
