@@ -350,6 +350,13 @@ std::size_t World::pair_contact_count() const {
     return c;
 }
 
+std::size_t World::overlapping_listed_pairs() const {
+    std::size_t c = 0;
+    for (const std::uint8_t a : impl_->pair_active)
+        c += a;
+    return c;
+}
+
 std::size_t World::wall_contact_count() const {
     std::size_t c = 0;
     for (const auto& s : wall_slots_)

@@ -179,7 +179,10 @@ class World {
     EnergyReport energy() const;
     /// Per particle: active wall contacts (read-only view, slot-indexed).
     const WallSlot* wall_slots(std::size_t particle) const { return &wall_slots_[particle * kWallSlots]; }
-    std::size_t pair_contact_count() const;
+    std::size_t pair_contact_count() const; // pairs whose contact force is not zero
+    /// Listed pairs that overlapped at the last force pass (a damped contact
+    /// parting may carry no force: it counts here, not in pair_contact_count).
+    std::size_t overlapping_listed_pairs() const;
     std::size_t wall_contact_count() const;
     /// Listed pairs (within the skin) and wall-candidate triangles, now.
     std::size_t pair_list_size() const;

@@ -680,6 +680,14 @@ std::vector<CaseKey> declare() {
          .ref = MS_AT(MillCaseSpec, geometry.liner_segments),
          .range = non_negative()},
         {.table = "mill",
+         .name = "periodic",
+         .type = K::Boolean,
+         .unit = "",
+         .doc = "true: the drum is an axial slice of length_m repeated along the axis, without covers "
+                "(the middle of a long mill: no end-wall effects; P_DEM,Covers is 0, compare powers per "
+                "metre, summary.json p_dem_mill_w_per_m)",
+         .ref = MS_AT(MillCaseSpec, geometry.periodic)},
+        {.table = "mill",
          .name = "first_lifter_back_face_deg",
          .type = K::Number,
          .unit = "deg",

@@ -9,7 +9,11 @@
 
 namespace ms::mill {
 
-dem::EngineSettings mill_engine_settings(dem::EngineSettings e) {
+dem::EngineSettings mill_engine_settings(dem::EngineSettings e, const MillGeometrySpec& g) {
+    if (g.periodic) {
+        e.periodic_z_length_m = g.length_m;
+        e.periodic_z_origin_m = 0;
+    }
     e.torque_axis_point = {0, 0, 0};
     e.torque_axis_dir = {0, 0, 1};
     e.accumulate_triangle_forces = true;
@@ -73,12 +77,21 @@ MillScene build_mill_scene(const MillCaseSpec& m, dem::World& w) {
     // exact contact instead of a triangle search). The disc meshes become the
     // planes' force maps, for output: the VTK drum shows where each cover is
     // loaded. The drum's ring keeps every particle within the disc radius.
+    // A periodic slice (mill.periodic) has no covers: the cover walls and
+    // groups stay, without a surface, so every meter and output reads zero
+    // for them, and the engine repeats the slice along z
+    // (mill_engine_settings).
     walls[1].plane_map = std::move(walls[1].mesh);
     walls[1].mesh = dem::TriangleMesh{};
-    walls[1].planes = {dem::Plane{{0, 0, 0}, {0, 0, 1}, sc.mesh.cover1_group()}};
     walls[2].plane_map = std::move(walls[2].mesh);
     walls[2].mesh = dem::TriangleMesh{};
-    walls[2].planes = {dem::Plane{{0, 0, m.geometry.length_m}, {0, 0, -1}, sc.mesh.cover2_group()}};
+    if (m.geometry.periodic) {
+        walls[1].plane_map = dem::TriangleMesh{};
+        walls[2].plane_map = dem::TriangleMesh{};
+    } else {
+        walls[1].planes = {dem::Plane{{0, 0, 0}, {0, 0, 1}, sc.mesh.cover1_group()}};
+        walls[2].planes = {dem::Plane{{0, 0, m.geometry.length_m}, {0, 0, -1}, sc.mesh.cover2_group()}};
+    }
     for (auto& wall : walls)
         w.add_wall(std::move(wall));
     for (std::size_t g = 0; g < sc.mesh.group_names.size(); ++g)

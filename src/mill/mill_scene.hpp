@@ -25,8 +25,8 @@ MillScene describe_mill_scene(const MillCaseSpec& m);
 MillScene build_mill_scene(const MillCaseSpec& m, dem::World& w);
 
 /// The engine settings a mill run needs on top of the case's: torques of wall
-/// groups about the drum axis, and the ring's time-averaged force per
-/// triangle (Fig. 4b) always accumulated.
-dem::EngineSettings mill_engine_settings(dem::EngineSettings case_settings);
+/// groups about the drum axis, the ring's time-averaged force per triangle
+/// (Fig. 4b) always accumulated, and for a periodic slice the period along z.
+dem::EngineSettings mill_engine_settings(dem::EngineSettings case_settings, const MillGeometrySpec& g);
 
 } // namespace ms::mill

@@ -34,6 +34,9 @@ struct MillGeometrySpec {
     int liner_segments = 8; // facets per liner span between lifters (0: automatic, <= 1.5 deg)
     double first_lifter_back_face_deg = 90.0; // angle of lifter 0's BF foot at t = 0
     std::vector<std::string> user_stl;        // optional user geometry, one STL per group (group = file stem)
+    // true: an axial slice of length length_m repeated along the axis (no
+    // covers; dem/periodic.hpp), standing for the middle of a long mill
+    bool periodic = false;
 };
 
 /// One component of a charge ([[operating.charge]]): particles of one

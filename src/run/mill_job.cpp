@@ -234,7 +234,7 @@ mill::MillScene build_mill_world(const io::CaseSpec& c, dem::World& w) {
 }
 
 dem::EngineSettings mill_settings(const io::CaseSpec& c) {
-    return mill::mill_engine_settings(settings_from(c));
+    return mill::mill_engine_settings(settings_from(c), c.mill->geometry);
 }
 
 int run_mill_case(const io::CaseSpec& spec, const SimulateOptions& opt) {

@@ -31,6 +31,25 @@ void write_mesh_average(const dem::World& w, const std::string& dir) {
     }
 }
 
+/// The window's contact work per wall triangle (dem::TriangleWear), for
+/// `millsense wear-step`: wall,triangle,group,area_m2,shear_j,impact_j (wall
+/// index, triangle index within it, group id: summary.json's groups), one
+/// row per output triangle of every wall that has them.
+void write_wear_triangles(const dem::World& w, const std::string& dir) {
+    std::string csv = "wall,triangle,group,area_m2,shear_j,impact_j\n";
+    const auto& sums = w.triangle_wear_sums();
+    for (std::size_t wi = 0; wi < w.walls.size() && wi < sums.size(); ++wi) {
+        const dem::Wall& wall = w.walls[wi];
+        if (sums[wi].size() != wall.output_triangles()) continue;
+        const std::vector<double> area = wall.output_triangle_areas();
+        const std::vector<dem::GroupId> group = wall.output_triangle_groups();
+        for (std::size_t t = 0; t < sums[wi].size(); ++t)
+            csv += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g}\n", wi, t, group[t], area[t],
+                               sums[wi][t].shear_j, sums[wi][t].impact_j);
+    }
+    io::write_file_atomic((fs::path(dir) / "wear_triangles.csv").string(), csv);
+}
+
 } // namespace
 
 MillPhases::MillPhases(const mill::MillScene& scene, const mill::MillCaseSpec& mill,
@@ -131,6 +150,9 @@ void MillPhases::finish(RunContext& ctx, nlohmann::json& s) {
     s["p_dem_cover2_w"] = r.p_cover2_w;
     s["p_dem_covers_w"] = r.p_cover1_w + r.p_cover2_w;
     s["p_dem_mill_w"] = r.p_ring_w + r.p_cover1_w + r.p_cover2_w;
+    // per metre of drum: what compares a periodic slice with a longer one or a whole mill
+    s["p_dem_mill_w_per_m"] = (r.p_ring_w + r.p_cover1_w + r.p_cover2_w) / m_.geometry.length_m;
+    s["periodic"] = m_.geometry.periodic;
     s["t_dem_ring_nm"] = r.p_ring_w / omega;
     s["drive_power_w"] = r.drive_power_w;
     s["dissipation_w"] = r.dissipation_w;
@@ -182,6 +204,7 @@ void MillPhases::finish(RunContext& ctx, nlohmann::json& s) {
             sensors::wear_summary(ctx.world, wear_window_s,
                                   {m_.wear.shear_coefficient_m3_per_j, m_.wear.impact_coefficient_m3_per_j});
     write_mesh_average(ctx.world, ctx.dir);
+    write_wear_triangles(ctx.world, ctx.dir);
 }
 
 void MillPhases::save(std::ostream& o) const {

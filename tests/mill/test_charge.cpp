@@ -399,7 +399,7 @@ TEST(ChargeFilling, TimeStepFromTheSmallestParticleAndItsMaterial) {
                                         dem::Interaction{0.5, 0.5, 0.4, 0, true});
     const MillScene sc = build_mill_scene(m, w);
     ASSERT_EQ(w.particles.size(), static_cast<std::size_t>(sc.op.ball_count));
-    dem::EngineSettings s = mill_engine_settings({});
+    dem::EngineSettings s = mill_engine_settings({}, m.geometry);
     s.rayleigh_fraction = 0.2;
     w.setup(s);
     const double rock_small = dem::rayleigh_time(0.004, 2700, 5e8, 0.25);
