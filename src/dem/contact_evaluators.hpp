@@ -77,7 +77,6 @@ inline V3<S> tangential_force(const PairConstantsT<S>& p, const ContactStateT<S>
     const S trial2 = norm2(trial);
     const S limit = select(h.sliding, p.mu_dynamic, p.mu_static) * nf.fn;
     const MaskOf<S> stick = trial2 <= limit * limit;
-    const S stick_loss = -dot(f_damp, c.vt) * c.dt;
 
     // gross sliding: |Ft| = mu_k Fn along the trial direction; the spring is
     // truncated to the force it can carry, and the elastic energy released by
@@ -86,12 +85,16 @@ inline V3<S> tangential_force(const PairConstantsT<S>& p, const ContactStateT<S>
     const V3<S> ft = trial / lane_sqrt(trial2) * fk;
     const MaskOf<S> has_spring = nf.kt > 0.0;
     const V3<S> s_trunc = ft * (-1.0 / nf.kt);
-    // loss = work of the relative motion against the force minus the change
-    // of the stored spring energy; steady sliding gives exactly mu_k Fn |vt|
-    // dt (0.5 kt (|s|^2 - |s_trunc|^2) counted the whole slip increment as
-    // stored energy: 3.7x too much at 0.1 m/s, 32x at 1 m/s)
-    const V3<S> s_old = s - c.vt * c.dt;
-    const S slide_loss = -dot(ft, c.vt) * c.dt - 0.5 * nf.kt * (norm2(s_trunc) - norm2(s_old));
+    // What the contact takes from the particles: the work of the tangential
+    // force on their relative motion, -F_t . v_t dt, sticking or sliding
+    // (steady sliding: exactly mu_k Fn |vt| dt). The spring's stored share of
+    // it comes back as negative entries when the spring relaxes, so a
+    // contact's sum over its life is exactly what it dissipated. (Booking the
+    // loss as this work minus the change of 1/2 kt |s|^2 assumed a potential
+    // that the Mindlin spring has not: kt grows and shrinks with the overlap,
+    // and the books were 5-33 % above the energy an oblique impact lost.)
+    const S stick_loss = -dot(trial, c.vt) * c.dt;
+    const S slide_loss = -dot(ft, c.vt) * c.dt;
 
     dissipated_j = dissipated_j + select(stick, stick_loss, select(has_spring, slide_loss, zero));
     h.tangential_spring = select(stick, s, select(has_spring, s_trunc, h.tangential_spring));
@@ -122,7 +125,6 @@ inline V3<S> RollingEPSD::torque(const PairConstantsT<S>& p, const ContactStateT
     // keep the spring torque in the tangent plane
     V3<S> ms = h.rolling_torque;
     ms = ms - c.n * dot(ms, c.n);
-    const V3<S> m_old = ms;
     ms = ms - c.omega_rel * (kr * c.dt);
     const S m_lim = p.mu_rolling * c.r_eff * nf.fn;
     const S ms2 = norm2(ms);
@@ -134,12 +136,13 @@ inline V3<S> RollingEPSD::torque(const PairConstantsT<S>& p, const ContactStateT
     // M_lim^2) / 2 k_r counted the whole increment as stored: 25 % too much
     // at 40 rad/s in the rolling test.)
     const V3<S> lim = ms * (m_lim / lane_sqrt(ms2));
-    const S full_loss =
-        select(kr > 0.0, -dot(lim, c.omega_rel) * c.dt - (m_lim * m_lim - norm2(m_old)) / (2.0 * kr), zero);
+    // as for the tangential force: the work of the rolling torque on the
+    // relative rotation (k_r follows the overlap, like kt)
+    const S full_loss = select(kr > 0.0, -dot(lim, c.omega_rel) * c.dt, zero);
     // below the limit: spring plus viscous damping
     const S eta_r = 2.0 * p.rolling_damping_ratio * lane_sqrt(c.i_rolling * kr);
     const V3<S> md = c.omega_rel * (-eta_r);
-    const S elastic_loss = -dot(md, c.omega_rel) * c.dt;
+    const S elastic_loss = -dot(ms + md, c.omega_rel) * c.dt;
 
     dissipated_j = dissipated_j + select(on, select(full, full_loss, elastic_loss), zero);
     h.rolling_torque = select(on, select(full, lim, ms), h.rolling_torque);

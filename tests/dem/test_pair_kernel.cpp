@@ -171,14 +171,19 @@ struct Compare {
                                s.dt};
             resolve_pairs<N, R>(a, s.jobs.data(), s.jobs.size());
             ASSERT_GE(s.jobs.size(), 40u) << "the scene should hold many contacts";
+            // a contact's booked work (-F . v dt, signed: a relaxing spring gives
+            // some back) is a sum of terms of size |F| |v_rel| dt
+            double v_scale = 0;
+            for (std::size_t i = 0; i < s.p.size(); ++i)
+                v_scale = std::max(v_scale, 2 * (norm(s.p.vel[i]) + norm(s.p.omega[i]) * s.p.radius[i]));
             for (std::size_t k = 0; k < np; ++k) {
                 const double fs = scale_of(si_ref[k].force), ts = scale_of(si_ref[k].torque);
+                const double ds = std::max(std::abs(d_ref[k]), fs * v_scale * s.dt);
                 expect_near3(si_lane[k].force, si_ref[k].force, fs, "force on i");
                 expect_near3(si_lane[k].torque, si_ref[k].torque, ts, "torque on i");
                 expect_near3(sj_lane[k].force, sj_ref[k].force, fs, "force on j");
                 expect_near3(sj_lane[k].torque, sj_ref[k].torque, scale_of(sj_ref[k].torque), "torque on j");
-                EXPECT_NEAR(d_lane[k], d_ref[k], kRel * std::max(std::abs(d_ref[k]), 1e-300))
-                    << "dissipation";
+                EXPECT_NEAR(d_lane[k], d_ref[k], kRel * std::max(ds, 1e-300)) << "dissipation";
                 expect_near3(h_lane[k].tangential_spring, h_ref[k].tangential_spring,
                              scale_of(h_ref[k].tangential_spring), "spring");
                 expect_near3(h_lane[k].rolling_torque, h_ref[k].rolling_torque,

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Liner-profile evolution: N wear steps of H hours each from a mill case.
+#   scripts/wear-evolution.sh CASE.toml N HOURS OUT [simulate options, e.g. --threads 2 --set KEY=VALUE]
+# OUT/step0 is the case as given; step k+1 is step k's ring worn by HOURS of
+# the wear measured in step k's run (millsense wear-step). Each step is a run
+# folder (analysed), OUT/wear_k/ holds the worn case, and OUT/compare/ is
+# `millsense compare` of all steps against step 0: powers, face torques and
+# forces, and the face angles measured on each step's mesh (wear_k/wear_step.json).
+# Resumable: a finished step (summary.json present) is not run again.
+set -euo pipefail
+[ $# -ge 4 ] || { sed -n '2,9p' "$0"; exit 2; }
+case_file=$1 steps=$2 hours=$3 out=$4
+shift 4
+ms=${MILLSENSE:-$(dirname "$0")/../build/millsense}
+mkdir -p "$out"
+current=$case_file
+runs=()
+for ((k = 0; k <= steps; k++)); do
+  run="$out/step$k"
+  if [ ! -f "$run/summary.json" ]; then
+    if [ -f "$run/checkpoint.bin" ]; then "$ms" simulate --resume "$run"
+    else "$ms" simulate "$current" --out "$run" --force "$@"; fi
+  fi
+  [ -d "$run/analysis" ] || "$ms" analyze "$run"
+  runs+=("$run")
+  if ((k < steps)); then
+    "$ms" wear-step "$run" --hours "$hours" --out "$out/wear_$((k + 1))" --force
+    current="$out/wear_$((k + 1))/case.toml"
+  fi
+done
+labels=()
+for ((k = 0; k <= steps; k++)); do labels+=(--label "$((k * ${hours%.*})) h"); done
+"$ms" compare "${runs[@]}" --out "$out/compare" "${labels[@]}"
+echo "wear evolution: $out/compare/index.html"
