@@ -32,16 +32,21 @@ TEST(E2E, QuickRunPowersArePositiveAndAddUp) {
 
 TEST(E2E, QuickRunEnergyBalance) {
     // issue 3 item 6: over the window, drive power = dissipation + the rate of
-    // change of the stored (kinetic + potential) energy. What is left is the
-    // O(dt^2) bookkeeping of the integrator: measured -0.52 % with the stored
-    // energy counted (-0.59 % without it, energy_balance_rel_err). Guarded at
-    // 1.5 %, between 2 and 3 times the measured value (the old 3 % was 5x).
+    // change of the stored (kinetic + potential) energy. The tangential and
+    // rolling losses are booked as their forces' work on the relative motion
+    // (exact on 36 oblique impacts to 7e-5, tests/dem/test_verification_energy_books.cpp;
+    // the earlier books, work minus the change of 1/2 kt s^2, gave +0.09 % here
+    // but were 5-33 % high on sliding impacts). What is left is an error of
+    // the time step: measured -2.27 % at the Rayleigh fraction 0.2 on this
+    // case, and on the 5.5 m ball mill -7.5 % at 0.2, -2.3 % at 0.1
+    // (docs/verification.md, "The energy books"). Guarded at 3 %, the run's
+    // own warning threshold.
     const auto s = read_json(quick_run_dir() + "/summary.json");
     const double err = s["energy_balance_rel_err"];
     RecordProperty("energy_balance_rel_err", std::to_string(err));
     const double drive = s["drive_power_w"], diss = s["dissipation_w"], change = s["energy_change_w"];
-    EXPECT_LT(std::abs(drive - diss - change) / drive, 0.015);
-    EXPECT_LT(std::abs(err), 0.015);
+    EXPECT_LT(std::abs(drive - diss - change) / drive, 0.03);
+    EXPECT_LT(std::abs(err), 0.03);
 }
 
 TEST(E2E, QuickRunBackFaceTorqueOpposesFrontFace) {
