@@ -9,8 +9,8 @@
 #include "common/vec3.hpp"
 #include "io/case_internal.hpp"
 #include "io/case_keys.hpp"
-#include "mill/mill_mesh.hpp"
 #include "mill/charge.hpp"
+#include "mill/mill_mesh.hpp"
 
 namespace ms::io {
 
