@@ -67,8 +67,11 @@ WornRing wear_ring(const dem::TriangleMesh& ring, const std::vector<double>& dep
         edges_at[edges[e].b].push_back(static_cast<int>(e));
     }
     // each point moves by u with u . n_e = -depth_e for both of its edges (into
-    // the liner: the normals point into the drum); nearly parallel edges (the
-    // liner's facets) share the mean depth along their mean normal
+    // the liner: the normals point into the drum). Edges within 10 deg of each
+    // other (the liner's facets, at most 1.5 deg apart) share the mean depth
+    // along their mean normal: the exact offset of two nearly parallel edges
+    // with different depths slides the point along them by (d_a - d_b) /
+    // sin(angle), 40 times the depth at 1.5 deg.
     std::map<PointKey, Vec3> move;
     for (const auto& [pt, es] : edges_at) {
         if (es.size() != 2)
@@ -82,7 +85,7 @@ WornRing wear_ring(const dem::TriangleMesh& ring, const std::vector<double>& dep
                      db = out.edge_depth_m[static_cast<std::size_t>(es[1])];
         const double det = na.x * nb.y - na.y * nb.x;
         Vec3 u;
-        if (std::abs(det) > std::sin(kPi / 180)) {
+        if (std::abs(det) > std::sin(10 * kPi / 180)) {
             u = {(-da * nb.y + db * na.y) / det, (-db * na.x + da * nb.x) / det, 0};
         } else {
             const Vec3 m = normalized(na + nb);
