@@ -84,7 +84,7 @@ TEST(Periodic, HeadOnImpactThroughTheSeamIsTheImpactInOpenSpace) {
 
 // A gas of 2400 spheres (enough for the parallel paths) in a column with
 // frictionless side planes at x, y = 0 and 0.06 m, periodic along z.
-void gas_scene(World& w, int refine = 1) {
+void gas_scene(World& w, int refine = 1, bool sides = true) {
     const MaterialId ball = add_material(w, kBall);
     w.materials.set_interaction(ball, ball, interaction(1.0, 0, 0));
     const double side = 0.06, r = 0.0022;
@@ -92,11 +92,12 @@ void gas_scene(World& w, int refine = 1) {
                                   {{side, 0, 0}, {-1, 0, 0}, "x+"},
                                   {{0, 0, 0}, {0, 1, 0}, "y-"},
                                   {{0, side, 0}, {0, -1, 0}, "y+"}};
-    add_plane_wall(w, "sides", ball, planes);
+    if (sides) add_plane_wall(w, "sides", ball, planes);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-1, 1);
     std::vector<Vec3> v;
     Vec3 mean{};
+    const std::size_t first = w.particles.size(); // after any sphere the test put there
     for (int i = 0; i < 10; ++i)
         for (int j = 0; j < 10; ++j)
             for (int k = 0; k < 24; ++k) {
@@ -107,7 +108,7 @@ void gas_scene(World& w, int refine = 1) {
             }
     mean = mean / static_cast<double>(v.size());
     for (std::size_t i = 0; i < v.size(); ++i)
-        w.particles.vel[i] = v[i] - mean + Vec3{0, 0, 0.3}; // and a drift through the seam
+        w.particles.vel[first + i] = v[i] - mean + Vec3{0, 0, 0.3}; // and a drift through the seam
     EngineSettings s = periodic_settings();
     s.rayleigh_fraction /= refine;
     w.setup(s);
@@ -194,6 +195,26 @@ TEST(Periodic, GasConservesAxialMomentumAndEnergyAndMissesNoPairAcrossTheSeam) {
     RecordProperty("worst_relative_energy_error_dt_half", sci(fine.worst_energy_error));
     EXPECT_LT(coarse.worst_energy_error, 1e-3);
     EXPECT_LT(fine.worst_energy_error, coarse.worst_energy_error / 2.5);
+}
+
+// A particle flung far out in x makes the grid grow its cells (the memory
+// cap of make_grid) until fewer than three fit in the period: one z cell then
+// spans it, and the nearest-image distance test alone must still find every
+// contact through the seam.
+TEST(Periodic, CellsGrownPastAThirdOfThePeriodMissNoContact) {
+    const SingleThread one_thread;
+    World w;
+    // the gas without its side planes (a plane is infinite: a particle far
+    // out would be deep behind it), and one more sphere far out in x, at rest
+    w.particles.add({4e3, 0.03, 0.0}, {}, {}, 0.0022, kBall.rho, 0);
+    gas_scene(w, 1, false);
+    std::size_t across = 0;
+    for (int k = 1; k <= 600; ++k) {
+        w.step();
+        if (k % 150) continue;
+        ASSERT_EQ(w.overlapping_listed_pairs(), touching_pairs(w.particles, across)) << "at step " << k;
+    }
+    EXPECT_GT(across, 0u);
 }
 
 TEST(Periodic, OneAndTwoThreadsGiveTheSameBits) {
