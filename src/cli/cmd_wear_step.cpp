@@ -15,11 +15,11 @@
 #include "common/atomic_write.hpp"
 #include "common/csv_table.hpp"
 #include "common/error.hpp"
-#include "dem/stl.hpp"
 #include "io/case_spec.hpp"
 #include "mill/liner_wear.hpp"
 #include "mill/mill_measure.hpp"
 #include "mill/mill_scene.hpp"
+#include "sensors/wear_meter.hpp"
 
 namespace fs = std::filesystem;
 
@@ -51,13 +51,8 @@ int wear_step(const WearStepOptions& o) {
     const dem::TriangleMesh& ring = sc.mesh.ring;
 
     // the ring's rows, matched to the mesh the case builds (the run's own)
-    const auto col = [&](const char* name) -> const std::vector<double>& {
-        for (std::size_t c = 0; c < csv.columns.size(); ++c)
-            if (csv.columns[c] == name) return csv.data[c];
-        throw Error(fmt::format("{}: no column '{}'", csv.source, name));
-    };
-    const auto &wall = col("wall"), &tri = col("triangle"), &area = col("area_m2"), &shear = col("shear_j"),
-               &impact = col("impact_j");
+    const auto &wall = csv.col("wall"), &tri = csv.col("triangle"), &area = csv.col("area_m2"),
+               &shear = csv.col("shear_j"), &impact = csv.col("impact_j");
     std::vector<double> depth(ring.n_triangles(), -1.0);
     const double seconds = o.hours * 3600;
     for (std::size_t r = 0; r < csv.rows(); ++r) {
@@ -77,23 +72,14 @@ int wear_step(const WearStepOptions& o) {
     if (fs::exists(out / "case.toml") && !o.force)
         throw Error(
             fmt::format("{}: already holds a wear step (case.toml); --force replaces it", out.string()));
-    fs::create_directories(out / "geometry");
-    // one STL per group, in the mesh's group order (the next run's group ids follow it)
+    // one STL per group (mill::export_stl), listed in the mesh's group order: the next run's group ids follow
+    // it
     mill::MillMesh worn_mesh = sc.mesh;
     worn_mesh.ring = worn.ring;
+    mill::export_stl(worn_mesh, (out / "geometry").string(), true);
     std::vector<std::string> files;
-    const auto only = [](dem::GroupId g, const void* ctx) {
-        return g == *static_cast<const dem::GroupId*>(ctx);
-    };
-    for (std::size_t k = 0; k < worn_mesh.group_names.size(); ++k) {
-        const auto g = static_cast<dem::GroupId>(worn_mesh.first_group + k);
-        const int w = worn_mesh.group_wall[k];
-        const dem::TriangleMesh& mesh =
-            w == 0 ? worn_mesh.ring : (w == 1 ? worn_mesh.cover1 : worn_mesh.cover2);
-        const std::string rel = "geometry/" + worn_mesh.group_names[k] + ".stl";
-        dem::write_stl_binary((out / rel).string(), mesh, worn_mesh.group_names[k], only, &g);
-        files.push_back(rel);
-    }
+    for (const std::string& g : worn_mesh.group_names)
+        files.push_back("geometry/" + g + ".stl");
     m.geometry.user_stl = files;
     write_file_atomic((out / "case.toml").string(), "# A worn liner: " + fmt::format("{:g}", o.hours) +
                                                         " h of the wear measured in " +
@@ -105,9 +91,7 @@ int wear_step(const WearStepOptions& o) {
     std::map<std::string, double> face_max;
     for (std::size_t t = 0; t < ring.n_triangles(); ++t) {
         const std::string& name = sc.mesh.group_names.at(ring.triangle_group[t] - sc.mesh.first_group);
-        const auto u = name.rfind('_');
-        const std::string face =
-            name.rfind("lifter", 0) == 0 && u != std::string::npos ? name.substr(u + 1) : name;
+        const std::string face = sensors::face_type_of(name);
         const double d = worn.edge_depth_m[static_cast<std::size_t>(worn.triangle_edge[t])];
         const auto& tr = ring.triangles[t];
         const double a = 0.5 * norm(cross(ring.vertices[tr[1]] - ring.vertices[tr[0]],

@@ -35,12 +35,10 @@ TEST(LinerWear, EveryEdgeMovesIntoTheLinerByItsDepth) {
                    c = mesh.ring.vertices[tr[2]];
         const Vec3 n = normalized(cross(b - a, c - a));
         const std::string& g = mesh.group_names[mesh.ring.triangle_group[t]];
-        for (int k = 0; k < 3; ++k) {
-            const double err =
-                std::abs(dot(worn.ring.vertices[tr[static_cast<std::size_t>(k)]] - a, n) + depth[t]);
-            (g.ends_with("_AL") ? worst_facet : worst_corner) =
-                std::max(g.ends_with("_AL") ? worst_facet : worst_corner, err);
-        }
+        double& worst = g.ends_with("_AL") ? worst_facet : worst_corner;
+        for (int k = 0; k < 3; ++k)
+            worst = std::max(
+                worst, std::abs(dot(worn.ring.vertices[tr[static_cast<std::size_t>(k)]] - a, n) + depth[t]));
     }
     RecordProperty("corner_offset_error_m", fmt::format("{:.3e}", worst_corner));
     RecordProperty("facet_offset_error_m", fmt::format("{:.3e}", worst_facet));
