@@ -171,21 +171,36 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
     }
 
     if (sort_now) {
+        // a counting sort by cell, stable in the current order: O(n), and the
+        // same order for any thread count (a comparison sort by (cell, id) was
+        // a fifth of a rebuild)
+        std::vector<std::uint32_t>& next = im.cell_fill;
+        next.assign(static_cast<std::size_t>(ncell) + 1, 0);
+        for (std::size_t i = 0; i < n; ++i)
+            ++next[static_cast<std::size_t>(cell_of[i]) + 1];
+        for (int c = 0; c < ncell; ++c)
+            next[c + 1] += next[c];
         std::vector<std::uint32_t> perm(n);
-        std::iota(perm.begin(), perm.end(), 0u);
-        std::stable_sort(perm.begin(), perm.end(), [&](std::uint32_t a, std::uint32_t b) {
-            return cell_of[a] != cell_of[b] ? cell_of[a] < cell_of[b] : p.id[a] < p.id[b];
-        });
-        p.permute(perm);
+        for (std::size_t i = 0; i < n; ++i)
+            perm[next[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+        p.permute(perm, team);
         // a slot outside its particle's mask is all zeros (the particle pass
         // clears a slot when its contact ends): only the masked ones move,
         // into a buffer kept between sorts (a fresh one cost a page fault per
-        // 4 kB, 1.1 kB of slots per particle)
+        // 4 kB, 1.1 kB of slots per particle). That buffer holds the slots
+        // of the sort before, non-zero where sorted_mask says: those are
+        // cleared, not the whole buffer (11 MB at every rebuild).
         HugeVector<WallSlot>& s2 = im.sorted_slots;
-        s2.assign(slots.size(), WallSlot{});
+        const bool reuse = s2.size() == slots.size() && im.sorted_mask.size() == n;
+        if (!reuse) s2.assign(slots.size(), WallSlot{});
         std::vector<int> c2(n);
         std::vector<std::uint8_t> m2(n);
-        for (std::size_t k = 0; k < n; ++k) {
+#pragma omp parallel for schedule(static) if (par) num_threads(team)
+        for (long kk = 0; kk < ni; ++kk) {
+            const auto k = static_cast<std::size_t>(kk);
+            if (reuse)
+                for (unsigned m = im.sorted_mask[k]; m; m &= m - 1)
+                    s2[k * kWallSlots + static_cast<std::size_t>(__builtin_ctz(m))] = WallSlot{};
             m2[k] = im.slot_mask[perm[k]];
             for (unsigned m = m2[k]; m; m &= m - 1) {
                 const auto q = static_cast<std::size_t>(__builtin_ctz(m));
@@ -193,6 +208,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
             }
             c2[k] = cell_of[perm[k]];
         }
+        im.sorted_mask = im.slot_mask; // what s2 holds after the swap below, by the old order
         slots.swap(s2);
         cell_of.swap(c2);
         im.slot_mask.swap(m2);
@@ -206,7 +222,8 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
         im.cell_start[c + 1] += im.cell_start[c];
     im.cell_items.resize(n);
     {
-        std::vector<std::uint32_t> fill(im.cell_start.begin(), im.cell_start.end() - 1);
+        std::vector<std::uint32_t>& fill = im.cell_fill;
+        fill.assign(im.cell_start.begin(), im.cell_start.end() - 1);
         for (std::size_t i = 0; i < n; ++i)
             im.cell_items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
     }
@@ -214,9 +231,15 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
     // half list: row i holds the partners j > i within the cutoff. The three
     // cells of a row along x are consecutive cells, so their items are one
     // range of cell_items: nine ranges per particle instead of 27 cells.
+    // Sorted at this rebuild, the particles of a cell are consecutive and
+    // the cells in order: a row of cells below the particle's own holds only
+    // j < i and is skipped, a row above only j > i, and the own row's
+    // partners start after i. Half the items of the search, for a sort that
+    // is one counting pass.
     auto visit = [&](std::size_t i, std::vector<std::uint32_t>& out, std::vector<std::uint32_t>&) {
         int ix, iy, iz;
-        g.cell_of(p.pos[i], ix, iy, iz);
+        const int own = g.cell_of(p.pos[i], ix, iy, iz);
+        const int own_row = own - ix;
         const int x0 = std::max(ix - 1, 0), x1 = std::min(ix + 1, g.nx - 1);
         const Vec3 xi = p.pos[i];
         const double ri = p.radius[i];
@@ -227,7 +250,12 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
             for (int cy = std::max(iy - 1, 0); cy <= std::min(iy + 1, g.ny - 1); ++cy) {
                 const int cz = g.periodic_z ? (zz + g.nz) % g.nz : zz;
                 const int row = (cz * g.ny + cy) * g.nx;
-                const std::uint32_t k0 = im.cell_start[row + x0], k1 = im.cell_start[row + x1 + 1];
+                std::uint32_t k0 = im.cell_start[row + x0];
+                const std::uint32_t k1 = im.cell_start[row + x1 + 1];
+                if (sort_now) {
+                    if (row < own_row) continue;
+                    if (row == own_row) k0 = std::max(k0, static_cast<std::uint32_t>(i) + 1);
+                }
                 // branch-free: every item is written, and kept when it is a
                 // partner (half of the items are j < i, and a branch on it
                 // or on the distance was mispredicted)

@@ -56,11 +56,6 @@ inline Vec3 at_force_time(const Vec3& v, const Vec3& f, double inv_m, double h) 
 
 namespace detail {
 
-template <class T> inline void put(V3<Pack>& v, int l, const T& x) {
-    v.x[l] = x.x;
-    v.y[l] = x.y;
-    v.z[l] = x.z;
-}
 inline Vec3 lane(const V3<Pack>& v, int l) {
     return {v.x[l], v.y[l], v.z[l]};
 }
@@ -68,48 +63,77 @@ inline Pack splat(double v) {
     return Pack{} + v;
 }
 
+/// Four lanes built in registers: lane l is get(l). (Writing the lanes of a
+/// pack one by one went through the stack, and each pack's load then waited
+/// for four stores to retire: a quarter of the kernel's time.)
+template <class Get> inline Pack pack4(Get&& get) {
+    return Pack{get(0), get(1), get(2), get(3)};
+}
+template <class Get> inline V3<Pack> pack4_v3(Get&& get) {
+    const Vec3 a = get(0), b = get(1), c = get(2), d = get(3);
+    return {Pack{a.x, b.x, c.x, d.x}, Pack{a.y, b.y, c.y, d.y}, Pack{a.z, b.z, c.z, d.z}};
+}
+
+/// Jobs ahead of the one being packed whose history records are asked for
+/// now: the records are read in pair order with gaps (a third of the listed
+/// pairs touch), which the hardware prefetcher does not follow.
+inline constexpr std::size_t kHistPrefetchAhead = 16;
+
 } // namespace detail
 
 /// Resolves jobs[0..count): forces, torques and dissipation into the pair's
 /// two sides, the history updated in place.
 template <class N, class R> void resolve_pairs(const PairArrays& a, const PairJob* jobs, std::size_t count) {
-    using detail::put;
+    using detail::pack4;
+    using detail::pack4_v3;
     const double h = 0.5 * a.dt;
+    const Pack hh = detail::splat(h);
     for (std::size_t b = 0; b < count; b += kLanes) {
         const int m = static_cast<int>(std::min<std::size_t>(kLanes, count - b));
-        std::uint32_t kk[kLanes];
-        V3<Pack> xi, xj, vi, vj, wi, wj, oi, oj, spring, rolling;
-        Pack ri, rj, mi, mj, inv_ii, inv_ij, max_overlap;
-        PackMask sliding, unloading;
-        const PairConstants* pc[kLanes];
+        for (std::size_t q = b + detail::kHistPrefetchAhead;
+             q < std::min(count, b + detail::kHistPrefetchAhead + kLanes); ++q)
+            __builtin_prefetch(&a.hist[jobs[q].k]);
+        std::uint32_t kk[kLanes], ii[kLanes], jj[kLanes];
         for (int l = 0; l < kLanes; ++l) {
             const PairJob& job = jobs[b + static_cast<std::size_t>(l < m ? l : 0)];
-            const std::uint32_t i = job.i, j = a.partner[job.k];
             kk[l] = job.k;
-            put(xi, l, a.pos[i]);
-            Vec3 xj_image = a.pos[j];
-            xj_image.z += a.periodic.length * std::nearbyint((a.pos[i].z - xj_image.z) * a.periodic.inv);
-            put(xj, l, xj_image);
-            put(vi, l, at_force_time(a.vel[i], a.force[i], a.inv_mass[i], h));
-            put(vj, l, at_force_time(a.vel[j], a.force[j], a.inv_mass[j], h));
-            put(wi, l, at_force_time(a.omega[i], a.torque[i], a.inv_inertia[i], h));
-            put(wj, l, at_force_time(a.omega[j], a.torque[j], a.inv_inertia[j], h));
-            put(oi, l, a.omega[i]);
-            put(oj, l, a.omega[j]);
-            ri[l] = a.radius[i];
-            rj[l] = a.radius[j];
-            mi[l] = a.mass[i];
-            mj[l] = a.mass[j];
-            inv_ii[l] = a.inv_inertia[i];
-            inv_ij[l] = a.inv_inertia[j];
-            pc[l] = &a.constants[a.material[i] * a.n_materials + a.material[j]];
-            const ContactHistory& hs = a.hist[job.k];
-            put(spring, l, hs.tangential_spring);
-            put(rolling, l, hs.rolling_torque);
-            max_overlap[l] = hs.max_overlap;
-            sliding[l] = hs.sliding ? -1 : 0;
-            unloading[l] = hs.unloading ? -1 : 0;
+            ii[l] = job.i;
+            jj[l] = a.partner[job.k];
         }
+        const V3<Pack> xi = pack4_v3([&](int l) { return a.pos[ii[l]]; });
+        const V3<Pack> xj = pack4_v3([&](int l) {
+            Vec3 x = a.pos[jj[l]];
+            x.z += a.periodic.length * std::nearbyint((a.pos[ii[l]].z - x.z) * a.periodic.inv);
+            return x;
+        });
+        // the velocities at the force time (at_force_time), lane by lane
+        const Pack inv_mi = pack4([&](int l) { return a.inv_mass[ii[l]]; });
+        const Pack inv_mj = pack4([&](int l) { return a.inv_mass[jj[l]]; });
+        const Pack inv_ii = pack4([&](int l) { return a.inv_inertia[ii[l]]; });
+        const Pack inv_ij = pack4([&](int l) { return a.inv_inertia[jj[l]]; });
+        const V3<Pack> vi = pack4_v3([&](int l) { return a.vel[ii[l]]; }) +
+                            pack4_v3([&](int l) { return a.force[ii[l]]; }) * (inv_mi * hh);
+        const V3<Pack> vj = pack4_v3([&](int l) { return a.vel[jj[l]]; }) +
+                            pack4_v3([&](int l) { return a.force[jj[l]]; }) * (inv_mj * hh);
+        const V3<Pack> oi = pack4_v3([&](int l) { return a.omega[ii[l]]; });
+        const V3<Pack> oj = pack4_v3([&](int l) { return a.omega[jj[l]]; });
+        const V3<Pack> wi = oi + pack4_v3([&](int l) { return a.torque[ii[l]]; }) * (inv_ii * hh);
+        const V3<Pack> wj = oj + pack4_v3([&](int l) { return a.torque[jj[l]]; }) * (inv_ij * hh);
+        const Pack ri = pack4([&](int l) { return a.radius[ii[l]]; });
+        const Pack rj = pack4([&](int l) { return a.radius[jj[l]]; });
+        const Pack mi = pack4([&](int l) { return a.mass[ii[l]]; });
+        const Pack mj = pack4([&](int l) { return a.mass[jj[l]]; });
+        const PairConstants* pc[kLanes];
+        for (int l = 0; l < kLanes; ++l)
+            pc[l] = &a.constants[a.material[ii[l]] * a.n_materials + a.material[jj[l]]];
+        const V3<Pack> spring = pack4_v3([&](int l) { return a.hist[kk[l]].tangential_spring; });
+        const V3<Pack> rolling = pack4_v3([&](int l) { return a.hist[kk[l]].rolling_torque; });
+        const Pack max_overlap = pack4([&](int l) { return a.hist[kk[l]].max_overlap; });
+        auto flag = [](std::uint8_t f) { return f ? std::int64_t{-1} : std::int64_t{0}; };
+        const PackMask sliding{flag(a.hist[kk[0]].sliding), flag(a.hist[kk[1]].sliding),
+                               flag(a.hist[kk[2]].sliding), flag(a.hist[kk[3]].sliding)};
+        const PackMask unloading{flag(a.hist[kk[0]].unloading), flag(a.hist[kk[1]].unloading),
+                                 flag(a.hist[kk[2]].unloading), flag(a.hist[kk[3]].unloading)};
         PairConstantsT<Pack> k;
         if (pc[0] == pc[1] && pc[0] == pc[2] && pc[0] == pc[3]) { // one material pair: the common case
             const PairConstants& c = *pc[0];

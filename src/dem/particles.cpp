@@ -22,25 +22,33 @@ std::uint32_t Particles::add(const Vec3& x, const Vec3& v, const Vec3& w, double
     return new_id;
 }
 
-template <class T> static void apply(std::vector<T>& a, const std::vector<std::uint32_t>& perm) {
-    std::vector<T> b(a.size());
-    for (std::size_t k = 0; k < perm.size(); ++k)
-        b[k] = a[perm[k]];
+// The gathered copy goes to a buffer kept per element type and thread, swapped
+// with the array: a sort at every list rebuild then allocates nothing (fresh
+// 240 kB arrays were mapped and cleared page by page at each one).
+template <class T> static void apply(std::vector<T>& a, const std::vector<std::uint32_t>& perm, int team) {
+    static thread_local std::vector<T> scratch;
+    std::vector<T>& b =
+        scratch; // the caller's buffer: in the region below, `scratch` names each thread's own
+    b.resize(a.size());
+    const auto n = static_cast<long>(perm.size());
+#pragma omp parallel for schedule(static) if (n >= 2000 && team > 1) num_threads(team)
+    for (long k = 0; k < n; ++k)
+        b[static_cast<std::size_t>(k)] = a[perm[static_cast<std::size_t>(k)]];
     a.swap(b);
 }
 
-void Particles::permute(const std::vector<std::uint32_t>& perm) {
-    apply(pos, perm);
-    apply(vel, perm);
-    apply(omega, perm);
-    apply(force, perm);
-    apply(torque, perm);
-    apply(radius, perm);
-    apply(mass, perm);
-    apply(inv_mass, perm);
-    apply(inv_inertia, perm);
-    apply(material, perm);
-    apply(id, perm);
+void Particles::permute(const std::vector<std::uint32_t>& perm, int team) {
+    apply(pos, perm, team);
+    apply(vel, perm, team);
+    apply(omega, perm, team);
+    apply(force, perm, team);
+    apply(torque, perm, team);
+    apply(radius, perm, team);
+    apply(mass, perm, team);
+    apply(inv_mass, perm, team);
+    apply(inv_inertia, perm, team);
+    apply(material, perm, team);
+    apply(id, perm, team);
 }
 
 double Particles::kinetic_energy() const {

@@ -27,8 +27,9 @@ struct Particles {
     /// Append a solid sphere; returns its stable id.
     std::uint32_t add(const Vec3& x, const Vec3& v, const Vec3& w, double r, double density, MaterialId mat);
 
-    /// Reorder every per-particle array so that new slot k holds old slot perm[k].
-    void permute(const std::vector<std::uint32_t>& perm);
+    /// Reorder every per-particle array so that new slot k holds old slot perm[k]
+    /// (copied by up to `team` threads).
+    void permute(const std::vector<std::uint32_t>& perm, int team = 1);
 
     double kinetic_energy() const; // translational + rotational, J
     double max_radius() const;

@@ -75,7 +75,7 @@ struct World::Impl {
     PeriodicZ periodic; // off unless EngineSettings::periodic_z_length_m > 0
 
     // cell grid scratch
-    std::vector<std::uint32_t> cell_start, cell_items;
+    std::vector<std::uint32_t> cell_start, cell_items, cell_fill;
     // rebuild scratch, kept so that a rebuild allocates nothing: the previous
     // lists (swapped with the current ones), the old list's partner ids, each
     // particle's cell, the row blocks of the two list searches
@@ -83,7 +83,8 @@ struct World::Impl {
     HugeVector<ContactHistory> old_hist;
     std::vector<std::uint8_t> old_active;
     std::vector<int> cell_of;
-    HugeVector<WallSlot> sorted_slots; // the spatial sort's target, swapped with the slots
+    HugeVector<WallSlot> sorted_slots;     // the spatial sort's target, swapped with the slots
+    std::vector<std::uint8_t> sorted_mask; // sorted_slots' non-zero slots, per particle of its order
     std::vector<std::vector<std::uint32_t>> pair_blocks;
     std::vector<std::vector<WallCandidate>> wall_blocks;
 

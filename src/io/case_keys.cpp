@@ -230,7 +230,7 @@ std::vector<CaseKey> declare() {
          .name = "sort_every_rebuilds",
          .type = K::Integer,
          .unit = "",
-         .doc = "spatial sort of particles every N list rebuilds (0 = never)",
+         .doc = "spatial sort of particles every N list rebuilds (0 = never; a sorted rebuild searches half the cells)",
          .ref = MS_AT(SimulationSpec, engine.sort_every_rebuilds),
          .range = non_negative()},
         {.table = "simulation",
