@@ -230,7 +230,8 @@ std::vector<CaseKey> declare() {
          .name = "sort_every_rebuilds",
          .type = K::Integer,
          .unit = "",
-         .doc = "spatial sort of particles every N list rebuilds (0 = never; a sorted rebuild searches half the cells)",
+         .doc = "spatial sort of particles every N list rebuilds (0 = never; a sorted rebuild searches half "
+                "the cells)",
          .ref = MS_AT(SimulationSpec, engine.sort_every_rebuilds),
          .range = non_negative()},
         {.table = "simulation",
@@ -780,6 +781,27 @@ std::vector<CaseKey> declare() {
              return m.operating.charge.empty() ? toml_value(const_cast<decltype(m.operating.table_mass_kg)*>(
                                                      &m.operating.table_mass_kg))
                                                : std::string();
+         })},
+        {.table = "operating",
+         .name = "table_diameter_m",
+         .type = K::Number,
+         .unit = "m",
+         .doc = "shell diameter of the drum the table's masses are for; another `mill.diameter_m` "
+                "scales them by D²",
+         .ref = MS_AT(MillCaseSpec, operating.table_diameter_m),
+         .range = positive(),
+         .write = text<MillCaseSpec>([](const MillCaseSpec& m, const CaseSpec&) {
+             return m.operating.charge.empty() ? toml_number(m.operating.table_diameter_m) : std::string();
+         })},
+        {.table = "operating",
+         .name = "table_length_m",
+         .type = K::Number,
+         .unit = "m",
+         .doc = "length of the drum the table's masses are for; another `mill.length_m` scales them by L",
+         .ref = MS_AT(MillCaseSpec, operating.table_length_m),
+         .range = positive(),
+         .write = text<MillCaseSpec>([](const MillCaseSpec& m, const CaseSpec&) {
+             return m.operating.charge.empty() ? toml_number(m.operating.table_length_m) : std::string();
          })},
         {.table = "operating",
          .name = "ball_diameter_m",

@@ -118,7 +118,8 @@ void parse_table_load(const TomlReader& r, const CaseSpec& c, MillCaseSpec& m) {
 /// [[operating.charge]]: the entries, each checked where it stands, then how
 /// they share the load (mill/charge.hpp holds the rules).
 void parse_charge(const TomlReader& r, const CaseSpec& c, mill::OperatingSpec& o) {
-    for (const char* key : {"table_fill", "table_mass_kg", "ball_diameter_m", "ball_density_kg_m3"})
+    for (const char* key : {"table_fill", "table_mass_kg", "table_diameter_m", "table_length_m",
+                            "ball_diameter_m", "ball_density_kg_m3"})
         if (r.has(key))
             r.fail(key, "applies only to the Table 1 route (one ball size); with [[operating.charge]] the "
                         "entries give the sizes and fill_frac or charge_mass_kg the load");

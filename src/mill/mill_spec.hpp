@@ -63,6 +63,12 @@ struct OperatingSpec {
     // Table 1 load mass (kg) vs fill; the ball count follows it
     std::vector<double> table_fill{0.25, 0.275, 0.30, 0.325, 0.35, 0.375, 0.40, 0.425, 0.45};
     std::vector<double> table_mass_kg{46.25, 50.87, 55.49, 60.12, 64.74, 69.37, 73.99, 78.61, 83.24};
+    // The drum the table's masses were measured in (SetupD100's 945 x 60 mm):
+    // another shell diameter or length scales them by D^2 L, so that a fill
+    // level stays a fraction of the drum's volume; the lifters do not (a
+    // liner compare keeps its charge).
+    double table_diameter_m = 0.945;
+    double table_length_m = 0.060;
     double ball_diameter_m = 0.011;
     double ball_density_kg_m3 = 7850;      // gives the issue's ~8,450-15,200 balls for Table 1
     double mass_scale = 1.0;               // reduced cases: fraction of the Table 1 mass to load

@@ -50,8 +50,17 @@ double ball_mass_kg(const OperatingSpec& spec) {
     return spec.ball_density_kg_m3 * kPi * d * d * d / 6;
 }
 
-int ball_count(const OperatingSpec& spec) {
-    const double n = std::round(load_mass_kg(spec) / ball_mass_kg(spec));
+double table_drum_scale(const MillGeometrySpec& geom, const OperatingSpec& spec) {
+    if (!(spec.table_diameter_m > 0) || !(spec.table_length_m > 0))
+        throw Error(fmt::format("load table: its drum's diameter ({} m) and length ({} m) must be positive",
+                                spec.table_diameter_m, spec.table_length_m));
+    if (geom.diameter_m == spec.table_diameter_m && geom.length_m == spec.table_length_m) return 1;
+    const double d = geom.diameter_m / spec.table_diameter_m;
+    return d * d * (geom.length_m / spec.table_length_m);
+}
+
+int ball_count(const OperatingSpec& spec, double drum_scale) {
+    const double n = std::round(load_mass_kg(spec) * drum_scale / ball_mass_kg(spec));
     if (!(n >= 1)) throw Error("the load mass is less than one ball");
     if (n > 1e8) throw Error(fmt::format("{} balls is too many", n));
     return static_cast<int>(n);
@@ -78,8 +87,9 @@ OperatingCondition resolve_operating(const MillGeometrySpec& geom, const Operati
         }
         return c;
     }
-    c.load_mass_kg = load_mass_kg(op);
-    c.ball_count = ball_count(op);
+    const double scale = table_drum_scale(geom, op);
+    c.load_mass_kg = load_mass_kg(op) * scale;
+    c.ball_count = ball_count(op, scale);
     c.ball_radius_m = op.ball_diameter_m / 2;
     c.ball_mass_kg = ball_mass_kg(op);
     c.loaded_mass_kg = c.ball_count * c.ball_mass_kg;

@@ -188,11 +188,21 @@ class MillJobScene final : public Scene {
     std::string phase() const override { return phases_->phase(w_.time()); }
     dem::HealthLimits health_limits() const override { return limits_; }
     std::vector<std::string> start_lines(bool resumed) const override {
-        return {fmt::format("millsense mill run{}: {}, {} triangles, speed {:.0f} % of "
-                            "critical ({:.4f} rad/s), fill {:.1f} %, dt = {:.3g} s, {}",
-                            resumed ? " (resumed)" : "", charge_text(sc_.op), sc_.mesh.n_triangles(),
-                            100 * m_.operating.speed_frac, sc_.op.omega_rad_s, 100 * m_.operating.fill_frac,
-                            w_.dt(), io::threads_text(w_))};
+        std::vector<std::string> lines{
+            fmt::format("millsense mill run{}: {}, {} triangles, speed {:.0f} % of "
+                        "critical ({:.4f} rad/s), fill {:.1f} %, dt = {:.3g} s, {}",
+                        resumed ? " (resumed)" : "", charge_text(sc_.op), sc_.mesh.n_triangles(),
+                        100 * m_.operating.speed_frac, sc_.op.omega_rad_s, 100 * m_.operating.fill_frac,
+                        w_.dt(), io::threads_text(w_))};
+        if (const double k =
+                m_.operating.charge.empty() ? mill::table_drum_scale(m_.geometry, m_.operating) : 1;
+            k != 1)
+            lines.push_back(
+                fmt::format("load table: its masses are for a {} m x {} m drum; this one ({} m x {} m) "
+                            "takes {:.4g} times them, {:.3f} kg at this fill",
+                            m_.operating.table_diameter_m, m_.operating.table_length_m,
+                            m_.geometry.diameter_m, m_.geometry.length_m, k, sc_.op.load_mass_kg));
+        return lines;
     }
     void write_inputs(const std::string& dir) const override {
         mill::export_stl(sc_.mesh, (std::filesystem::path(dir) / "geometry").string(), false);

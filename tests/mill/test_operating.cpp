@@ -74,3 +74,36 @@ TEST(Operating, BallCountsFromTable1) {
     EXPECT_NEAR(c.loaded_mass_kg, 83.24, c.ball_mass_kg / 2); // rounding to whole balls
     EXPECT_DOUBLE_EQ(c.ball_radius_m, 0.0055);
 }
+
+namespace ms::mill {
+namespace {
+
+// Table 1's masses are SetupD100's 945 x 60 mm drum: a slice of another
+// length, or another shell, keeps the fill level a fraction of its own volume
+// (the mass scales by D^2 L); a liner of other lifters keeps the charge, so
+// that `compare` sets two liners against the same load.
+TEST(Operating, Table1MassesScaleWithTheDrumsSizeNotItsLifters) {
+    OperatingSpec op; // 30 %: 55.49 kg in SetupD100
+    MillGeometrySpec g;
+    EXPECT_EQ(table_drum_scale(g, op), 1.0);
+    EXPECT_DOUBLE_EQ(resolve_operating(g, op).load_mass_kg, 55.49);
+    g.length_m = 0.09;
+    EXPECT_NEAR(table_drum_scale(g, op), 1.5, 1e-15);
+    EXPECT_NEAR(resolve_operating(g, op).load_mass_kg, 1.5 * 55.49, 1e-12);
+    EXPECT_NEAR(resolve_operating(g, op).ball_count, 1.5 * ball_count(op), 1.0); // whole balls
+    g.length_m = 0.060;
+    g.diameter_m = 2 * 0.945;
+    EXPECT_NEAR(resolve_operating(g, op).load_mass_kg, 4 * 55.49, 1e-12);
+    g = MillGeometrySpec{};
+    g.lifter.height_m = 0.02; // another liner: the same charge
+    EXPECT_DOUBLE_EQ(resolve_operating(g, op).load_mass_kg, 55.49);
+    g = MillGeometrySpec{};
+    g.length_m = 0.09; // a table measured in this drum itself
+    op.table_length_m = 0.09;
+    EXPECT_EQ(table_drum_scale(g, op), 1.0);
+    op.table_diameter_m = 0;
+    EXPECT_THROW(table_drum_scale(g, op), Error);
+}
+
+} // namespace
+} // namespace ms::mill
