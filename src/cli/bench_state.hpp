@@ -15,7 +15,7 @@ namespace ms::cli {
 struct BenchCase {
     double speed = 0.75, fill = 0.30;
     double ball_diameter_m = 0.011;
-    double skin_fraction = 0.4; // Verlet skin / largest radius (the engine default)
+    double skin_fraction = 0.4; // Verlet skin / smallest radius (the engine default)
     double scale = 1;           // drum length x scale at the same fill: scale x the balls
     double revolutions = 1;     // whole revolutions at speed after the ramp
 };

@@ -192,7 +192,7 @@ ms::cli::RegisterCommand reg("bench", [](CLI::App& app) {
                     "folder that keeps the study states, one per physics digest and load (default: "
                     "bench-state/ beside the executable)");
     sub->add_option("--ball-diameter", o->c.ball_diameter_m, "ball diameter, m (0.011 for SetupD100)");
-    sub->add_option("--skin", o->c.skin_fraction, "Verlet skin, fraction of the ball radius")
+    sub->add_option("--skin", o->c.skin_fraction, "Verlet skin, fraction of the smallest radius")
         ->check(ms::cli::positive_number())
         ->capture_default_str();
     sub->add_option(

@@ -58,6 +58,13 @@ double Particles::kinetic_energy() const {
     return e;
 }
 
+double Particles::min_radius() const {
+    double r = radius.empty() ? 0 : radius[0];
+    for (double v : radius)
+        r = std::min(r, v);
+    return r;
+}
+
 double Particles::max_radius() const {
     double r = 0;
     for (double v : radius)

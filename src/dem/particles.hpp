@@ -33,6 +33,7 @@ struct Particles {
 
     double kinetic_energy() const; // translational + rotational, J
     double max_radius() const;
+    double min_radius() const;
 };
 
 } // namespace ms::dem

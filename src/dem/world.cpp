@@ -170,7 +170,11 @@ void World::setup(const EngineSettings& s) {
                 time_step_warning(particles, walls, materials, im, dt_, s.expected_impact_speed_m_s);
             !w.empty())
             warnings_.push_back(std::move(w));
-    im.skin = s.skin_fraction * rmax;
+    // The skin is a fraction of the smallest radius: in a charge of 40-80 mm
+    // balls, 0.4 of the largest listed 3.9 pairs per ball and rebuilt every 29
+    // steps; of the smallest, 2.95 and every 15, 9-18 % faster
+    // (docs/performance.md). One size: the same skin as before.
+    im.skin = s.skin_fraction * (n ? particles.min_radius() : 0);
     setup_periodic(*this, im, s, rmax);
     im.grids.assign(walls.size(), MeshGrid{});
     for (std::size_t w = 0; w < walls.size(); ++w)

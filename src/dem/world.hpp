@@ -40,7 +40,7 @@ struct EngineSettings {
     double dt_s = 0; // 0: automatic from the Rayleigh time
     double rayleigh_fraction = 0.2;
     double expected_impact_speed_m_s = 5; // for the Hertz contact-duration check
-    double skin_fraction = 0.4;           // Verlet skin, fraction of the largest radius
+    double skin_fraction = 0.4;           // Verlet skin, fraction of the smallest radius
     int sort_every_rebuilds = 1;          // spatial sort: locality, and a half-shell list search
     double linear_stiffness_scale = 0;    // linear model: k_l = scale * 2R*; 0 -> E* (Rocky-like)
     double tangential_ratio = 1.0;        // linear model: k_t / k_n

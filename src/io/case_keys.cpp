@@ -216,7 +216,7 @@ std::vector<CaseKey> declare() {
          .name = "skin_fraction",
          .type = K::Number,
          .unit = "",
-         .doc = "Verlet skin, fraction of the largest radius",
+         .doc = "Verlet skin, fraction of the smallest particle radius",
          .ref = MS_AT(SimulationSpec, engine.skin_fraction),
          .range = positive()},
         {.table = "simulation",
