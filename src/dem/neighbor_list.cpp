@@ -3,7 +3,6 @@
 // re-sorting never loses a tangential or rolling spring.
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "dem/triangle_contact.hpp"
 #include "dem/world_impl.hpp"
@@ -170,19 +169,23 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
         cell_of[i] = g.cell_of(p.pos[i], ix, iy, iz);
     }
 
+    // each cell's first item (a sort keeps every cell's count)
+    im.cell_start.assign(static_cast<std::size_t>(ncell) + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+        ++im.cell_start[static_cast<std::size_t>(cell_of[i]) + 1];
+    for (int c = 0; c < ncell; ++c)
+        im.cell_start[c + 1] += im.cell_start[c];
+    std::vector<std::uint32_t>& fill = im.cell_fill;
+
     if (sort_now) {
         // a counting sort by cell, stable in the current order: O(n), and the
         // same order for any thread count (a comparison sort by (cell, id) was
         // a fifth of a rebuild)
-        std::vector<std::uint32_t>& next = im.cell_fill;
-        next.assign(static_cast<std::size_t>(ncell) + 1, 0);
+        std::vector<std::uint32_t>& perm = im.perm_scratch;
+        perm.resize(n);
+        fill.assign(im.cell_start.begin(), im.cell_start.end() - 1);
         for (std::size_t i = 0; i < n; ++i)
-            ++next[static_cast<std::size_t>(cell_of[i]) + 1];
-        for (int c = 0; c < ncell; ++c)
-            next[c + 1] += next[c];
-        std::vector<std::uint32_t> perm(n);
-        for (std::size_t i = 0; i < n; ++i)
-            perm[next[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+            perm[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
         p.permute(perm, team);
         // a slot outside its particle's mask is all zeros (the particle pass
         // clears a slot when its contact ends): only the masked ones move,
@@ -193,8 +196,10 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
         HugeVector<WallSlot>& s2 = im.sorted_slots;
         const bool reuse = s2.size() == slots.size() && im.sorted_mask.size() == n;
         if (!reuse) s2.assign(slots.size(), WallSlot{});
-        std::vector<int> c2(n);
-        std::vector<std::uint8_t> m2(n);
+        std::vector<int>& c2 = im.cell_scratch; // swapped with cell_of below, as m2 with slot_mask
+        std::vector<std::uint8_t>& m2 = im.mask_scratch;
+        c2.resize(n);
+        m2.resize(n);
 #pragma omp parallel for schedule(static) if (par) num_threads(team)
         for (long kk = 0; kk < ni; ++kk) {
             const auto k = static_cast<std::size_t>(kk);
@@ -214,15 +219,9 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
         im.slot_mask.swap(m2);
     }
 
-    // counting sort of particles into cells
-    im.cell_start.assign(static_cast<std::size_t>(ncell) + 1, 0);
-    for (std::size_t i = 0; i < n; ++i)
-        ++im.cell_start[static_cast<std::size_t>(cell_of[i]) + 1];
-    for (int c = 0; c < ncell; ++c)
-        im.cell_start[c + 1] += im.cell_start[c];
+    // particles into cells (after a sort: in slot order)
     im.cell_items.resize(n);
     {
-        std::vector<std::uint32_t>& fill = im.cell_fill;
         fill.assign(im.cell_start.begin(), im.cell_start.end() - 1);
         for (std::size_t i = 0; i < n; ++i)
             im.cell_items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
@@ -329,7 +328,7 @@ void rebuild_lists(World& w, World::Impl& im, bool sort_now, HugeVector<WallSlot
         im.rev_start[i + 1] += im.rev_start[i];
     im.rev_pair.resize(npairs);
     {
-        std::vector<std::uint32_t> fill(im.rev_start.begin(), im.rev_start.end() - 1);
+        fill.assign(im.rev_start.begin(), im.rev_start.end() - 1); // the cells' scratch, reused
         for (std::size_t i = 0; i < n; ++i)
             for (std::uint32_t k = im.row_start[i]; k < im.row_start[i + 1]; ++k)
                 im.rev_pair[fill[im.partner[k]]++] = k;

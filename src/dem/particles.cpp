@@ -26,9 +26,9 @@ std::uint32_t Particles::add(const Vec3& x, const Vec3& v, const Vec3& w, double
 // with the array: a sort at every list rebuild then allocates nothing (fresh
 // 240 kB arrays were mapped and cleared page by page at each one).
 template <class T> static void apply(std::vector<T>& a, const std::vector<std::uint32_t>& perm, int team) {
+    // bound here, the caller's: inside the region `scratch` would name each thread's own
     static thread_local std::vector<T> scratch;
-    std::vector<T>& b =
-        scratch; // the caller's buffer: in the region below, `scratch` names each thread's own
+    std::vector<T>& b = scratch;
     b.resize(a.size());
     const auto n = static_cast<long>(perm.size());
 #pragma omp parallel for schedule(static) if (n >= 2000 && team > 1) num_threads(team)

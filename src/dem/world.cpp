@@ -172,9 +172,9 @@ void World::setup(const EngineSettings& s) {
             warnings_.push_back(std::move(w));
     // The skin is a fraction of the smallest radius: in a charge of 40-80 mm
     // balls, 0.4 of the largest listed 3.9 pairs per ball and rebuilt every 29
-    // steps; of the smallest, 2.95 and every 15, 9-18 % faster
+    // steps; of the smallest, 2.95 and every 15, +4 % in the median pair
     // (docs/performance.md). One size: the same skin as before.
-    im.skin = s.skin_fraction * (n ? particles.min_radius() : 0);
+    im.skin = s.skin_fraction * particles.min_radius();
     setup_periodic(*this, im, s, rmax);
     im.grids.assign(walls.size(), MeshGrid{});
     for (std::size_t w = 0; w < walls.size(); ++w)

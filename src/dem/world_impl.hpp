@@ -85,6 +85,10 @@ struct World::Impl {
     std::vector<int> cell_of;
     HugeVector<WallSlot> sorted_slots;     // the spatial sort's target, swapped with the slots
     std::vector<std::uint8_t> sorted_mask; // sorted_slots' non-zero slots, per particle of its order
+    // the sort's permutation and the cells and slot masks in its order (swapped in)
+    std::vector<std::uint32_t> perm_scratch;
+    std::vector<int> cell_scratch;
+    std::vector<std::uint8_t> mask_scratch;
     std::vector<std::vector<std::uint32_t>> pair_blocks;
     std::vector<std::vector<WallCandidate>> wall_blocks;
 

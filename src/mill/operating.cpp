@@ -54,7 +54,7 @@ double table_drum_scale(const MillGeometrySpec& geom, const OperatingSpec& spec)
     if (!(spec.table_diameter_m > 0) || !(spec.table_length_m > 0))
         throw Error(fmt::format("load table: its drum's diameter ({} m) and length ({} m) must be positive",
                                 spec.table_diameter_m, spec.table_length_m));
-    if (geom.diameter_m == spec.table_diameter_m && geom.length_m == spec.table_length_m) return 1;
+    // the table's own drum: 1 x 1 x 1, exactly
     const double d = geom.diameter_m / spec.table_diameter_m;
     return d * d * (geom.length_m / spec.table_length_m);
 }
