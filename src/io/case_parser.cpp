@@ -332,8 +332,9 @@ CaseSpec parse_case(const std::string& toml_text, const std::string& path,
     }
     Parser p{root, path, fs::absolute(fs::path(path)).parent_path().lexically_normal().string(), {}, {}};
     for (const auto& [key, value] : overrides) {
-        apply_toml_override(root, key, value);
         p.overridden.push_back(key);
+        for (std::string& k : apply_toml_override(root, key, value))
+            if (k != key) p.overridden.push_back(std::move(k));
     }
     check_case_schema(root, path, p.overridden);
     p.spec.source_path = path;

@@ -133,25 +133,110 @@ void check_case_schema(const toml::table& root, const std::string& file,
     check_table(root, "", "", KeySource{file, overridden});
 }
 
-void apply_toml_override(toml::table& root, const std::string& key, const std::string& value) {
-    toml::table* tbl = &root;
-    std::string rest = key;
-    for (std::size_t dot; (dot = rest.find('.')) != std::string::npos;) {
-        const std::string part = rest.substr(0, dot);
-        rest = rest.substr(dot + 1);
-        toml::node* n = tbl->get(part);
-        if (!n) n = &tbl->insert_or_assign(part, toml::table{}).first->second;
-        tbl = n->as_table();
-        if (!tbl) throw input_error("command line", 0, key, "'" + part + "' is not a table");
+namespace {
+
+/// The `name` of a [[materials]]-like element, or "a:b" of an [[interactions]] one.
+bool element_matches(const toml::table& e, const std::string& selector) {
+    if (selector == "*") return true;
+    if (const auto name = e["name"].value<std::string>()) return *name == selector;
+    const toml::array* pair = e["materials"].as_array();
+    const auto colon = selector.find(':');
+    if (!pair || pair->size() != 2 || colon == std::string::npos) return false;
+    const std::string a = selector.substr(0, colon), b = selector.substr(colon + 1);
+    const auto m0 = (*pair)[0].value<std::string>(), m1 = (*pair)[1].value<std::string>();
+    return m0 && m1 && ((*m0 == a && *m1 == b) || (*m0 == b && *m1 == a));
+}
+
+std::string element_label(const toml::table& e) {
+    if (const auto name = e["name"].value<std::string>()) return *name;
+    const toml::array* pair = e["materials"].as_array();
+    if (pair && pair->size() == 2)
+        return (*pair)[0].value_or(std::string("?")) + ":" + (*pair)[1].value_or(std::string("?"));
+    return "?";
+}
+
+/// "materials[0].rotation" -> "materials.rotation": the schema's name of a key.
+std::string schema_path_of(const std::string& shown) {
+    std::string out;
+    bool in_index = false;
+    for (const char ch : shown) {
+        if (ch == '[') in_index = true;
+        if (!in_index) out += ch;
+        if (ch == ']') in_index = false;
     }
-    if (rest.empty()) throw input_error("command line", 0, key, "empty key");
+    return out;
+}
+
+void set_value(toml::table& tbl, const std::string& key, const std::string& value) {
     try {
         toml::table snippet = toml::parse("v = " + value);
-        tbl->insert_or_assign(rest, *snippet.get("v"));
+        tbl.insert_or_assign(key, *snippet.get("v"));
     } catch (const toml::parse_error&) {
         // Not a TOML value: take it as a bare string (--set simulation.normal_model=linear_hysteretic).
-        tbl->insert_or_assign(rest, value);
+        tbl.insert_or_assign(key, value);
     }
+}
+
+// Walks `rest` from `tbl` (whose readers' name is `shown`), creating tables
+// as needed, and sets the value in every element an array selector picks.
+void apply_at(toml::table& tbl, const std::string& shown, std::string rest, const std::string& key,
+              const std::string& value, std::vector<std::string>& set) {
+    const auto dot = rest.find('.');
+    const std::string part = rest.substr(0, dot);
+    if (part.empty()) throw input_error("command line", 0, key, "empty key");
+    const std::string here = shown.empty() ? part : shown + "." + part;
+    if (dot == std::string::npos) {
+        set_value(tbl, part, value);
+        set.push_back(here);
+        return;
+    }
+    rest = rest.substr(dot + 1);
+    toml::node* n = tbl.get(part);
+    if (!n) {
+        const TableSchema* sch = find_schema(schema_path_of(here));
+        if (sch && sch->array_of_tables)
+            throw input_error("command line", 0, key,
+                              "the case has no [[" + sch->path +
+                                  "]] to set a value in (add them to the case file)");
+        n = &tbl.insert_or_assign(part, toml::table{}).first->second;
+    }
+    if (toml::array* arr = n->as_array(); arr && arr->is_array_of_tables()) {
+        const auto sel_end = rest.find('.');
+        if (sel_end == std::string::npos)
+            throw input_error("command line", 0, key,
+                              "[[" + part + "]] is an array of tables: name an element and a key, e.g. " +
+                                  part + ".NAME.KEY or " + part + ".*.KEY");
+        const std::string selector = rest.substr(0, sel_end);
+        std::string have;
+        std::size_t idx = 0, hits = 0;
+        for (auto& e : *arr) {
+            toml::table& t = *e.as_table();
+            have += (have.empty() ? "" : ", ") + element_label(t);
+            if (element_matches(t, selector)) {
+                apply_at(t, here + "[" + std::to_string(idx) + "]", rest.substr(sel_end + 1), key, value,
+                         set);
+                ++hits;
+            }
+            ++idx;
+        }
+        if (hits == 0)
+            throw input_error("command line", 0, key,
+                              "no element of [[" + part + "]] is '" + selector + "' (the case has: " + have +
+                                  ")");
+        return;
+    }
+    toml::table* sub = n->as_table();
+    if (!sub) throw input_error("command line", 0, key, "'" + part + "' is not a table");
+    apply_at(*sub, here, rest, key, value, set);
+}
+
+} // namespace
+
+std::vector<std::string> apply_toml_override(toml::table& root, const std::string& key,
+                                             const std::string& value) {
+    std::vector<std::string> set;
+    apply_at(root, "", key, key, value, set);
+    return set;
 }
 
 } // namespace ms::io

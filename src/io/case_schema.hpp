@@ -25,6 +25,13 @@ void check_case_schema(const toml::table& root, const std::string& file,
                        const std::vector<std::string>& overridden = {});
 
 /// Set a dotted key ("operating.speed_frac") to a TOML value given as text.
-void apply_toml_override(toml::table& root, const std::string& key, const std::string& value);
+/// In an array of tables the next part picks elements: by `name`
+/// ("materials.steel.youngs_modulus_pa"), by the pair of an interaction in
+/// either order ("interactions.steel:technyl.mu_rolling"), or all of them
+/// ("materials.*.youngs_modulus_pa"). Returns the keys it set as the case's
+/// readers name them ("materials[0].youngs_modulus_pa"), so that an error in
+/// a value set this way is reported as the command line's.
+std::vector<std::string> apply_toml_override(toml::table& root, const std::string& key,
+                                             const std::string& value);
 
 } // namespace ms::io

@@ -44,6 +44,23 @@ std::vector<double> read_axis(const io::TomlReader& r, std::string_view key, std
     return v;
 }
 
+/// `conditions = [[0.55, 0.30], [0.95, 0.45]]`: (speed, fill) pairs.
+std::vector<std::array<double, 2>> read_conditions(const io::TomlReader& r, std::string_view key) {
+    const toml::array* list = r.table().get(key)->as_array();
+    if (!list || list->empty()) r.fail(key, "expected a non-empty list of [speed_frac, fill_frac] pairs");
+    std::vector<std::array<double, 2>> out;
+    for (const auto& e : *list) {
+        const toml::array* pair = e.as_array();
+        const auto v = pair && pair->size() == 2 ? (*pair)[0].value<double>() : std::nullopt;
+        const auto j = pair && pair->size() == 2 ? (*pair)[1].value<double>() : std::nullopt;
+        if (!v || !j)
+            r.fail(key, fmt::format("element {} is not a [speed_frac, fill_frac] pair of numbers",
+                                    out.size() + 1));
+        out.push_back({round_grid(*v), round_grid(*j)});
+    }
+    return out;
+}
+
 std::string percent_text(double frac) {
     std::string s = fmt::format("{:.3f}", 100 * frac);
     while (s.back() == '0')
@@ -87,7 +104,7 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& path) {
     const auto* table = root["sweep"].as_table();
     if (!table) throw input_error(path, 0, "sweep", "missing [sweep] table");
     const io::TomlReader r(*table, path, "sweep");
-    const std::vector<std::string> known{"base_case", "speed_frac",   "fill_frac",
+    const std::vector<std::string> known{"base_case", "speed_frac",   "fill_frac", "conditions",
                                          "set",       "analyze_args", "order"};
     for (const auto& [k, v] : *table)
         if (std::find(known.begin(), known.end(), k.str()) == known.end()) {
@@ -104,9 +121,24 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& path) {
     if (!fs::is_regular_file(s.base_case))
         r.fail("base_case",
                fmt::format("no such file: {} (paths are relative to the sweep file)", s.base_case));
-    s.speeds_frac = read_axis(r, "speed_frac", table1_speeds_frac());
     s.base_case_digest = file_digest(s.base_case);
-    s.fills_frac = read_axis(r, "fill_frac", table1_fills_frac());
+    if (r.has("conditions")) {
+        for (const char* axis : {"speed_frac", "fill_frac"})
+            if (r.has(axis))
+                r.fail(axis,
+                       "give either `conditions` (a list of [speed, fill] pairs) or the grid axes, not both");
+        s.conditions = read_conditions(r, "conditions");
+        std::set<double> speeds, fills;
+        for (const auto& [v, j] : s.conditions) {
+            speeds.insert(v);
+            fills.insert(j);
+        }
+        s.speeds_frac.assign(speeds.begin(), speeds.end());
+        s.fills_frac.assign(fills.begin(), fills.end());
+    } else {
+        s.speeds_frac = read_axis(r, "speed_frac", table1_speeds_frac());
+        s.fills_frac = read_axis(r, "fill_frac", table1_fills_frac());
+    }
     for (double v : s.speeds_frac)
         if (!(v > 0 && v < 2))
             r.fail("speed_frac", fmt::format("{} is not a fraction of critical speed in (0, 2)", v));
@@ -124,11 +156,13 @@ SweepSpec parse_sweep(const std::string& toml_text, const std::string& path) {
     s.order = r.string("order", "grid");
     if (s.order != "grid" && s.order != "coarse_first")
         r.fail("order", fmt::format("'{}': expected \"grid\" or \"coarse_first\"", s.order));
+    if (s.order == "coarse_first" && !s.conditions.empty())
+        r.fail("order", "\"coarse_first\" refines a grid; a `conditions` list runs in its own order");
     std::set<std::string> names;
     for (const auto& c : sweep_cases(s))
         if (!names.insert(c.name).second)
-            r.fail("speed_frac",
-                   fmt::format("two grid points share the case name {} (duplicate values?)", c.name));
+            r.fail(s.conditions.empty() ? "speed_frac" : "conditions",
+                   fmt::format("two conditions share the case name {} (duplicate values?)", c.name));
     return s;
 }
 
@@ -138,6 +172,11 @@ std::string case_name(double speed_frac, double fill_frac) {
 
 std::vector<SweepCase> sweep_cases(const SweepSpec& s) {
     std::vector<SweepCase> out;
+    if (!s.conditions.empty()) {
+        for (const auto& [v, j] : s.conditions)
+            out.push_back({static_cast<int>(out.size()), case_name(v, j), v, j});
+        return out;
+    }
     for (double v : s.speeds_frac)
         for (double j : s.fills_frac)
             out.push_back({static_cast<int>(out.size()), case_name(v, j), v, j});

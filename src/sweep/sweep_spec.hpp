@@ -2,6 +2,7 @@
 // A sweep file: one base case and a grid of operating conditions (paper
 // Table 1 by default). Parsing and the case list live here; running them is
 // sweep_runner's job.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -19,10 +20,14 @@ struct SweepCase {
 };
 
 struct SweepSpec {
-    std::string source_path;               // the sweep file as given (for messages)
-    std::string base_case;                 // absolute path of the base case
-    std::vector<double> speeds_frac;       // fractions of critical speed
-    std::vector<double> fills_frac;        // fractions of the internal volume
+    std::string source_path;         // the sweep file as given (for messages)
+    std::string base_case;           // absolute path of the base case
+    std::vector<double> speeds_frac; // fractions of critical speed
+    std::vector<double> fills_frac;  // fractions of the internal volume
+    /// `conditions`: an explicit list of (speed, fill) pairs instead of the
+    /// grid speeds x fills (which then hold the distinct values, for the
+    /// manifest); index = position in the list.
+    std::vector<std::array<double, 2>> conditions;
     std::vector<std::string> sets;         // "KEY=VALUE" passed as --set to every simulate
     std::vector<std::string> analyze_args; // extra arguments of every `analyze`
     /// Order in which the cases run (not their index, names or shards):

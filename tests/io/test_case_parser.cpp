@@ -281,6 +281,35 @@ TEST(CaseParser, OverridesAreValidatedAndReportedAsCommandLine) {
     EXPECT_EQ(c2.simulation.engine.normal, dem::NormalModel::LinearHysteretic);
 }
 
+TEST(CaseParser, OverridesPickElementsOfArraysOfTables) {
+    // by name, all of them, and an interaction by its pair in either order
+    const CaseSpec a =
+        parse_case(valid_case(), "case.toml", {{"materials.acrylic.youngs_modulus_pa", "3e9"}});
+    EXPECT_EQ(a.materials[1].youngs_modulus_pa, 3e9);
+    EXPECT_NE(a.materials[0].youngs_modulus_pa, 3e9);
+    const CaseSpec b = parse_case(valid_case(), "case.toml", {{"materials.*.youngs_modulus_pa", "1e9"}});
+    for (const auto& m : b.materials)
+        EXPECT_EQ(m.youngs_modulus_pa, 1e9) << m.name;
+    const CaseSpec c =
+        parse_case(valid_case(), "case.toml", {{"interactions.acrylic:steel.restitution", "0.5"}});
+    EXPECT_EQ(c.interactions[1].values.restitution, 0.5);
+    EXPECT_NE(c.interactions[0].values.restitution, 0.5);
+    // a bad value set this way is the command line's, named as the readers name it
+    const std::string m1 = error_of(valid_case(), {{"materials.steel.youngs_modulus_pa", "-1"}});
+    EXPECT_EQ(m1.rfind("command line: key 'materials[0].youngs_modulus_pa'", 0), 0u) << m1;
+    const std::string m2 = error_of(valid_case(), {{"materials.copper.youngs_modulus_pa", "1e9"}});
+    EXPECT_NE(m2.find("no element of [[materials]] is 'copper' (the case has: steel, acrylic)"),
+              std::string::npos)
+        << m2;
+    const std::string m3 = error_of(valid_case(), {{"materials.youngs_modulus_pa", "1e9"}});
+    EXPECT_NE(m3.find("name an element and a key"), std::string::npos) << m3;
+    const std::string m4 = error_of(valid_case(), {{"materials.steel.youngs_modulu_pa", "1e9"}});
+    EXPECT_NE(m4.find("did you mean 'youngs_modulus_pa'"), std::string::npos) << m4;
+    // a mill case on Table 2's built-in materials has no [[materials]] to edit
+    const std::string m5 = error_of("[mill]\n", {{"materials.*.youngs_modulus_pa", "1e9"}});
+    EXPECT_NE(m5.find("the case has no [[materials]]"), std::string::npos) << m5;
+}
+
 TEST(CaseParser, ResolvedTomlRoundTrip) {
     const std::string block = "\n[[blocks]]\nmaterial = \"steel\"\nradius_min_m = 0.004\nradius_max_m = "
                               "0.0061\nmin_corner_m = [0, 0.05, 0]\nmax_corner_m = [0.1, 0.1, "

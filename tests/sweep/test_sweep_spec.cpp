@@ -80,6 +80,30 @@ TEST(SweepSpec, ListsRangesAndOverrides) {
     EXPECT_EQ(s.base_case, fs::weakly_canonical(kSrc + "/cases/tiny.toml").string());
 }
 
+TEST(SweepSpec, AnExplicitListOfConditions) {
+    const SweepSpec s = parse("conditions = [[0.55, 0.30], [0.75, 0.30], [0.95, 0.45]]\n");
+    const auto cases = sweep_cases(s);
+    ASSERT_EQ(cases.size(), 3u);
+    EXPECT_EQ(cases[0].name, "c55-j30");
+    EXPECT_EQ(cases[2].name, "c95-j45");
+    EXPECT_EQ(cases[2].index, 2);
+    EXPECT_DOUBLE_EQ(cases[1].speed_frac, 0.75);
+    EXPECT_DOUBLE_EQ(cases[2].fill_frac, 0.45);
+    EXPECT_EQ(s.speeds_frac, (std::vector<double>{0.55, 0.75, 0.95})); // the distinct values
+    EXPECT_EQ(s.fills_frac, (std::vector<double>{0.3, 0.45}));
+    EXPECT_EQ(run_order(s, cases)[1].name, "c75-j30"); // its own order
+    EXPECT_NE(error_of("conditions = [[0.55, 0.30]]\nspeed_frac = [0.7]\n").find("not both"),
+              std::string::npos);
+    EXPECT_NE(error_of("conditions = [[0.55]]\n").find("element 1 is not a [speed_frac, fill_frac] pair"),
+              std::string::npos);
+    EXPECT_NE(error_of("conditions = []\n").find("non-empty"), std::string::npos);
+    EXPECT_NE(error_of("conditions = [[0.55, 0.3], [0.55, 0.30]]\n").find("share the case name"),
+              std::string::npos);
+    EXPECT_NE(error_of("conditions = [[0.55, 1.3]]\n").find("not a fill fraction"), std::string::npos);
+    EXPECT_NE(error_of("conditions = [[0.55, 0.3]]\norder = \"coarse_first\"\n").find("refines a grid"),
+              std::string::npos);
+}
+
 TEST(SweepSpec, BadInputNamesTheKey) {
     EXPECT_NE(error_of("speed_fac = [0.7]\n").find("did you mean 'speed_frac'"), std::string::npos);
     EXPECT_NE(error_of("fill_frac = [1.2]\n").find("fill_frac"), std::string::npos);
@@ -111,6 +135,19 @@ TEST(SweepSpec, PresetsParse) {
     std::vector<std::string> study_sets = full.sets;
     study_sets.push_back("schedule.seed=2");
     EXPECT_EQ(rep.sets, study_sets);
+    // the stiffness and contact-model sensitivity: its three conditions, each variant's case resolves
+    for (const char* v : {"e1e8", "e1e9", "linear"}) {
+        const SweepSpec sens = load_sweep(kSrc + "/cases/setupd100-sensitivity-" + v + ".toml");
+        ASSERT_EQ(sweep_cases(sens).size(), 3u) << v;
+        const ms::io::CaseSpec c = load_sweep_case(sens, sweep_cases(sens)[2]);
+        EXPECT_EQ(c.mill->operating.speed_frac, 0.95) << v;
+        EXPECT_EQ(c.mill->schedule.window_rel_stderr, 0.01) << v;
+        const bool stiff = std::string(v) == "e1e9";
+        for (const auto& m : c.materials)
+            EXPECT_EQ(m.youngs_modulus_pa, stiff ? 1e9 : 1e8) << v << " " << m.name;
+        EXPECT_EQ(c.simulation.engine.normal == ms::dem::NormalModel::LinearHysteretic,
+                  std::string(v) == "linear");
+    }
     // every sweep file in cases/ loads (the liner pair of docs/compare.md too)
     int sweeps = 0;
     for (const auto& e : fs::directory_iterator(kSrc + "/cases")) {
