@@ -22,7 +22,10 @@ double expected_ball_seconds(int ball_count, double omega_rad_s, const mill::Sch
     const double revolution_s = 2 * std::numbers::pi / omega_rad_s;
     const double transient_s =
         schedule.steady_start_s > 0 ? schedule.steady_start_s : kExpectedTransientRevolutions * revolution_s;
-    const double window_s = std::max(schedule.revolutions, 1) * revolution_s;
+    // a window sized by its error runs at least min_revolutions (the running
+    // case's own progress report corrects the estimate if it grows)
+    const int revolutions = schedule.window_rel_stderr > 0 ? schedule.min_revolutions : schedule.revolutions;
+    const double window_s = std::max(revolutions, 1) * revolution_s;
     return ball_count * (schedule.settle_s + schedule.ramp_s + transient_s + window_s);
 }
 

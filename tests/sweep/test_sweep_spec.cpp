@@ -128,13 +128,18 @@ TEST(SweepSpec, PresetsParse) {
     const SweepSpec quick = load_sweep(kSrc + "/cases/quick-sweep.toml");
     EXPECT_EQ(sweep_cases(quick).size(), 6u);
     EXPECT_EQ(fs::path(quick.base_case).filename(), "quick.toml");
-    // the replicates: the study's set lines and another seed, on three of its conditions
-    const SweepSpec rep = load_sweep(kSrc + "/cases/setupd100-replicates.toml");
-    EXPECT_EQ(sweep_cases(rep).size(), 3u);
-    EXPECT_EQ(fs::path(rep.base_case).filename(), "setupd100.toml");
-    std::vector<std::string> study_sets = full.sets;
-    study_sets.push_back("schedule.seed=2");
-    EXPECT_EQ(rep.sets, study_sets);
+    // the replicates: the study's set lines and another seed, on its 3 x 3 grid
+    for (const char* seed : {"2", "3"}) {
+        const SweepSpec rep = load_sweep(kSrc + "/cases/setupd100-replicates" +
+                                         (std::string(seed) == "2" ? "" : "-seed3") + ".toml");
+        EXPECT_EQ(sweep_cases(rep).size(), 9u);
+        EXPECT_EQ(fs::path(rep.base_case).filename(), "setupd100.toml");
+        std::vector<std::string> study_sets = full.sets;
+        study_sets.push_back(std::string("schedule.seed=") + seed);
+        EXPECT_EQ(rep.sets, study_sets);
+    }
+    // the study sizes its windows by their error
+    EXPECT_EQ(load_sweep_case(full, sweep_cases(full)[0]).mill->schedule.window_rel_stderr, 0.01);
     // the stiffness and contact-model sensitivity: its three conditions, each variant's case resolves
     for (const char* v : {"e1e8", "e1e9", "linear"}) {
         const SweepSpec sens = load_sweep(kSrc + "/cases/setupd100-sensitivity-" + v + ".toml");
@@ -433,6 +438,9 @@ TEST(SweepEta, ExpectedCostIsBallsTimesScheduledTime) {
     EXPECT_DOUBLE_EQ(expected_ball_seconds(1000, one_rev_per_s, sch), 1000 * (1.0 + 3 + 3));
     sch.steady_start_s = 2; // a fixed window start replaces the detected transient
     EXPECT_DOUBLE_EQ(expected_ball_seconds(1000, one_rev_per_s, sch), 1000 * (1.0 + 2 + 3));
+    sch.window_rel_stderr = 0.01; // a sized window: at least min_revolutions
+    sch.min_revolutions = 6;
+    EXPECT_DOUBLE_EQ(expected_ball_seconds(1000, one_rev_per_s, sch), 1000 * (1.0 + 2 + 6));
 
     // SetupD100: 45 % fill at 55 % of critical costs about 3 times 25 % at 95 %
     // (15,215 against 8,454 balls; revolutions 95/55 = 1.73 times as long)
