@@ -1,6 +1,6 @@
 #pragma once
 // A sweep file: one base case and a grid of operating conditions (paper
-// Table 1 by default). Parsing and the case list live here; running them is
+// Table 1 by default) or an explicit list of them. Parsing and the case list live here; running them is
 // sweep_runner's job.
 #include <array>
 #include <string>
@@ -10,9 +10,9 @@
 
 namespace ms::sweep {
 
-/// One operating condition of the grid. index is the position in the grid
-/// (speed-major: index = i_speed * n_fills + i_fill); it decides the shard
-/// and the MPI rank that runs the case.
+/// One operating condition of the sweep. index is the position in the grid
+/// (speed-major: index = i_speed * n_fills + i_fill) or in the `conditions`
+/// list; it decides the shard and the MPI rank that runs the case.
 struct SweepCase {
     int index = 0;
     std::string name; // folder name under DIR/cases, e.g. "c75-j30" or "c75-j27.5"
