@@ -921,6 +921,85 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(float(rows[1]["p_dem_mill_w"]), 95.0)
         self.assertEqual(rows[1]["t_ff_nm"], "nan")
         self.assertEqual(float(rows[0]["t_ff_nm"]), 50.0)
+    def test_restore_cases(self):
+        """scripts/restore-cases.py: a study's committed per-condition folders become finished sweep
+        cases (what sweep-merge reads, a DONE marker), a case already in the sweep folder is left alone,
+        and a run that did not complete is refused."""
+        results, sweep = os.path.join(self.tmp, "results"), os.path.join(self.tmp, "sweep")
+
+        def put(rel, obj):
+            os.makedirs(os.path.dirname(os.path.join(results, rel)), exist_ok=True)
+            with open(os.path.join(results, rel), "w") as f:
+                json.dump(obj, f)
+        build = {"commit": "abc123", "version": "0.1.0"}
+        for name in ("c65-j25", "c75-j32"):
+            put(f"{name}/summary.json", {"status": "completed", "p_dem_mill_w": 1.0, "millsense": build})
+            put(f"{name}/analysis.json", {"p_forces_w": 1.0})
+        os.makedirs(os.path.join(sweep, "cases", "c75-j32"))  # a newer run of its own
+        script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "restore-cases.py")
+        r = subprocess.run([sys.executable, script, results, sweep], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        case = os.path.join(sweep, "cases", "c65-j25")
+        for rel in ("summary.json", "analysis/analysis.json", "DONE"):
+            self.assertTrue(os.path.isfile(os.path.join(case, rel)), rel)
+        with open(os.path.join(case, "DONE")) as f:
+            self.assertEqual(json.load(f)["millsense"], build)
+        self.assertEqual(os.listdir(os.path.join(sweep, "cases", "c75-j32")), [])
+        self.assertIn("left alone", r.stdout)
+        put("c85-j25/summary.json", {"status": "running"})
+        put("c85-j25/analysis.json", {})
+        r = subprocess.run([sys.executable, script, results, sweep], capture_output=True, text=True)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("c85-j25", r.stderr)
+
+    def test_wear_evolution_outlives_its_machine(self):
+        """scripts/wear-evolution.sh with WEAR_KEEP: each finished step and worn case is copied to the keep
+        folder, and a chain started again in an empty folder takes them from there: it simulates only the
+        steps the keep folder lacks (a stand-in millsense logs what it is asked to do)."""
+        fake = os.path.join(self.tmp, "fake-millsense")
+        log = os.path.join(self.tmp, "calls.log")
+        with open(fake, "w") as f:
+            f.write(f"""#!/usr/bin/env bash
+set -e
+echo "$*" >> {log}
+case $1 in
+  simulate) out=$4; mkdir -p "$out"; echo '{{"status": "completed", "p_dem_mill_w": 100}}' > "$out/summary.json"
+            echo log > "$out/log.txt"; echo wear > "$out/wear_triangles.csv" ;;
+  analyze) mkdir -p "$2/analysis"; echo '{{"t_ff_nm": 1}}' > "$2/analysis/analysis.json"
+           echo theta_deg > "$2/analysis/average_forces.csv" ;;
+  wear-step) out=$6; mkdir -p "$out/geometry"; echo solid > "$out/geometry/FF.stl"
+             echo '# worn' > "$out/case.toml"; echo '{{"faces": {{}}}}' > "$out/wear_step.json" ;;
+  compare) ;;
+esac
+""")
+        os.chmod(fake, 0o755)
+        script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts",
+                              "wear-evolution.sh")
+        keep = os.path.join(self.tmp, "kept")
+        env = dict(os.environ, MILLSENSE=fake, WEAR_KEEP=keep)
+
+        def chain(out, steps):
+            open(log, "w").close()
+            r = subprocess.run(["bash", script, "case.toml", str(steps), "4000", out], env=env,
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(log) as f:
+                return [line.split()[0] for line in f]
+        self.assertEqual(chain(os.path.join(self.tmp, "first"), 1),
+                         ["simulate", "analyze", "wear-step", "simulate", "analyze", "wear-step", "compare"])
+        for rel in ("step0/summary.json", "step0/analysis/analysis.json", "step0/analysis/average_forces.csv",
+                    "step1/log.txt", "wear_1/case.toml", "wear_1/geometry/FF.stl", "wear_1/wear_step.json",
+                    "wear_2/case.toml"):
+            self.assertTrue(os.path.isfile(os.path.join(keep, rel)), rel)
+        # a new machine: nothing but the keep folder; two steps more than were kept
+        again = os.path.join(self.tmp, "second")
+        self.assertEqual(chain(again, 3),
+                         ["simulate", "analyze", "wear-step", "simulate", "analyze", "wear-step", "compare"])
+        self.assertTrue(os.path.isfile(os.path.join(again, "step1", "summary.json")))
+        self.assertTrue(os.path.isfile(os.path.join(keep, "wear_4", "case.toml")))
+        with open(log) as f:  # step 2 runs the worn case that the first chain left
+            self.assertIn(os.path.join(again, "wear_2", "case.toml"), f.readlines()[0])
+
 
 def main():
     global MILLSENSE
