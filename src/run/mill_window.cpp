@@ -73,7 +73,10 @@ void MillPhases::after_step(RunContext& ctx) {
     next_boundary_s_ += sc_.revolution_s;
     if (in_window_) {
         win_.close_batch(sc_.op.omega_rad_s); // one batch per revolution
-        if (t < window_end_s_ - 0.5 * dt) return;
+        // Boundaries are one revolution apart and fall up to a step late, the window's start too: the
+        // end is the boundary nearest window_end_s_. (Half a step of tolerance ran one revolution over
+        // whenever the start had fallen later in its step than the end boundary did.)
+        if (t < window_end_s_ - 0.5 * sc_.revolution_s) return;
         const auto& sch = m_.schedule;
         if (sized()) {
             verdict_ =

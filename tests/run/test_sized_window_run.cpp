@@ -69,6 +69,37 @@ TEST(SizedWindowRun, EndsWhenTheErrorsMeetTheTargetAndRecordsThem) {
     }
 }
 
+// A fixed window of N revolutions holds N revolutions, wherever the steps fall against its
+// boundaries: the start and the end boundary each fall up to a step late, by different amounts
+// at different speeds (a tolerance of half a step let the window run one revolution over when
+// the start fell later in its step than the end did).
+TEST(SizedWindowRun, AFixedWindowHoldsItsRevolutionsAtAnySpeed) {
+    const fs::path d = io::test::temp_dir("fixed_window");
+    const std::string src = MILLSENSE_SOURCE_DIR;
+    for (const char* speed : {"0.712", "0.728", "0.732", "0.742", "0.778", "0.791"}) {
+        const io::CaseSpec spec =
+            io::load_case(src + "/cases/quick.toml", {{"operating.mass_scale", "0.02"},
+                                                      {"operating.speed_frac", speed},
+                                                      {"schedule.settle_s", "0.01"},
+                                                      {"schedule.ramp_s", "0.01"},
+                                                      {"schedule.steady_start_s", "0.001"},
+                                                      {"schedule.revolutions", "2"},
+                                                      {"output.vtk_interval_s", "0"},
+                                                      {"output.vtk_window_frames_per_revolution", "0"}});
+        run::SimulateOptions o;
+        o.out_dir = (d / speed).string();
+        o.threads = 1;
+        o.quiet = true;
+        ASSERT_EQ(run::run_mill_case(spec, o), 0) << speed;
+        const auto s = nlohmann::json::parse(io::read_file((d / speed / "summary.json").string()));
+        EXPECT_EQ(s["window_revolutions"].get<int>(), 2) << speed;
+        EXPECT_EQ(s["revolution_p_dem_ring_w"].size(), 2u) << speed;
+        const double omega = s["omega_rad_s"], rev = 2 * 3.141592653589793 / omega, dt = s["dt_s"];
+        EXPECT_NEAR(s["window_end_s"].get<double>() - s["window_start_s"].get<double>(), 2 * rev, 1.01 * dt)
+            << speed;
+    }
+}
+
 TEST(SizedWindowRun, MinAboveMaxIsRefusedWithTheKey) {
     const std::string src = MILLSENSE_SOURCE_DIR;
     try {
