@@ -18,11 +18,9 @@
 # geometry/*.stl, wear_step.json) are copied there, and a step or worn case missing in OUT is
 # taken from there, so a later sitting on a new machine goes on from the last kept step.
 set -euo pipefail
-# the whole script is one function, parsed before it runs: bash reads a script as it goes,
-# and an edit during a chain of runs would otherwise change what the rest of it does
 # the files of a finished, analysed step that compare and wear_table.py read
 KEPT=(summary.json log.txt case.resolved.toml analysis/analysis.json analysis/average_forces.csv)
-keep_step() { # RUN KEEP_DIR
+copy_kept() { # FROM TO: the KEPT files that FROM has
   local f
   for f in "${KEPT[@]}"; do
     [ -f "$1/$f" ] || continue
@@ -30,14 +28,12 @@ keep_step() { # RUN KEEP_DIR
   done
 }
 restore_step() { # KEEP_DIR RUN: only into a step that has no run of its own
-  local f
   [ -f "$1/summary.json" ] && [ ! -e "$2" ] || return 0
-  for f in "${KEPT[@]}"; do
-    [ -f "$1/$f" ] || continue
-    mkdir -p "$2/$(dirname "$f")" && cp "$1/$f" "$2/$f"
-  done
+  copy_kept "$1" "$2"
   echo "wear evolution: $2 taken from $1"
 }
+# the whole script is one function, parsed before it runs: bash reads a script as it goes,
+# and an edit during a chain of runs would otherwise change what the rest of it does
 main() {
   [ $# -ge 4 ] || { sed -n '2,19p' "$0"; exit 2; }
   case_file=$1 steps=$2 hours=$3 out=$4
@@ -55,7 +51,7 @@ main() {
       else "$ms" simulate "$current" --out "$run" --force "$@"; fi
     fi
     [ -f "$run/analysis/analysis.json" ] || "$ms" analyze "$run"
-    [ -z "$keep" ] || keep_step "$run" "$keep/step$k"
+    [ -z "$keep" ] || copy_kept "$run" "$keep/step$k"
     runs+=("$run")
     # the last step's worn case too: a later, longer chain goes on from it
     [ -z "$keep" ] || [ -f "$worn/case.toml" ] || [ ! -f "$keep/wear_$((k + 1))/case.toml" ] ||

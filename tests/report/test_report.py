@@ -921,6 +921,7 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(float(rows[1]["p_dem_mill_w"]), 95.0)
         self.assertEqual(rows[1]["t_ff_nm"], "nan")
         self.assertEqual(float(rows[0]["t_ff_nm"]), 50.0)
+
     def test_restore_cases(self):
         """scripts/restore-cases.py: a study's committed per-condition folders become finished sweep
         cases (what sweep-merge reads, a DONE marker), a case already in the sweep folder is left alone,

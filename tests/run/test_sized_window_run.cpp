@@ -18,28 +18,35 @@
 using namespace ms;
 namespace fs = std::filesystem;
 
+namespace {
+// The 25-ball quick mill, settled and ramped in 0.01 s each, its window from the first boundary, no
+// VTK, run at 1 thread into dir with the given keys added: its summary.json.
+nlohmann::json run_quick_mill(const fs::path& dir, std::vector<io::Override> keys) {
+    for (io::Override k : std::vector<io::Override>{{"operating.mass_scale", "0.02"},
+                                                    {"schedule.settle_s", "0.01"},
+                                                    {"schedule.ramp_s", "0.01"},
+                                                    {"schedule.steady_start_s", "0.001"},
+                                                    {"output.vtk_interval_s", "0"},
+                                                    {"output.vtk_window_frames_per_revolution", "0"}})
+        keys.push_back(std::move(k));
+    const io::CaseSpec spec = io::load_case(std::string(MILLSENSE_SOURCE_DIR) + "/cases/quick.toml", keys);
+    run::SimulateOptions o;
+    o.out_dir = dir.string();
+    o.threads = 1;
+    o.quiet = true;
+    EXPECT_EQ(run::run_mill_case(spec, o), 0) << dir;
+    return nlohmann::json::parse(io::read_file((dir / "summary.json").string()));
+}
+} // namespace
+
 TEST(SizedWindowRun, EndsWhenTheErrorsMeetTheTargetAndRecordsThem) {
     const fs::path d = io::test::temp_dir("sized_window");
-    const std::string src = MILLSENSE_SOURCE_DIR;
     // 25 balls: the powers scatter by tens of % between revolutions, so a 0.1 % target is never met
     // and the window runs to its maximum; a 90 % target is met at the minimum
     for (const auto& [target, expect_revs, met] : {std::tuple{"0.001", 4, false}, {"0.9", 2, true}}) {
-        const io::CaseSpec spec =
-            io::load_case(src + "/cases/quick.toml", {{"operating.mass_scale", "0.02"},
-                                                      {"schedule.settle_s", "0.01"},
-                                                      {"schedule.ramp_s", "0.01"},
-                                                      {"schedule.steady_start_s", "0.001"},
-                                                      {"schedule.window_rel_stderr", target},
-                                                      {"schedule.min_revolutions", "2"},
-                                                      {"schedule.max_revolutions", "4"},
-                                                      {"output.vtk_interval_s", "0"},
-                                                      {"output.vtk_window_frames_per_revolution", "0"}});
-        run::SimulateOptions o;
-        o.out_dir = (d / target).string();
-        o.threads = 1;
-        o.quiet = true;
-        ASSERT_EQ(run::run_mill_case(spec, o), 0);
-        const auto s = nlohmann::json::parse(io::read_file((d / target / "summary.json").string()));
+        const auto s = run_quick_mill(d / target, {{"schedule.window_rel_stderr", target},
+                                                   {"schedule.min_revolutions", "2"},
+                                                   {"schedule.max_revolutions", "4"}});
         EXPECT_EQ(s["window_rule"], "sized");
         EXPECT_EQ(s["window_revolutions"].get<int>(), expect_revs) << target;
         EXPECT_EQ(s["window_target_met"].get<bool>(), met) << target;
@@ -75,23 +82,9 @@ TEST(SizedWindowRun, EndsWhenTheErrorsMeetTheTargetAndRecordsThem) {
 // the start fell later in its step than the end did).
 TEST(SizedWindowRun, AFixedWindowHoldsItsRevolutionsAtAnySpeed) {
     const fs::path d = io::test::temp_dir("fixed_window");
-    const std::string src = MILLSENSE_SOURCE_DIR;
     for (const char* speed : {"0.712", "0.728", "0.732", "0.742", "0.778", "0.791"}) {
-        const io::CaseSpec spec =
-            io::load_case(src + "/cases/quick.toml", {{"operating.mass_scale", "0.02"},
-                                                      {"operating.speed_frac", speed},
-                                                      {"schedule.settle_s", "0.01"},
-                                                      {"schedule.ramp_s", "0.01"},
-                                                      {"schedule.steady_start_s", "0.001"},
-                                                      {"schedule.revolutions", "2"},
-                                                      {"output.vtk_interval_s", "0"},
-                                                      {"output.vtk_window_frames_per_revolution", "0"}});
-        run::SimulateOptions o;
-        o.out_dir = (d / speed).string();
-        o.threads = 1;
-        o.quiet = true;
-        ASSERT_EQ(run::run_mill_case(spec, o), 0) << speed;
-        const auto s = nlohmann::json::parse(io::read_file((d / speed / "summary.json").string()));
+        const auto s =
+            run_quick_mill(d / speed, {{"operating.speed_frac", speed}, {"schedule.revolutions", "2"}});
         EXPECT_EQ(s["window_revolutions"].get<int>(), 2) << speed;
         EXPECT_EQ(s["revolution_p_dem_ring_w"].size(), 2u) << speed;
         const double omega = s["omega_rad_s"], rev = 2 * 3.141592653589793 / omega, dt = s["dt_s"];
