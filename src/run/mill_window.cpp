@@ -112,6 +112,15 @@ void MillPhases::after_step(RunContext& ctx) {
 }
 
 double MillPhases::end_estimate_s() const {
+    if (in_window_ && sized() && !done_) {
+        // A sized window's end moves a revolution at a time; the progress line's ETA
+        // uses the revolutions its errors so far point at instead.
+        const auto& sch = m_.schedule;
+        const int n =
+            sensors::sized_window_forecast(win_.batch_ring_w(), win_.batch_mill_w(), sch.window_rel_stderr,
+                                           sch.min_revolutions, sch.max_revolutions);
+        return std::max(window_end_s_, window_start_s_ + n * sc_.revolution_s);
+    }
     if (in_window_) return window_end_s_;
     // boundary j (j = 1, 2, ...) at ramp_end + j rev adds revolution mean j
     double j = 0;

@@ -91,6 +91,17 @@ WindowVerdict sized_window_verdict(const std::vector<double>& ring_w, const std:
     return e.n >= max_revs ? WindowVerdict::MaxReached : WindowVerdict::Continue;
 }
 
+int sized_window_forecast(const std::vector<double>& ring_w, const std::vector<double>& mill_w, double target,
+                          int min_revs, int max_revs) {
+    const BatchError e = batch_error(ring_w, mill_w);
+    const int lo = std::min(std::max(e.n, min_revs), max_revs);
+    if (e.n < 2 || !(target > 0)) return lo;
+    const double worst = std::max(e.ring_rel(), e.mill_rel());
+    if (!std::isfinite(worst)) return max_revs;
+    const double needed = std::ceil(e.n * (worst / target) * (worst / target) - 1e-9);
+    return static_cast<int>(std::clamp(needed, static_cast<double>(lo), static_cast<double>(max_revs)));
+}
+
 std::vector<double> WindowSums::state() const {
     std::vector<double> s{t0_,
                           time_,

@@ -36,6 +36,14 @@ enum class WindowVerdict { Continue, TargetMet, MaxReached };
 WindowVerdict sized_window_verdict(const std::vector<double>& ring_w, const std::vector<double>& mill_w,
                                    double target_rel, int min_revs, int max_revs);
 
+/// Revolutions a sized window is likely to need, from its batches so far, for
+/// a progress line's end estimate (the verdict above decides the real end):
+/// the standard error falls as 1 / sqrt(n), so n (e / target)^2 for the larger
+/// of the two relative errors, rounded up, within [max(n, min_revs), max_revs];
+/// min_revs while fewer than two batches give no error.
+int sized_window_forecast(const std::vector<double>& ring_w, const std::vector<double>& mill_w,
+                          double target_rel, int min_revs, int max_revs);
+
 /// Sums over the analysis window: torques (for P_DEM, eqs. 4-7), energy
 /// counters and overlap statistics.
 class WindowSums {

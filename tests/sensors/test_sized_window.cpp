@@ -68,5 +68,21 @@ TEST(SizedWindow, NeverBeforeTheMinimumAndNotPastTheMaximum) {
     EXPECT_EQ(sized_window_verdict(noisy, noisy, 0.01, 6, 20), WindowVerdict::MaxReached);
 }
 
+// The forecast behind a sized window's ETA: after 6 revolutions of 100 +- 3 W
+// the relative error is 3 / sqrt(5) / 100 = 1.342 %, and a 1 % target needs
+// 6 x 1.342^2 = 10.8, so 11 revolutions; it never names fewer than the minimum
+// or than the revolutions already run, nor more than the maximum.
+TEST(SizedWindow, ForecastsTheRevolutionsItsErrorPointsAt) {
+    const auto six = alternating(6, 3);
+    EXPECT_EQ(sized_window_forecast(six, six, 0.01, 6, 20), 11);
+    EXPECT_EQ(sized_window_forecast({100}, {100}, 0.01, 6, 20), 6); // no error bar yet
+    const auto three = alternating(3, 0.1);
+    EXPECT_EQ(sized_window_forecast(three, three, 0.01, 6, 20), 6);
+    const std::vector<double> steady(8, 100.0);
+    EXPECT_EQ(sized_window_forecast(steady, steady, 0.01, 6, 20), 8);
+    const auto noisy = alternating(8, 30);
+    EXPECT_EQ(sized_window_forecast(noisy, noisy, 0.01, 6, 20), 20);
+}
+
 } // namespace
 } // namespace ms::sensors
