@@ -459,15 +459,15 @@ class CasePool {
         const int left = total_ - done_ - failed_ - busy_;
         if (left == 0) return 0;
         const int par = std::max(1, std::min(jobs_, left));
-        const EtaModel m = EtaModel::choose(eta_before_, eta_now_);
-        if (!costs_.empty() && m.known()) {
-            std::vector<RunningCost> running;
-            for (const auto& r : running_)
-                if (r.proc.pid() > 0)
-                    running.push_back(
-                        {r.expected_cost, r.earlier_wall_s + seconds_since(r.case_start), fraction_done(r)});
+        std::vector<RunningCost> running;
+        for (const auto& r : running_)
+            if (r.proc.pid() > 0)
+                running.push_back(
+                    {r.expected_cost, r.earlier_wall_s + seconds_since(r.case_start), fraction_done(r)});
+        EtaModel m = EtaModel::choose(eta_before_, eta_now_);
+        if (!m.known()) m = eta_from_running(running); // a first sitting: nothing has finished yet
+        if (!costs_.empty() && m.known())
             return m.seconds_left(left_after_[std::min(next_, costs_.size())], running, par);
-        }
         if (done_ == 0) return -1; // unknown until a case has finished
         double running_s = 0;
         for (const auto& r : running_)

@@ -11,7 +11,7 @@
 #include "common/error.hpp"
 #include "io/case_spec.hpp"
 #include "io/file_util.hpp"
-#include "mill/operating.hpp"
+#include "mill/mill_scene.hpp"
 #include "sweep/sweep_state.hpp"
 
 namespace fs = std::filesystem;
@@ -35,8 +35,9 @@ std::vector<double> expected_case_costs(const SweepSpec& s, const std::vector<Sw
     for (const auto& c : cases) {
         const io::CaseSpec spec = load_sweep_case(s, c);
         if (!spec.mill) throw Error(fmt::format("{}: the base case has no [mill] table", s.base_case));
-        const mill::OperatingCondition op =
-            mill::resolve_operating(spec.mill->geometry, spec.mill->operating);
+        // the scene's own route: a charge by size classes is a fraction of the built drum's
+        // internal volume (resolving it without the volume threw, and the ETA was unknown)
+        const mill::OperatingCondition op = mill::describe_mill_scene(*spec.mill).op;
         out.push_back(expected_ball_seconds(op.ball_count, op.omega_rad_s, spec.mill->schedule));
     }
     return out;
@@ -74,6 +75,13 @@ double EtaModel::seconds_left(double left_cost, const std::vector<RunningCost>& 
     for (const auto& r : running)
         work += r.fraction >= 0 ? (1 - r.fraction) * r.cost * rate : std::max(0.0, r.cost * rate - r.spent_s);
     return work / std::max(1, parallel);
+}
+
+EtaModel eta_from_running(const std::vector<RunningCost>& running) {
+    EtaModel m;
+    for (const RunningCost& r : running)
+        if (r.fraction >= kMinRunningFraction) m.add(r.fraction * r.cost, r.spent_s);
+    return m;
 }
 
 EtaModel eta_from_finished(const std::string& sweep_dir, const mill::ScheduleSpec& schedule) {

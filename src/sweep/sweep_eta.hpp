@@ -59,6 +59,12 @@ class EtaModel {
     int n_ = 0;
 };
 
+/// Before any case has finished: the running cases' own pace, a case that is
+/// a fraction f into its run having spent f of its cost in its wall seconds
+/// (from kMinRunningFraction on, so that a first progress report does not set it alone).
+EtaModel eta_from_running(const std::vector<RunningCost>& running);
+inline constexpr double kMinRunningFraction = 0.02;
+
 /// An EtaModel seeded from the cases already finished in the sweep folder
 /// (their summary.json: ball_count, omega_rad_s and the wall time of all
 /// their sittings), so the first progress line after a restart has an ETA.

@@ -452,6 +452,18 @@ TEST(SweepEta, ExpectedCostIsBallsTimesScheduledTime) {
     EXPECT_LT(c[0] / c[1], 3.5);
 }
 
+// An industrial study's charge is by size classes, a fraction of the drum's
+// internal volume: its costs resolve too (they threw, and its sweeps had no ETA
+// until a case finished). Same speed, so the ratio is the balls' (the study's
+// runs: 17,777 balls at 32 %, 13,891 at 25 %).
+TEST(SweepEta, ExpectedCostOfAChargeBySizeClasses) {
+    const SweepSpec s = load_sweep(kSrc + "/cases/ball-mill-study.toml");
+    const std::vector<double> c =
+        expected_case_costs(s, {{0, "c65-j25", 0.65, 0.25}, {1, "c65-j32", 0.65, 0.32}});
+    ASSERT_EQ(c.size(), 2u);
+    EXPECT_NEAR(c[1] / c[0], 17777.0 / 13891.0, 1e-12);
+}
+
 TEST(SweepEta, SecondsLeftFromFinishedCasesRate) {
     EtaModel m;
     EXPECT_EQ(m.seconds_left(100, {}, 1), -1); // nothing finished yet
@@ -463,6 +475,15 @@ TEST(SweepEta, SecondsLeftFromFinishedCasesRate) {
     EXPECT_DOUBLE_EQ(m.seconds_left(200, {{100, 20}}, 2), 65);
     // with a progress report the fraction decides: 40 % done leaves 60 % of 50 s
     EXPECT_DOUBLE_EQ(m.seconds_left(0, {{100, 80, 0.4}}, 1), 30);
+}
+
+// A first sitting has no finished case: the running ones set the pace once
+// they are 2 % in (40 % of a 100 ball-second case in 80 s: 2 s per ball-second).
+TEST(SweepEta, BeforeAnyCaseFinishesTheRunningCasesSetThePace) {
+    const EtaModel m = eta_from_running({{100, 80, 0.4}, {100, 5, 0.01}, {100, 3, -1}});
+    ASSERT_TRUE(m.known());
+    EXPECT_DOUBLE_EQ(m.seconds_left(100, {{100, 80, 0.4}}, 1), 100 * 2 + 0.6 * 100 * 2);
+    EXPECT_FALSE(eta_from_running({{100, 5, 0.01}, {100, 3, -1}}).known());
 }
 
 // Until this sitting has finished 3 cases its rate is pooled with the earlier
