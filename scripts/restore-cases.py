@@ -6,8 +6,10 @@
 A study that spans sittings on machines that do not keep their run folders
 keeps, per finished condition, a folder RESULTS_DIR/<case name>/ with the run's
 summary.json and the analysis' analysis.json (docs/results/industrial-ball-mill/
-c65-j25/, ...). This script writes them to SWEEP_DIR/cases/<name>/ as a finished
-sweep case (summary.json, analysis/analysis.json, log.txt and a DONE marker that
+c65-j25/, ...), and may keep the analysis' average_forces.csv (the report's
+average-force figures read it). This script writes them to SWEEP_DIR/cases/<name>/
+as a finished sweep case (summary.json, analysis/analysis.json, analysis/
+average_forces.csv when kept, log.txt and a DONE marker that
 says where they came from). `millsense sweep` then skips those conditions,
 `sweep-merge` and `report` count them, and every summary row keeps the commit of
 the build that simulated and analysed it (their `millsense` records).
@@ -42,6 +44,8 @@ def restore(results_dir, sweep_dir):
         os.makedirs(os.path.join(dest, "analysis"))
         shutil.copy2(run_json, os.path.join(dest, "summary.json"))
         shutil.copy2(ana_json, os.path.join(dest, "analysis", "analysis.json"))
+        if os.path.isfile(os.path.join(src, "average_forces.csv")):
+            shutil.copy2(os.path.join(src, "average_forces.csv"), os.path.join(dest, "analysis", "average_forces.csv"))
         if os.path.isfile(os.path.join(src, "log.txt")):
             shutil.copy2(os.path.join(src, "log.txt"), os.path.join(dest, "log.txt"))
         done = {

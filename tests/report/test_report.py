@@ -936,12 +936,14 @@ class ReportTest(unittest.TestCase):
         for name in ("c65-j25", "c75-j32"):
             put(f"{name}/summary.json", {"status": "completed", "p_dem_mill_w": 1.0, "millsense": build})
             put(f"{name}/analysis.json", {"p_forces_w": 1.0})
+        with open(os.path.join(results, "c65-j25", "average_forces.csv"), "w") as f:
+            f.write("theta_deg,FN_FF\n0,1\n")  # kept by the study: the report's average-force figures
         os.makedirs(os.path.join(sweep, "cases", "c75-j32"))  # a newer run of its own
         script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "restore-cases.py")
         r = subprocess.run([sys.executable, script, results, sweep], capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stderr)
         case = os.path.join(sweep, "cases", "c65-j25")
-        for rel in ("summary.json", "analysis/analysis.json", "DONE"):
+        for rel in ("summary.json", "analysis/analysis.json", "analysis/average_forces.csv", "DONE"):
             self.assertTrue(os.path.isfile(os.path.join(case, rel)), rel)
         with open(os.path.join(case, "DONE")) as f:
             self.assertEqual(json.load(f)["millsense"], build)
