@@ -955,6 +955,39 @@ class ReportTest(unittest.TestCase):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("c85-j25", r.stderr)
 
+    def test_collect_cases(self):
+        """scripts/collect-cases.py: a sweep's own finished cases are copied to one folder each (what
+        restore-cases.py reads back), restored and unfinished ones are not, a second pass finds them
+        collected, and a condition run again is not overwritten without --replace."""
+        sweep, results = os.path.join(self.tmp, "collect-sweep"), os.path.join(self.tmp, "collected")
+
+        def put(rel, text):
+            os.makedirs(os.path.dirname(os.path.join(sweep, "cases", rel)), exist_ok=True)
+            with open(os.path.join(sweep, "cases", rel), "w") as f:
+                f.write(text)
+        for name, done in (("c65-j25", "{}"), ("c75-j25", '{"restored_from": "docs/x"}'), ("c85-j32", None)):
+            put(f"{name}/summary.json", json.dumps({"status": "completed" if done else "running"}))
+            put(f"{name}/analysis/analysis.json", "{}")
+            if done:
+                put(f"{name}/DONE", done)
+        put("c65-j25/analysis/average_forces.csv", "theta_deg,FN_FF\n0,1\n")
+        put("c65-j25/log.txt", "log\n")
+        script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "collect-cases.py")
+        run = lambda *a: subprocess.run([sys.executable, script, sweep, results, *a], capture_output=True, text=True)
+        r = run()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(sorted(os.listdir(results)), ["c65-j25"])
+        self.assertEqual(sorted(os.listdir(os.path.join(results, "c65-j25"))),
+                         ["analysis.json", "average_forces.csv", "log.txt", "summary.json"])
+        self.assertIn("already collected: c65-j25", run().stdout)
+        put("c65-j25/summary.json", json.dumps({"status": "completed", "p_dem_mill_w": 2.0}))  # run again
+        r = run()
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--replace", r.stderr)
+        self.assertEqual(run("--replace").returncode, 0)
+        with open(os.path.join(results, "c65-j25", "summary.json")) as f:
+            self.assertEqual(json.load(f)["p_dem_mill_w"], 2.0)
+
     def test_wear_evolution_outlives_its_machine(self):
         """scripts/wear-evolution.sh with WEAR_KEEP: each finished step and worn case is copied to the keep
         folder, and a chain started again in an empty folder takes them from there: it simulates only the
