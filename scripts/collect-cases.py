@@ -22,8 +22,7 @@ import os
 import shutil
 import sys
 
-FILES = [("summary.json", "summary.json"), ("analysis/analysis.json", "analysis.json"), ("log.txt", "log.txt"),
-         ("analysis/average_forces.csv", "average_forces.csv")]
+from study_case_files import CASE_FILES
 
 
 def finished_run(case_dir):
@@ -58,7 +57,7 @@ def collect(sweep_dir, results_dir, replace=False):
                 sys.exit(f"collect-cases: {kept} differs from {src}/summary.json (run again?); "
                          "--replace overwrites the collected condition")
         os.makedirs(dest, exist_ok=True)
-        for rel, out in FILES:
+        for rel, out in CASE_FILES:
             if os.path.isfile(os.path.join(src, rel)):
                 shutil.copy2(os.path.join(src, rel), os.path.join(dest, out))
         collected.append(name)

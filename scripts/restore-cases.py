@@ -24,6 +24,8 @@ import shutil
 import sys
 import time
 
+from study_case_files import CASE_FILES
+
 
 def restore(results_dir, sweep_dir):
     restored, kept = [], []
@@ -42,12 +44,9 @@ def restore(results_dir, sweep_dir):
             kept.append(name)
             continue
         os.makedirs(os.path.join(dest, "analysis"))
-        shutil.copy2(run_json, os.path.join(dest, "summary.json"))
-        shutil.copy2(ana_json, os.path.join(dest, "analysis", "analysis.json"))
-        if os.path.isfile(os.path.join(src, "average_forces.csv")):
-            shutil.copy2(os.path.join(src, "average_forces.csv"), os.path.join(dest, "analysis", "average_forces.csv"))
-        if os.path.isfile(os.path.join(src, "log.txt")):
-            shutil.copy2(os.path.join(src, "log.txt"), os.path.join(dest, "log.txt"))
+        for rel, kept_name in CASE_FILES:
+            if os.path.isfile(os.path.join(src, kept_name)):
+                shutil.copy2(os.path.join(src, kept_name), os.path.join(dest, rel))
         done = {
             "name": name,
             "restored_from": os.path.abspath(src),

@@ -115,11 +115,14 @@ double MillPhases::end_estimate_s() const {
     if (in_window_ && sized() && !done_) {
         // A sized window's end moves a revolution at a time; the progress line's ETA
         // uses the revolutions its errors so far point at instead.
-        const auto& sch = m_.schedule;
-        const int n =
-            sensors::sized_window_forecast(win_.batch_ring_w(), win_.batch_mill_w(), sch.window_rel_stderr,
-                                           sch.min_revolutions, sch.max_revolutions);
-        return std::max(window_end_s_, window_start_s_ + n * sc_.revolution_s);
+        if (forecast_revs_ == 0 || forecast_batches_ != win_.batch_ring_w().size()) {
+            const auto& sch = m_.schedule;
+            forecast_batches_ = win_.batch_ring_w().size();
+            forecast_revs_ = sensors::sized_window_forecast(win_.batch_ring_w(), win_.batch_mill_w(),
+                                                            sch.window_rel_stderr, sch.min_revolutions,
+                                                            sch.max_revolutions);
+        }
+        return std::max(window_end_s_, window_start_s_ + forecast_revs_ * sc_.revolution_s);
     }
     if (in_window_) return window_end_s_;
     // boundary j (j = 1, 2, ...) at ramp_end + j rev adds revolution mean j

@@ -56,6 +56,9 @@ class MillPhases final : public Observer {
     double rev_time_s_ = 0;     // time integrated into rev_torque_nms_
     bool in_window_ = false, done_ = false;
     double window_start_s_ = 0, window_end_s_ = 0;
+    // end_estimate_s runs every step; a sized window's forecast changes only when a batch closes
+    mutable std::size_t forecast_batches_ = 0;
+    mutable int forecast_revs_ = 0;
 };
 
 /// The time-averaged front view of the load over the analysis window
