@@ -69,8 +69,12 @@ def draw_load_angles(ax, radius_m, analysis):
                     label=f"{label} {v:.0f}°")
 
 
+# the run's last particle snapshot, which a collected condition does not keep
+PARTICLES_FILE = os.path.join("vtk", "particles_final.vtp")
+
+
 def particles_panel(ax, run_dir, summary, radius_m, vmax):
-    parts = rio.read_vtp(os.path.join(run_dir, "vtk", "particles_final.vtp"))
+    parts = rio.read_vtp(os.path.join(run_dir, PARTICLES_FILE))
     if "velocity" not in parts:
         raise rio.MissingInput("vtk/particles_final.vtp: no velocity array")
     xyz = parts["points"]

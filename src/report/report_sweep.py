@@ -567,21 +567,37 @@ def fig_power_map(sw, out_dir):
     return st.save_figure(fig, out_dir, "fig_power_map"), notes
 
 
+def front_view_ticks(radius_m):
+    """Three ticks, -t, 0, t, with t 0.85 of the mill's radius to one significant digit, rounded down:
+    0.4 m for SetupD100 (0.4725 m), 2 m for a 5.5 m mill (2.69 m inside the liner)."""
+    top = 0.85 * radius_m
+    decade = 10.0 ** math.floor(math.log10(top))
+    t = math.floor(top / decade * (1 + 1e-9)) * decade
+    return [-t, 0.0, t]
+
+
 def fig26_front_views(sw, out_dir):
     fill, cases = sw.nearest_fill_cases(with_files=True)  # each run's last particle snapshot
+    # a restored condition keeps its tables, not its particles: only the runs that have them are panels
+    kept = {c.name: os.path.isfile(os.path.join(c.path, fv.PARTICLES_FILE)) for c in cases}
+    notes = [f"{c.name}: no {fv.PARTICLES_FILE}" for c in cases if not kept[c.name]]
+    cases = [c for c in cases if kept[c.name]]
+    if not cases:
+        raise rio.MissingInput(f"no condition at {100 * fill:g} % fill has its {fv.PARTICLES_FILE}")
     chosen = pick_speeds(cases, PAPER_FRONT_VIEW_SPEEDS, 4)
     radius_m = 0.5 * float(chosen[0].summary.get("geometry", {}).get("diameter_m", 0.945))
     omega_max = max(rio.json_number(c.summary, "omega_rad_s", "summary.json") for c in chosen)
     vmax = 2.0 * radius_m * omega_max  # one colour scale for all panels
+    ticks = front_view_ticks(radius_m)
     fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 2.3, 1, len(chosen))
-    notes, mappable = [], None
+    mappable = None
     for ax, c, letter in zip(axes[0], chosen, "abcdefgh"):
         try:
             mappable, _, _ = fv.particles_panel(ax, c.path, c.summary, radius_m, vmax)
             ax.set_title(f"{100 * c.speed:g} % speed")
             st.panel_label(ax, letter)
-            ax.set_xticks([-0.4, 0, 0.4])
-            ax.set_yticks([-0.4, 0, 0.4])
+            ax.set_xticks(ticks)
+            ax.set_yticks(ticks)
             if ax is not axes[0, 0]:
                 ax.set_ylabel("")
         except rio.MissingInput as e:

@@ -129,9 +129,10 @@ class ReportTest(unittest.TestCase):
         self.assertTrue(600 <= width <= 680, width)
         self.assertIn('href="../signals.csv"', index)
 
-    def figures(self, folder, sweep=False):
+    def figures(self, folder, sweep=False, names=None):
         """The report's figures as matplotlib objects: the figure functions of report_run (or report_sweep)
-        called in this process with save_figure replaced, so a test reads the lines each panel plots."""
+        called in this process with save_figure replaced, so a test reads the lines each panel plots;
+        names: other figure functions of the module than the default ones."""
         src = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
                            "src", "report")
         if src not in sys.path:
@@ -154,7 +155,8 @@ class ReportTest(unittest.TestCase):
                 ctx = report_run.RunContext(folder)
                 funcs = (report_run.fig11_local_forces, report_run.fig12_pulses, report_run.fig15_torques,
                          report_run.fig21_average_forces)
-            for f in funcs:
+            module = report_sweep if sweep else report_run
+            for f in [getattr(module, n) for n in names] if names else funcs:
                 f(ctx, self.tmp)
         finally:
             report_style.save_figure = saved
@@ -445,6 +447,13 @@ class ReportTest(unittest.TestCase):
         self.assertIn("missing column(s) diff_forces_dem_pct", index)
         self.assertIn("the nearest fill, 25 %, is shown", index)
         self.assertIn("s65_f25: ", index)  # the front view without its particle file
+        # ... is left out, not drawn as an empty panel beside the others (a restored study's conditions)
+        fig = self.figures(sweep, sweep=True, names=["fig26_front_views"])["fig26_front_views"]
+        self.assertEqual([ax.get_title() for ax in fig.axes if ax.get_title()], ["85 % speed"])
+        import report_sweep  # the ticks follow the mill's size: +-0.4 m on SetupD100, +-2 m on a 5.5 m mill
+        self.assertEqual(report_sweep.front_view_ticks(0.4725), [-0.4, 0.0, 0.4])
+        self.assertEqual(report_sweep.front_view_ticks(2.69), [-2.0, 0.0, 2.0])
+        self.assertEqual(list(fig.axes[0].get_xticks()), report_sweep.front_view_ticks(0.4725))
         # A finished case whose summary.json is unreadable is listed, not dropped in silence.
         with open(os.path.join(sweep, "cases", "s65_f45", "summary.json"), "w") as f:
             f.write("{broken")
