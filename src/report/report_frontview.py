@@ -76,7 +76,7 @@ PARTICLES_FILE = os.path.join("vtk", "particles_final.vtp")
 def particles_panel(ax, run_dir, summary, radius_m, vmax):
     parts = rio.read_vtp(os.path.join(run_dir, PARTICLES_FILE))
     if "velocity" not in parts:
-        raise rio.MissingInput("vtk/particles_final.vtp: no velocity array")
+        raise rio.MissingInput(f"{PARTICLES_FILE}: no velocity array")
     xyz = parts["points"]
     speed = np.linalg.norm(parts["velocity"], axis=1)
     radius = parts.get("radius", np.full(len(xyz), 0.01))
