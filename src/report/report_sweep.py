@@ -253,6 +253,22 @@ def pick_speeds(cases, wanted, most):
     return [cases[i] for i in idx]
 
 
+# Powers and torques above this many W or N m are drawn in kW and kN m (an industrial mill's 280000 W
+# reads as 280 kW); SetupD100's stay in W and N m.
+KILO_ABOVE = 5e3
+KILO_UNITS = {"(W)": "(kW)", "(N m)": "(kN m)"}
+
+
+def kilo_unit(ylabel, values):
+    """(divisor, label): 1e3 and the label's W or N m made kW or kN m when the largest finite |value| is
+    above KILO_ABOVE, else 1 and the label as given."""
+    finite = [abs(v) for v in values if math.isfinite(v)]
+    for unit, kilo in KILO_UNITS.items():
+        if ylabel.endswith(unit) and finite and max(finite) > KILO_ABOVE:
+            return 1e3, ylabel[:-len(unit)] + kilo
+    return 1.0, ylabel
+
+
 def per_fill_panels(sw, panels, out_dir, name, height_in=2.7, decorate=None):
     """One panel per (column or function, y label, letter[, error function]); one curve per fill.
     decorate(ax, column) adds to a panel (a reference band) before the figure is saved."""
@@ -263,8 +279,10 @@ def per_fill_panels(sw, panels, out_dir, name, height_in=2.7, decorate=None):
     fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, height_in, 1, len(panels))
     drawn = 0
     for ax, (ycol, transform, ylabel, letter, *error) in zip(axes[0], panels):
-        for fill, colour in zip(fills, colours):
-            x, y, e = sw.curve_with_errors(fill, ycol, transform, error[0] if error else None)
+        curves = [sw.curve_with_errors(fill, ycol, transform, error[0] if error else None) for fill in fills]
+        scale, ylabel = kilo_unit(ylabel, [v for _, y, _ in curves for v in y])
+        for fill, colour, (x, y, e) in zip(fills, colours, curves):
+            y, e = y / scale, e / scale
             if x.size:
                 ax.plot(x, y, "o-", color=colour, label=f"{100 * fill:g} %")
                 if np.isfinite(e).any():  # two standard errors: inside them a difference is not resolved
@@ -364,7 +382,9 @@ def fig_power_by_face(sw, out_dir):
     if not rows and not drawn:
         raise rio.MissingInput(f"{sw.source}: no finite ring power to plot")
     x = np.array([100 * r["speed_frac"] for r in rows])
-    om = np.array([r["omega_rad_s"] for r in rows])
+    ring = np.array([r["p_dem_ring_w"] for r in rows])
+    scale, plabel = kilo_unit("power (W)", ring)
+    om = np.array([r["omega_rad_s"] for r in rows]) / scale  # omega T in the label's unit
     total = np.zeros_like(x)  # NaN where a face's torque is unknown: the sum is then no P_Forces
     for face in st.FACES:
         col = f"t_{face.lower()}_nm"
@@ -378,11 +398,10 @@ def fig_power_by_face(sw, out_dir):
             ax.errorbar(x, om * t, yerr=np.where(np.isfinite(se), 2 * om * se, 0.0), fmt="none",
                         ecolor=st.FACE_COLOURS[face], elinewidth=0.6, capsize=1.5)
     ax.plot(x, om * total, "k-", lw=1.4, label="sum: $P_{Forces}$")
-    ring = np.array([r["p_dem_ring_w"] for r in rows])
-    ax.plot(x, ring, "s--", ms=3, color="0.45", lw=0.9, label="$P_{DEM,Ring}$")
+    ax.plot(x, ring / scale, "s--", ms=3, color="0.45", lw=0.9, label="$P_{DEM,Ring}$")
     ax.axhline(0, color="0.6", lw=0.6)
     ax.set_xlabel("speed (% of critical)")
-    ax.set_ylabel("power (W)")
+    ax.set_ylabel(plabel)
     ax.set_title(f"{100 * fill:g} % fill")
     ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5))
     st.panel_label(ax, "b")
@@ -402,7 +421,7 @@ def fig_power_models(sw, out_dir):
     colours = st.sequence_colours(len(fills))
     fig, axes = st.new_figure(st.DOUBLE_COLUMN_IN, 2.7, 1, 2)
     a, b = axes[0]
-    scale, unit = (1e3, "kW") if max(abs(r["p_dem_mill_w"]) for r in sw.rows) > 5e3 else (1.0, "W")
+    scale, label = kilo_unit("mill power (W)", [r["p_dem_mill_w"] for r in sw.rows])
     drawn = 0
     for fill, colour in zip(fills, colours):
         x, y, e = sw.curve_with_errors(fill, "p_dem_mill_w", None, lambda r: r.get("p_dem_mill_stderr_w", math.nan))
@@ -428,7 +447,7 @@ def fig_power_models(sw, out_dir):
     if not drawn:
         raise rio.MissingInput(f"{sw.source}: no condition with both P_DEM,Mill and Morrell's power")
     a.set_xlabel("speed (% of critical)")
-    a.set_ylabel(f"mill power ({unit})")
+    a.set_ylabel(label)
     st.panel_label(a, "a")
     b.axhline(1.0, color="0.5", lw=0.8)
     b.set_xlabel("speed (% of critical)")

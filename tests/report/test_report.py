@@ -454,6 +454,11 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(report_sweep.front_view_ticks(0.4725), [-0.4, 0.0, 0.4])
         self.assertEqual(report_sweep.front_view_ticks(2.69), [-2.0, 0.0, 2.0])
         self.assertEqual(list(fig.axes[0].get_xticks()), report_sweep.front_view_ticks(0.4725))
+        # an industrial mill's powers and torques in kW and kN m, SetupD100's in W and N m
+        self.assertEqual(report_sweep.kilo_unit("power (W)", [2.8e5, math.nan]), (1e3, "power (kW)"))
+        self.assertEqual(report_sweep.kilo_unit("torque (N m)", [-1.4e4]), (1e3, "torque (kN m)"))
+        self.assertEqual(report_sweep.kilo_unit("torque (N m)", [97.4]), (1.0, "torque (N m)"))
+        self.assertEqual(report_sweep.kilo_unit("toe (deg)", [2.4e4]), (1.0, "toe (deg)"))
         # A finished case whose summary.json is unreadable is listed, not dropped in silence.
         with open(os.path.join(sweep, "cases", "s65_f45", "summary.json"), "w") as f:
             f.write("{broken")
