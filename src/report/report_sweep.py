@@ -570,7 +570,9 @@ def fig_power_map(sw, out_dir):
         sp, _, interior = rstats.peak(x, y)
         if interior:
             peaks.append((float(np.interp(sp / 100, speeds, range(len(speeds)))), i))
-    for ax, grid, fmt, label, letter in ((axes[0, 0], mill, "{:.0f}", "$P_{DEM,Mill}$ (W)", "a"),
+    scale, mill_label = kilo_unit("$P_{DEM,Mill}$ (W)", mill.ravel())
+    mill = mill / scale
+    for ax, grid, fmt, label, letter in ((axes[0, 0], mill, "{:.0f}", mill_label, "a"),
                                          (axes[0, 1], specific, "{:.2f}", "$P_{DEM,Mill}$ / load mass (W/kg)",
                                           "b")):
         finite = grid[np.isfinite(grid)]
