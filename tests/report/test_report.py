@@ -449,11 +449,12 @@ class ReportTest(unittest.TestCase):
         self.assertIn("s65_f25: ", index)  # the front view without its particle file
         # ... is left out, not drawn as an empty panel beside the others (a restored study's conditions)
         fig = self.figures(sweep, sweep=True, names=["fig26_front_views"])["fig26_front_views"]
-        self.assertEqual([ax.get_title() for ax in fig.axes if ax.get_title()], ["85 % speed"])
+        panels = [ax for ax in fig.axes if ax.get_label() != "<colorbar>"]  # the old code kept an empty one
+        self.assertEqual([ax.get_title() for ax in panels], ["85 % speed"])
         import report_sweep  # the ticks follow the mill's size: +-0.4 m on SetupD100, +-2 m on a 5.5 m mill
         self.assertEqual(report_sweep.front_view_ticks(0.4725), [-0.4, 0.0, 0.4])
         self.assertEqual(report_sweep.front_view_ticks(2.69), [-2.0, 0.0, 2.0])
-        self.assertEqual(list(fig.axes[0].get_xticks()), report_sweep.front_view_ticks(0.4725))
+        self.assertEqual(list(panels[0].get_xticks()), report_sweep.front_view_ticks(0.4725))
         # an industrial mill's powers and torques in kW and kN m, SetupD100's in W and N m
         self.assertEqual(report_sweep.kilo_unit("power (W)", [2.8e5, math.nan]), (1e3, "power (kW)"))
         self.assertEqual(report_sweep.kilo_unit("torque (N m)", [-1.4e4]), (1e3, "torque (kN m)"))
