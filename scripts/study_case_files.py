@@ -7,4 +7,8 @@ CASE_FILES = [
     ("analysis/analysis.json", "analysis.json"),  # required: the analysis' results
     ("log.txt", "log.txt"),
     ("analysis/average_forces.csv", "average_forces.csv"),  # the report's average-force figures read it
+    # the lean copy of the last particle snapshot that collect-cases.py writes for the conditions of Fig. 26
+    # (src/report/report_frontview.py: LEAN_PARTICLES_FILE, LEAN_SECTION_FILE)
+    ("front_particles.csv.gz", "front_particles.csv.gz"),
+    ("front_ring_section.csv", "front_ring_section.csv"),
 ]

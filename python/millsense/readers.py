@@ -6,6 +6,7 @@ notebook says what is wrong with the folder rather than with the code.
 """
 
 import csv
+import gzip
 import json
 import math
 import os
@@ -55,14 +56,22 @@ def _number(text):
     return float(t)
 
 
+def _open_text(path):
+    """A CSV, or a gzipped one (name ending in .gz: a collected condition's particle snapshot)."""
+    if path.endswith(".gz"):
+        return gzip.open(path, "rt", newline="", encoding="utf-8")
+    return open(path, newline="", encoding="utf-8")
+
+
 def read_csv(path, columns=None):
     """A CSV millsense wrote: '#' comment lines, a header, then rows. Numeric columns become float
     arrays (empty fields NaN), others arrays of str. A last line without its newline (a run killed
     while writing) is not a row. columns: read only these, all numeric (the fast path for a wide
-    signals.csv: hundreds of columns, of which a figure needs a few); KeyError names a missing one."""
+    signals.csv: hundreds of columns, of which a figure needs a few); KeyError names a missing one.
+    A name ending in .gz is read through gzip."""
     if not os.path.isfile(path):
         raise FileNotFoundError(f"{path}: no such file")
-    with open(path, newline="", encoding="utf-8") as f:
+    with _open_text(path) as f:
         text = f.read()
     lines = text.split("\n")
     if lines and lines[-1] == "":
@@ -105,7 +114,7 @@ def read_csv(path, columns=None):
 
 def read_csv_header(path):
     """The column names of a CSV millsense wrote (the first line after the '#' comments)."""
-    with open(path, newline="", encoding="utf-8") as f:
+    with _open_text(path) as f:
         for line in f:
             if not line.startswith("#"):
                 return next(csv.reader([line.rstrip("\r\n")]))

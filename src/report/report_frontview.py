@@ -1,6 +1,7 @@
 """Front view of the load (paper Figs. 24 and 26): particles at the end of the
 run coloured by speed, and the time-averaged speed map of front_view.csv."""
 
+import gzip
 import math
 import os
 
@@ -71,26 +72,90 @@ def draw_load_angles(ax, radius_m, analysis):
 
 # the run's last particle snapshot, which a collected condition does not keep
 PARTICLES_FILE = os.path.join("vtk", "particles_final.vtp")
+# What a collected condition keeps of it instead (scripts/collect-cases.py writes them for the conditions
+# Fig. 26 shows; restore-cases.py puts them back into the case folder): the particles' positions, radii and
+# speeds, gzipped (about 90 KB for SetupD100's 10,000 balls against the snapshot's 1.3 MB), and the ring's
+# section turned to the drum angle of the snapshot, so that a study assembled over several machines still
+# draws its front views. Both are CSV that any reader opens (pandas, millsense.read_csv).
+LEAN_PARTICLES_FILE = "front_particles.csv.gz"
+LEAN_SECTION_FILE = "front_ring_section.csv"
+LEAN_PARTICLE_COLUMNS = ("x_m", "y_m", "z_m", "radius_m", "speed_m_s")
+LEAN_SECTION_COLUMNS = ("x0_m", "y0_m", "x1_m", "y1_m")
+
+
+def has_final_particles(run_dir):
+    """True when the run's last particle snapshot, or a collected condition's lean copy, is there."""
+    return any(os.path.isfile(os.path.join(run_dir, f)) for f in (PARTICLES_FILE, LEAN_PARTICLES_FILE))
+
+
+def final_snapshot(run_dir, summary):
+    """The last particle snapshot as (xyz (n, 3), radius (n,), speed (n,), section, why): from
+    vtk/particles_final.vtp and the ring's mesh when the run folder has them, else from the lean copy.
+    section is the ring's cross-section at the snapshot's drum angle ((m, 2, 2) segments), or None with
+    why saying what is missing."""
+    vtp = os.path.join(run_dir, PARTICLES_FILE)
+    if os.path.isfile(vtp) or not os.path.isfile(os.path.join(run_dir, LEAN_PARTICLES_FILE)):
+        parts = rio.read_vtp(vtp)
+        if "velocity" not in parts:
+            raise rio.MissingInput(f"{PARTICLES_FILE}: no velocity array")
+        xyz = parts["points"]
+        radius = parts.get("radius", np.full(len(xyz), 0.01))
+        speed = np.linalg.norm(parts["velocity"], axis=1)
+        try:
+            section, why = ring_section(run_dir, final_mill_angle_rad(run_dir, summary)), ""
+            if section is None:
+                why = "geometry/ring.stl: no such file"
+        except rio.MissingInput as e:
+            section, why = None, str(e)
+        return xyz, radius, speed, section, why
+    t = rio.Table(os.path.join(run_dir, LEAN_PARTICLES_FILE), LEAN_PARTICLE_COLUMNS)
+    xyz = np.stack([t["x_m"], t["y_m"], t["z_m"]], axis=1)
+    path = os.path.join(run_dir, LEAN_SECTION_FILE)
+    if not os.path.isfile(path):
+        return xyz, t["radius_m"], t["speed_m_s"], None, f"{LEAN_SECTION_FILE}: no such file"
+    sec = rio.Table(path, LEAN_SECTION_COLUMNS)
+    section = np.stack([np.stack([sec["x0_m"], sec["y0_m"]], axis=1), np.stack([sec["x1_m"], sec["y1_m"]], axis=1)],
+                       axis=1)
+    return xyz, t["radius_m"], t["speed_m_s"], section, ""
+
+
+def write_lean_snapshot(run_dir, summary, out_dir):
+    """A run's last snapshot as the lean pair (LEAN_PARTICLES_FILE and, when the ring's section is known,
+    LEAN_SECTION_FILE) in out_dir; returns the names written. Positions to 0.1 mm, radii to 1 um and
+    speeds to 1 mm/s: finer than a figure's marker."""
+    xyz, radius, speed, section, _ = final_snapshot(run_dir, summary)
+    lines = ["# the last particle snapshot of the run (vtk/particles_final.vtp), kept for its front view",
+             ",".join(LEAN_PARTICLE_COLUMNS)]
+    lines += [f"{x:.4f},{y:.4f},{z:.4f},{r:.6f},{v:.3f}" for (x, y, z), r, v in zip(xyz, radius, speed)]
+    written = [LEAN_PARTICLES_FILE]
+    tmp = os.path.join(out_dir, LEAN_PARTICLES_FILE + ".tmp")
+    # mtime 0 in the gzip header: the same run gives the same bytes (collect-cases compares what it keeps)
+    with open(tmp, "wb") as raw, gzip.GzipFile(fileobj=raw, mode="wb", compresslevel=9, mtime=0) as f:
+        f.write(("\n".join(lines) + "\n").encode("utf-8"))
+    os.replace(tmp, os.path.join(out_dir, LEAN_PARTICLES_FILE))
+    if section is not None:
+        rows = ["# the ring's cross-section turned to the drum angle of that snapshot",
+                ",".join(LEAN_SECTION_COLUMNS)]
+        rows += [f"{a[0]:.5f},{a[1]:.5f},{b[0]:.5f},{b[1]:.5f}" for a, b in section]
+        tmp = os.path.join(out_dir, LEAN_SECTION_FILE + ".tmp")
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write("\n".join(rows) + "\n")
+        os.replace(tmp, os.path.join(out_dir, LEAN_SECTION_FILE))
+        written.append(LEAN_SECTION_FILE)
+    return written
 
 
 def particles_panel(ax, run_dir, summary, radius_m, vmax):
-    parts = rio.read_vtp(os.path.join(run_dir, PARTICLES_FILE))
-    if "velocity" not in parts:
-        raise rio.MissingInput(f"{PARTICLES_FILE}: no velocity array")
-    xyz = parts["points"]
-    speed = np.linalg.norm(parts["velocity"], axis=1)
-    radius = parts.get("radius", np.full(len(xyz), 0.01))
+    xyz, radius, speed, section, why = final_snapshot(run_dir, summary)
     # Marker area in points^2 from the particle radius at the axes' scale.
     fig_w_in = ax.figure.get_size_inches()[0]
     pts_per_m = ax.get_position().width * fig_w_in * 72 / (2.08 * radius_m)
     order = np.argsort(xyz[:, 2])  # back to front along the axis: the front cover side on top
     sc = ax.scatter(xyz[order, 0], xyz[order, 1], s=(2 * radius[order] * pts_per_m) ** 2, c=speed[order],
                     cmap=st.SPEED_CMAP, vmin=0, vmax=vmax, linewidths=0.15, edgecolors="0.15", rasterized=True)
-    try:
-        draw_mill(ax, radius_m, ring_section(run_dir, final_mill_angle_rad(run_dir, summary)))
-    except rio.MissingInput as e:
-        draw_mill(ax, radius_m, None)
-        ax.text(0.5, 0.02, f"lifters not drawn: {e}", transform=ax.transAxes, ha="center", va="bottom",
+    draw_mill(ax, radius_m, section)
+    if section is None:
+        ax.text(0.5, 0.02, f"lifters not drawn: {why}", transform=ax.transAxes, ha="center", va="bottom",
                 fontsize=5, color="C3", wrap=True)
     return sc, len(xyz), float(np.max(speed)) if len(speed) else 0.0
 

@@ -600,8 +600,9 @@ def front_view_ticks(radius_m):
 def fig26_front_views(sw, out_dir):
     fill, cases = sw.nearest_fill_cases(with_files=True)  # each run's last particle snapshot
     # a restored condition keeps its tables, not its particles: only the runs that have them are panels
-    kept = {c.name: os.path.isfile(os.path.join(c.path, fv.PARTICLES_FILE)) for c in cases}
-    notes = [f"{c.name}: no {fv.PARTICLES_FILE}" for c in cases if not kept[c.name]]
+    # (or the lean copy that scripts/collect-cases.py keeps of it for these conditions)
+    kept = {c.name: fv.has_final_particles(c.path) for c in cases}
+    notes = [f"{c.name}: no {fv.PARTICLES_FILE} (nor {fv.LEAN_PARTICLES_FILE})" for c in cases if not kept[c.name]]
     cases = [c for c in cases if kept[c.name]]
     if not cases:
         raise rio.MissingInput(f"no condition at {100 * fill:g} % fill has its {fv.PARTICLES_FILE}")

@@ -77,6 +77,13 @@ class PackageTest(unittest.TestCase):
             with self.assertRaises(ValueError) as e:
                 millsense.read_csv(p)
             self.assertIn("t.csv:2", str(e.exception))
+            # a gzipped table (a collected condition's front_particles.csv.gz) reads the same way
+            import gzip
+            with gzip.open(p + ".gz", "wt") as f:
+                f.write("# kept\nx_m,speed_m_s\n0.1,2\n-0.3,4\n")
+            t = millsense.read_csv(p + ".gz", ["x_m", "speed_m_s"])
+            self.assertEqual(list(t["speed_m_s"]), [2.0, 4.0])
+            self.assertEqual(t.comments, ["kept"])
         with self.assertRaises(FileNotFoundError):
             millsense.read_run("/nonexistent/run")
 

@@ -1003,6 +1003,77 @@ class ReportTest(unittest.TestCase):
         with open(os.path.join(results, "c65-j25", "summary.json")) as f:
             self.assertEqual(json.load(f)["p_dem_mill_w"], 2.0)
 
+    def test_collect_cases_front_views(self):
+        """collect-cases.py keeps a lean copy of the last particle snapshot for the conditions Fig. 26 shows
+        (the planned fill nearest 35 %, the paper's four speeds), not for the others; the copy holds the
+        snapshot to its rounding (0.05 mm, 0.5 mm/s) and the ring's section at the snapshot's drum angle;
+        and a study restored from the collected folders, without any run's vtk/, draws its four front
+        views with their lifters."""
+        import numpy as np
+        src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src", "report")
+        if src not in sys.path:
+            sys.path.insert(0, src)
+        import report_frontview as fv
+        sweep, results = os.path.join(self.tmp, "fv-sweep"), os.path.join(self.tmp, "fv-collected")
+        speeds, fills = [0.65, 0.75, 0.85, 0.95], [0.25, 0.35]
+        self.make_sweep(sweep, speeds, fills)
+        planned = []
+        for fill in fills:
+            for speed in speeds:
+                name = f"s{round(100 * speed)}_f{round(100 * fill)}"
+                case = os.path.join(sweep, "cases", name)
+                shutil.copy(os.path.join(self.run_dir, "signals.csv"), case)  # the drum angle of the snapshot
+                with open(os.path.join(case, "summary.json")) as f:
+                    summary = json.load(f)
+                summary["status"] = "completed"
+                with open(os.path.join(case, "summary.json"), "w") as f:
+                    json.dump(summary, f)
+                planned.append({"name": name, "speed_frac": speed, "fill_frac": fill, "index": len(planned)})
+        with open(os.path.join(sweep, "sweep.json"), "w") as f:
+            json.dump({"cases": planned}, f)
+        script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "collect-cases.py")
+        r = subprocess.run([sys.executable, script, sweep, results], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for c in planned:
+            kept = os.path.isfile(os.path.join(results, c["name"], fv.LEAN_PARTICLES_FILE))
+            self.assertEqual(kept, c["fill_frac"] == 0.35, c["name"])
+        run, lean = os.path.join(sweep, "cases", "s75_f35"), os.path.join(results, "s75_f35")
+        with open(os.path.join(run, "summary.json")) as f:
+            summary = json.load(f)
+        xyz, radius, speed, section, why = fv.final_snapshot(run, summary)
+        self.assertEqual(why, "")
+        lxyz, lradius, lspeed, lsection, lwhy = fv.final_snapshot(lean, summary)
+        self.assertEqual(lwhy, "")
+        self.assertEqual(lxyz.shape, xyz.shape)
+        self.assertLessEqual(np.abs(lxyz - xyz).max(), 0.5e-4 + 1e-9)  # 4 decimals of a metre
+        self.assertLessEqual(np.abs(lradius - radius).max(), 0.5e-6 + 1e-12)
+        self.assertLessEqual(np.abs(lspeed - speed).max(), 0.5e-3 + 1e-9)
+        self.assertEqual(lsection.shape, section.shape)
+        self.assertLessEqual(np.abs(lsection - section).max(), 0.5e-5 + 1e-9)
+        self.assertLess(os.path.getsize(os.path.join(lean, fv.LEAN_PARTICLES_FILE)),
+                        0.5 * os.path.getsize(os.path.join(run, fv.PARTICLES_FILE)))
+        # a second pass changes nothing (the gzip header carries no time)
+        before = open(os.path.join(lean, fv.LEAN_PARTICLES_FILE), "rb").read()
+        os.remove(os.path.join(lean, fv.LEAN_PARTICLES_FILE))
+        r = subprocess.run([sys.executable, script, sweep, results], capture_output=True, text=True)
+        self.assertIn("s75_f35: added front_particles.csv.gz", r.stdout)
+        self.assertEqual(open(os.path.join(lean, fv.LEAN_PARTICLES_FILE), "rb").read(), before)
+        # the study restored on a machine without the runs: every front view drawn, lifters included
+        restored = os.path.join(self.tmp, "fv-restored")
+        os.makedirs(restored)
+        shutil.copy(os.path.join(sweep, "summary.csv"), restored)
+        restore = os.path.join(os.path.dirname(script), "restore-cases.py")
+        r = subprocess.run([sys.executable, restore, results, restored], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(restored, "cases", "s75_f35", "vtk")))
+        fig = self.figures(restored, sweep=True, names=["fig26_front_views"])["fig26_front_views"]
+        panels = [ax for ax in fig.axes if ax.get_label() != "<colorbar>"]
+        self.assertEqual([ax.get_title() for ax in panels], [f"{round(100 * v)} % speed" for v in speeds])
+        for ax in panels:
+            self.assertEqual(len(ax.collections[0].get_offsets()), len(xyz))  # the particles
+            self.assertEqual(len(ax.collections[1].get_segments()), len(section))  # the lifters
+            self.assertFalse([t for t in ax.texts if "not drawn" in t.get_text()])
+
     def test_wear_evolution_outlives_its_machine(self):
         """scripts/wear-evolution.sh with WEAR_KEEP: each finished step and worn case is copied to the keep
         folder, and a chain started again in an empty folder takes them from there: it simulates only the
