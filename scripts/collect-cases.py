@@ -113,11 +113,11 @@ def collect(sweep_dir, results_dir, replace=False):
             if filecmp.cmp(kept, os.path.join(src, "summary.json"), shallow=False):
                 same.append(name)
                 # a condition collected before this script kept a file gets it while its run is here
-                added = [out for rel, out in CASE_FILES
-                         if os.path.isfile(os.path.join(src, rel)) and not os.path.isfile(os.path.join(dest, out))]
+                added = []
                 for rel, out in CASE_FILES:
-                    if out in added:
+                    if os.path.isfile(os.path.join(src, rel)) and not os.path.isfile(os.path.join(dest, out)):
                         shutil.copy2(os.path.join(src, rel), os.path.join(dest, out))
+                        added.append(out)
                 if name in shown and keep_front_view(src, dest, m):
                     added.append(m.fv.LEAN_PARTICLES_FILE)
                 if added:

@@ -70,7 +70,7 @@ def draw_load_angles(ax, radius_m, analysis):
                     label=f"{label} {v:.0f}°")
 
 
-# the run's last particle snapshot, which a collected condition does not keep
+# the run's last particle snapshot (a collected condition keeps the lean copy below instead)
 PARTICLES_FILE = os.path.join("vtk", "particles_final.vtp")
 # What a collected condition keeps of it instead (scripts/collect-cases.py writes them for the conditions
 # Fig. 26 shows; restore-cases.py puts them back into the case folder): the particles' positions, radii and
